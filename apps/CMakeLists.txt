@@ -1,0 +1,17 @@
+# sc_apps: the wiring (controller loop, simulator, scenarios, experiments) — see apps/src.
+file(GLOB SC_APPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
+add_library(sc_apps ${SC_APPS_SOURCES})
+target_include_directories(sc_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sc_apps PUBLIC sc_formulation sc_solvers nlohmann_json::nlohmann_json
+                      fmt::fmt PRIVATE spatialchain_warnings)
+foreach(lib sc_sos sc_regions)
+  if(TARGET ${lib})
+    target_link_libraries(sc_apps PUBLIC ${lib})
+  endif()
+endforeach()
+
+# The CLI: every apps/cli/cmd_*.cc registers one subcommand.
+file(GLOB SC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
+add_executable(spatialchain ${SC_CLI_SOURCES})
+target_link_libraries(spatialchain PRIVATE sc_apps CLI11::CLI11 spatialchain_warnings)
+target_compile_definitions(spatialchain PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,0 +1,35 @@
+# sc_solvers: backends of the generic stage-wise problem. Sees sc_ocp only (no robots, no
+# regions). Each backend is compiled in when its source exists and its library is found;
+# otherwise MakeSolver() returns a stand-in whose available() is false.
+add_library(sc_solvers src/solver.cc)
+target_include_directories(sc_solvers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+                                      PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(sc_solvers PUBLIC sc_ocp PRIVATE spatialchain_warnings)
+
+set(_src ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+if(EXISTS ${_src}/alddp_solver.cc)
+  target_sources(sc_solvers PRIVATE ${_src}/alddp_solver.cc)
+  target_compile_definitions(sc_solvers PRIVATE SC_WITH_ALDDP)
+endif()
+
+pkg_check_modules(IPOPT IMPORTED_TARGET ipopt)
+if(IPOPT_FOUND AND EXISTS ${_src}/ipopt_solver.cc)
+  target_sources(sc_solvers PRIVATE ${_src}/ipopt_solver.cc)
+  target_compile_definitions(sc_solvers PRIVATE SC_WITH_IPOPT)
+  target_link_libraries(sc_solvers PRIVATE PkgConfig::IPOPT)
+endif()
+
+find_package(Ceres QUIET)
+if(Ceres_FOUND AND EXISTS ${_src}/ceres_solver.cc)
+  target_sources(sc_solvers PRIVATE ${_src}/ceres_solver.cc)
+  target_compile_definitions(sc_solvers PRIVATE SC_WITH_CERES)
+  target_link_libraries(sc_solvers PRIVATE Ceres::ceres)
+endif()
+
+find_package(NLopt QUIET)
+if(NLopt_FOUND AND EXISTS ${_src}/nlopt_solver.cc)
+  target_sources(sc_solvers PRIVATE ${_src}/nlopt_solver.cc)
+  target_compile_definitions(sc_solvers PRIVATE SC_WITH_NLOPT)
+  target_link_libraries(sc_solvers PRIVATE NLopt::nlopt)
+endif()
