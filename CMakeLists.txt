@@ -31,9 +31,12 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 
+# SC_SKIP_DIRS (developer aid): folders to leave out of this build tree, e.g. "sos;regions".
+set(SC_SKIP_DIRS "" CACHE STRING "Top-level folders to leave out (developer aid)")
+
 add_subdirectory(formulation)
 foreach(dir solvers sos regions apps)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST SC_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()
 endforeach()

@@ -1,4 +1,4 @@
-# sc_ocp: the generic stage-wise problem (what solvers/ may see).
+# sc_ocp: the generic stage-wise problem (all that solvers/ may see).
 add_library(sc_ocp
   src/so3.cc
   src/state_space.cc
@@ -7,8 +7,14 @@ add_library(sc_ocp
 target_include_directories(sc_ocp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sc_ocp PUBLIC Eigen3::Eigen PRIVATE spatialchain_warnings)
 
-# sc_formulation: robots, shapes, the spatial chain.
+# sc_formulation: robots, shapes, the spatial chain. Knows no solver, region or scenario.
 add_library(sc_formulation
-  src/shape.cc)
+  src/pose.cc
+  src/shape.cc
+  src/robot_model.cc
+  src/robot_loader.cc
+  src/kinematics.cc
+  src/spatial_chain.cc)
 target_include_directories(sc_formulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sc_formulation PUBLIC sc_ocp PRIVATE spatialchain_warnings)
+target_link_libraries(sc_formulation PUBLIC sc_ocp
+                      PRIVATE PkgConfig::URDFDOM yaml-cpp spatialchain_warnings)

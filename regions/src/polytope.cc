@@ -1,0 +1,236 @@
+// The only translation unit that includes CGAL (compile time, licence boundary).
+//
+// Half-space intersection by duality: with the strictly interior point o moved to the origin,
+// {x : n_j·x ≤ β_j} (β_j = b_j − n_j·o > 0) maps to the dual point y_j = n_j/β_j. The polytope is
+// bounded iff o is strictly inside conv{y_j}; the irredundant rows are the hull's vertices and
+// each hull facet is a polytope vertex (where its three rows meet). CGAL's convex_hull_3 uses
+// exact predicates, so redundancy and the combinatorics are decided robustly.
+#include "spatialchain/regions/polytope.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <numeric>
+#include <sstream>
+
+#include <Eigen/Dense>
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/convex_hull_3.h>
+
+namespace spatialchain {
+
+namespace {
+
+using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point3 = Kernel::Point_3;
+
+bool Fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+}  // namespace
+
+bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
+                         const Eigen::Vector3d& interior, Polytope* out, std::string* why,
+                         double merge_tolerance) {
+  if (A.rows() != b.size()) {
+    std::ostringstream msg;
+    msg << "expected as many offsets as rows, got " << A.rows() << " rows and " << b.size()
+        << " offsets";
+    return Fail(why, msg.str());
+  }
+  if (!A.allFinite() || !b.allFinite() || !interior.allFinite()) {
+    return Fail(why, "expected finite half-spaces and interior point, got NaN/inf");
+  }
+
+  // Unit rows and their slack at the interior point.
+  const int m = static_cast<int>(A.rows());
+  std::vector<int> src;
+  std::vector<Eigen::Vector3d> normal;
+  std::vector<double> offset;
+  src.reserve(m);
+  normal.reserve(m);
+  offset.reserve(m);
+  for (int i = 0; i < m; ++i) {
+    const Eigen::Vector3d a = A.row(i).transpose();
+    const double norm = a.norm();
+    if (norm == 0.0) {
+      if (b[i] >= 0.0) continue;
+      std::ostringstream msg;
+      msg << "row " << i << " is 0·x <= " << b[i] << ": the intersection is empty";
+      return Fail(why, msg.str());
+    }
+    const Eigen::Vector3d n = a / norm;
+    const double beta = b[i] / norm - n.dot(interior);
+    if (!(beta > 0.0)) {
+      std::ostringstream msg;
+      msg << "expected the interior point strictly inside every half-space, got slack " << beta
+          << " in row " << i;
+      return Fail(why, msg.str());
+    }
+    src.push_back(i);
+    normal.push_back(n);
+    offset.push_back(b[i] / norm);
+  }
+  const int k = static_cast<int>(src.size());
+  if (k < 4) return Fail(why, "the intersection is unbounded (fewer than 4 half-spaces)");
+
+  std::vector<Point3> dual(k);
+  for (int i = 0; i < k; ++i) {
+    const Eigen::Vector3d y = normal[i] / (offset[i] - normal[i].dot(interior));
+    dual[i] = Point3(y.x(), y.y(), y.z());
+  }
+  std::vector<Point3> hull_points;
+  std::vector<std::array<std::size_t, 3>> hull_faces;
+  CGAL::convex_hull_3(dual.begin(), dual.end(), hull_points, hull_faces);
+  if (hull_faces.size() < 4) return Fail(why, "the intersection is unbounded (flat dual hull)");
+
+  // Hull points are copies of input points: find their rows by exact coordinates (duplicated
+  // rows map to the first one).
+  std::vector<int> by_coords(k);
+  std::iota(by_coords.begin(), by_coords.end(), 0);
+  auto less = [&](int i, int j) {
+    if (dual[i] != dual[j]) return CGAL::lexicographically_xyz_smaller(dual[i], dual[j]);
+    return i < j;
+  };
+  std::sort(by_coords.begin(), by_coords.end(), less);
+  std::vector<int> hull_row(hull_points.size());
+  for (std::size_t h = 0; h < hull_points.size(); ++h) {
+    auto it = std::lower_bound(by_coords.begin(), by_coords.end(), hull_points[h],
+                               [&](int i, const Point3& p) {
+                                 return CGAL::lexicographically_xyz_smaller(dual[i], p);
+                               });
+    if (it == by_coords.end() || dual[*it] != hull_points[h]) {
+      return Fail(why, "internal error: a hull vertex is not an input point");
+    }
+    hull_row[h] = *it;
+  }
+
+  // One polytope vertex per hull facet; facets of one dual plane give the same vertex (merged).
+  std::vector<Eigen::Vector3d> verts;
+  std::vector<int> facet_vertex(hull_faces.size());
+  for (std::size_t f = 0; f < hull_faces.size(); ++f) {
+    const int r0 = hull_row[hull_faces[f][0]];
+    const int r1 = hull_row[hull_faces[f][1]];
+    const int r2 = hull_row[hull_faces[f][2]];
+    const Eigen::Vector3d y0(dual[r0].x(), dual[r0].y(), dual[r0].z());
+    const Eigen::Vector3d y1(dual[r1].x(), dual[r1].y(), dual[r1].z());
+    const Eigen::Vector3d y2(dual[r2].x(), dual[r2].y(), dual[r2].z());
+    const Eigen::Vector3d w = (y1 - y0).cross(y2 - y0);
+    // Bounded iff the origin is strictly inside every (outward) hull facet (exact predicate).
+    if (CGAL::orientation(dual[r0], dual[r1], dual[r2], CGAL::ORIGIN) != CGAL::NEGATIVE) {
+      return Fail(why, "the intersection is unbounded");
+    }
+    Eigen::Matrix3d N;
+    N.row(0) = normal[r0].transpose();
+    N.row(1) = normal[r1].transpose();
+    N.row(2) = normal[r2].transpose();
+    Eigen::Vector3d v;
+    if (std::abs(N.determinant()) > 1e-12) {
+      v = N.partialPivLu().solve(Eigen::Vector3d(offset[r0], offset[r1], offset[r2]));
+    } else {
+      v = interior + w / w.dot(y0);  // nearly parallel rows: the dual construction is stabler
+    }
+    int id = -1;
+    for (std::size_t u = 0; u < verts.size(); ++u) {
+      if ((verts[u] - v).norm() <= merge_tolerance) {
+        id = static_cast<int>(u);
+        break;
+      }
+    }
+    if (id < 0) {
+      id = static_cast<int>(verts.size());
+      verts.push_back(v);
+    }
+    facet_vertex[f] = id;
+  }
+
+  // Facet of each hull vertex (row): the distinct polytope vertices of its incident hull
+  // facets, ordered counter-clockwise about the row's normal. Fewer than 3: the row only touches
+  // the polytope (weakly redundant) and is dropped.
+  std::vector<std::vector<int>> incident(hull_points.size());
+  for (std::size_t f = 0; f < hull_faces.size(); ++f) {
+    for (std::size_t c = 0; c < 3; ++c) {
+      std::vector<int>& list = incident[hull_faces[f][c]];
+      if (std::find(list.begin(), list.end(), facet_vertex[f]) == list.end()) {
+        list.push_back(facet_vertex[f]);
+      }
+    }
+  }
+  std::vector<std::size_t> kept;
+  for (std::size_t h = 0; h < hull_points.size(); ++h) {
+    if (incident[h].size() >= 3) kept.push_back(h);
+  }
+  std::sort(kept.begin(), kept.end(),
+            [&](std::size_t x, std::size_t y) { return hull_row[x] < hull_row[y]; });
+  if (kept.size() < 4) return Fail(why, "degenerate intersection (fewer than 4 facets)");
+
+  std::vector<int> vertex_id(verts.size(), -1);
+  std::vector<Eigen::Vector3d> used;
+  out->A.resize(static_cast<Eigen::Index>(kept.size()), 3);
+  out->b.resize(static_cast<Eigen::Index>(kept.size()));
+  out->rows.clear();
+  out->faces.assign(kept.size(), {});
+  double volume = 0.0;
+  Eigen::Vector3d moment = Eigen::Vector3d::Zero();
+  std::vector<std::pair<double, int>> angle;
+  for (std::size_t j = 0; j < kept.size(); ++j) {
+    const int row = hull_row[kept[j]];
+    const Eigen::Vector3d& n = normal[row];
+    out->A.row(static_cast<Eigen::Index>(j)) = n.transpose();
+    out->b[static_cast<Eigen::Index>(j)] = offset[row];
+    out->rows.push_back(src[row]);
+    const std::vector<int>& ids = incident[kept[j]];
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int id : ids) mean += verts[id];
+    mean /= static_cast<double>(ids.size());
+    int far = ids[0];
+    for (int id : ids) {
+      if ((verts[id] - mean).squaredNorm() > (verts[far] - mean).squaredNorm()) far = id;
+    }
+    const Eigen::Vector3d u = (verts[far] - mean).normalized();
+    const Eigen::Vector3d t = n.cross(u);
+    angle.clear();
+    for (int id : ids) {
+      const Eigen::Vector3d r = verts[id] - mean;
+      angle.emplace_back(std::atan2(r.dot(t), r.dot(u)), id);
+    }
+    std::sort(angle.begin(), angle.end());
+    std::vector<int>& face = out->faces[j];
+    for (const auto& a : angle) {
+      if (vertex_id[a.second] < 0) {
+        vertex_id[a.second] = static_cast<int>(used.size());
+        used.push_back(verts[a.second]);
+      }
+      face.push_back(vertex_id[a.second]);
+    }
+    // Volume and centroid: tetrahedra from the interior point over a fan of the facet.
+    const Eigen::Vector3d& v0 = used[face[0]];
+    for (std::size_t q = 1; q + 1 < face.size(); ++q) {
+      const Eigen::Vector3d& v1 = used[face[q]];
+      const Eigen::Vector3d& v2 = used[face[q + 1]];
+      const double vol = std::abs((v0 - interior).dot((v1 - interior).cross(v2 - interior))) / 6.0;
+      volume += vol;
+      moment += vol * 0.25 * (interior + v0 + v1 + v2);
+    }
+  }
+  out->vertices.resize(3, static_cast<Eigen::Index>(used.size()));
+  for (std::size_t i = 0; i < used.size(); ++i) {
+    out->vertices.col(static_cast<Eigen::Index>(i)) = used[i];
+  }
+  if (!(volume > 0.0)) return Fail(why, "degenerate intersection (zero volume)");
+  out->volume = volume;
+  out->center = moment / volume;
+  const Eigen::VectorXd slack = out->b - out->A * out->center;
+  if (!(slack.minCoeff() > 0.0)) {
+    std::ostringstream msg;
+    msg << "degenerate intersection: centroid not strictly inside (slack " << slack.minCoeff()
+        << ")";
+    return Fail(why, msg.str());
+  }
+  return true;
+}
+
+}  // namespace spatialchain

@@ -1,0 +1,14 @@
+# sc_test_examples: example stage-wise problems shared by the backend tests and benchmarks.
+add_library(sc_test_examples example_problems.cc)
+target_include_directories(sc_test_examples PUBLIC ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(sc_test_examples PUBLIC sc_ocp PRIVATE spatialchain_warnings)
+
+# bench/ is configured after tests/: link the examples into sc_bench once it exists.
+function(sc_link_examples_into_bench)
+  if(TARGET sc_bench)
+    target_link_libraries(sc_bench PRIVATE sc_test_examples)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL sc_link_examples_into_bench)
+
+sc_add_test(test_example_problems SOURCES test_example_problems.cc LIBS sc_test_examples)

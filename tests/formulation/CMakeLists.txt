@@ -1,0 +1,10 @@
+find_package(orocos_kdl REQUIRED)
+sc_add_test(test_state_space SOURCES test_state_space.cc LIBS sc_ocp)
+sc_add_test(test_shape SOURCES test_shape.cc LIBS sc_formulation)
+sc_add_test(test_robot_loader SOURCES test_robot_loader.cc LIBS sc_formulation)
+sc_add_test(test_kinematics SOURCES test_kinematics.cc
+            LIBS sc_formulation ${orocos_kdl_LIBRARIES} PkgConfig::URDFDOM)
+if(TARGET test_kinematics)
+  target_include_directories(test_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+endif()
+sc_add_test(test_chain_derivatives SOURCES test_chain_derivatives.cc LIBS sc_formulation)

@@ -1,0 +1,357 @@
+// Finite-difference twins of every derivative of the spatial chain: propagation, residuals,
+// the half-space constraint, and the condensed cost gradient / GN Hessian / constraint Jacobian.
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "numdiff.h"
+#include "spatialchain/formulation/kinematics.h"
+#include "spatialchain/formulation/pose.h"
+#include "spatialchain/formulation/robot_loader.h"
+#include "spatialchain/formulation/spatial_chain.h"
+
+// Allocation counter for the no-allocation test (counts only while enabled). GCC cannot see
+// that operator new below is malloc-based, hence the pragma.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+namespace {
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  if (g_count_allocations.load(std::memory_order_relaxed)) ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace spatialchain {
+namespace {
+
+using testing::NumDiffState;
+using testing::NumDiffStateToState;
+using testing::RandomPose;
+using testing::RelativeError;
+
+constexpr int kPoints = 120;
+constexpr double kTol = 1e-6;
+
+Eigen::Isometry3d RandomIsometry(std::mt19937& rng, int i) {
+  return ToIsometry(RandomPose(rng, i + 1));
+}
+
+TEST(JointPropagation, JacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const PoseSpace space;
+  for (int i = 0; i < kPoints; ++i) {
+    const Eigen::Vector3d axis(u(rng), u(rng), u(rng));
+    const bool prismatic = i % 2 == 0;
+    const JointPropagation model(RandomIsometry(rng, i), axis, prismatic, 0.05 + 0.1 * std::abs(u(rng)));
+    auto data = model.CreateData();
+    const Eigen::VectorXd x = RandomPose(rng, i);
+    Eigen::VectorXd uu(1);
+    uu << 3 * u(rng);
+    model.Calc(data.get(), x, uu);
+    model.CalcDiff(data.get(), x, uu);
+    auto f = [&](const Eigen::VectorXd& xx) {
+      auto d = model.CreateData();
+      model.Calc(d.get(), xx, uu);
+      return Eigen::VectorXd(d->xnext);
+    };
+    EXPECT_LT(RelativeError(data->Fx, NumDiffStateToState(space, space, x, f)), kTol) << i;
+    Eigen::MatrixXd fu(6, 1);
+    auto g = [&](double v) {
+      auto d = model.CreateData();
+      Eigen::VectorXd w(1);
+      w << v;
+      model.Calc(d.get(), x, w);
+      return Eigen::VectorXd(d->xnext);
+    };
+    Eigen::VectorXd dp(6), dm(6);
+    space.Difference(data->xnext, g(uu[0] + 1e-6), dp);
+    space.Difference(data->xnext, g(uu[0] - 1e-6), dm);
+    fu.col(0) = (dp - dm) / 2e-6;
+    EXPECT_LT(RelativeError(data->Fu, fu), kTol) << i;
+  }
+}
+
+TEST(PoseResidual, JacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(32);
+  const PoseSpace space;
+  for (int i = 0; i < kPoints; ++i) {
+    for (PoseComponents c :
+         {PoseComponents::kPosition, PoseComponents::kOrientation, PoseComponents::kBoth}) {
+      const PoseResidual model(RandomIsometry(rng, i), c, i % 2, RandomIsometry(rng, i + 5));
+      auto data = model.CreateData();
+      const Eigen::VectorXd x = RandomPose(rng, i);
+      const Eigen::VectorXd uu = Eigen::VectorXd::Zero(model.nu());
+      model.Calc(data.get(), x, uu);
+      model.CalcDiff(data.get(), x, uu);
+      auto f = [&](const Eigen::VectorXd& xx) {
+        auto d = model.CreateData();
+        model.Calc(d.get(), xx, uu);
+        return Eigen::VectorXd(d->r);
+      };
+      EXPECT_LT(RelativeError(data->Rx, NumDiffState(space, x, f)), kTol)
+          << i << " " << PoseComponentsName(c);
+    }
+  }
+}
+
+TEST(PoseResidual, QuaternionErrorIsThePapersAndVanishesAtTarget) {
+  std::mt19937 rng(33);
+  for (int i = 0; i < 20; ++i) {
+    const Eigen::VectorXd target = RandomPose(rng, i);
+    const PoseResidual model(ToIsometry(target), PoseComponents::kOrientation, 0);
+    auto data = model.CreateData();
+    const Eigen::VectorXd none;
+    model.Calc(data.get(), target, none);
+    EXPECT_LT(data->r.norm(), 1e-12);
+    const Eigen::VectorXd x = RandomPose(rng, i + 1);
+    model.Calc(data.get(), x, none);
+    // The target is stored from its rotation matrix, so compare in that quaternion hemisphere
+    // (e_r flips sign with r̂ → −r̂; the squared cost does not).
+    const Eigen::Quaterniond r = PoseQuaternion(x);
+    const Eigen::Quaterniond h(ToIsometry(target).rotation());
+    const Eigen::Vector3d paper = r.w() * h.vec() - h.w() * r.vec() + h.vec().cross(r.vec());
+    EXPECT_LT((data->r - paper).norm(), 1e-12);
+  }
+}
+
+TEST(HalfSpaceConstraint, JacobianMatchesFiniteDifferences) {
+  std::mt19937 rng(34);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const PoseSpace space;
+  for (int i = 0; i < kPoints; ++i) {
+    const HalfSpaceConstraint model(Eigen::Vector3d(u(rng), u(rng), u(rng)), u(rng),
+                                    Eigen::Vector3d(u(rng), u(rng), u(rng)), 1);
+    auto data = model.CreateData();
+    const Eigen::VectorXd x = RandomPose(rng, i);
+    const Eigen::VectorXd uu = Eigen::VectorXd::Zero(1);
+    model.Calc(data.get(), x, uu);
+    model.CalcDiff(data.get(), x, uu);
+    auto f = [&](const Eigen::VectorXd& xx) {
+      auto d = model.CreateData();
+      model.Calc(d.get(), xx, uu);
+      return Eigen::VectorXd(d->c);
+    };
+    EXPECT_LT(RelativeError(data->Cx, NumDiffState(space, x, f)), kTol) << i;
+    EXPECT_EQ(data->Cu.norm(), 0.0);
+  }
+}
+
+// A full tick of the default robot and of the test arm with targets on several knots, the
+// tool, and half-space constraints on several links.
+struct ChainCase {
+  RobotModel robot;
+  ChainConfiguration config;
+  SpatialChainTask task;
+};
+
+ChainCase MakeCase(const std::string& path, std::mt19937& rng, int i) {
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  ChainCase cc{LoadRobotModel(path), {}, {}};
+  const RobotModel& robot = cc.robot;
+  cc.config = ChainConfiguration::Neutral(robot);
+  cc.config.x = u(rng);
+  cc.config.y = u(rng);
+  cc.config.yaw = 3 * u(rng);
+  for (int j = 0; j < robot.num_joints(); ++j) {
+    const auto& joint = robot.joints[j];
+    if (!std::isfinite(joint.lower)) {
+      cc.config.q[j] = 3 * u(rng);
+    } else if (i % 5 == 0) {  // joints exactly at their limits
+      cc.config.q[j] = j % 2 ? joint.upper : joint.lower;
+    } else {
+      cc.config.q[j] = 0.5 * (joint.lower + joint.upper) + 0.45 * (joint.upper - joint.lower) * u(rng);
+    }
+  }
+  const int n = robot.num_stages();
+  cc.task.knot_targets.resize(n + 1);
+  for (int k = 1; k <= n; k += 2) {
+    PoseTarget t;
+    t.pose = ToIsometry(RandomPose(rng, i + k));
+    t.components = static_cast<PoseComponents>(k % 3);
+    t.weights = Eigen::VectorXd::Constant(t.components == PoseComponents::kBoth ? 6 : 3, 0.5 + k);
+    cc.task.knot_targets[k] = t;
+  }
+  PoseTarget tool;
+  tool.pose = ToIsometry(RandomPose(rng, i + 3));
+  tool.weights = Eigen::VectorXd::LinSpaced(6, 1.0, 6.0);
+  cc.task.tool_target = tool;
+  cc.task.control_reference = Eigen::VectorXd::Constant(n, 0.1);
+  cc.task.control_weights = Eigen::VectorXd::Constant(n, 0.01);
+  for (int k : {3, n / 2 + 1, n}) {
+    cc.task.constraints.push_back(
+        {k, std::make_shared<HalfSpaceConstraint>(Eigen::Vector3d(u(rng), u(rng), 1.0), u(rng),
+                                                  Eigen::Vector3d(0.1, 0.0, 0.05),
+                                                  ChainConstraintNu(robot, k))});
+  }
+  return cc;
+}
+
+Eigen::VectorXd RandomControls(const StagewiseProblem& p, std::mt19937& rng, int i) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const Eigen::VectorXd lo = p.StackedLowerBounds(), hi = p.StackedUpperBounds();
+  Eigen::VectorXd us(p.nu_total());
+  for (int k = 0; k < us.size(); ++k) {
+    // Some controls exactly at their bounds.
+    us[k] = (i + k) % 7 == 0 ? hi[k] : (i + k) % 7 == 1 ? lo[k] : lo[k] + (hi[k] - lo[k]) * u(rng);
+  }
+  return us;
+}
+
+// Stacked weighted residual vector sqrt(w) r over all stages (for the GN check).
+Eigen::VectorXd StackedResiduals(const StagewiseProblem& p, const ProblemData& d) {
+  std::vector<double> out;
+  for (int k = 0; k <= p.num_stages(); ++k) {
+    const auto& costs = k < p.num_stages() ? p.stage(k).costs : p.terminal().costs;
+    for (std::size_t t = 0; t < costs.size(); ++t) {
+      for (int r = 0; r < costs[t].weights.size(); ++r) {
+        out.push_back(std::sqrt(costs[t].weights[r]) * d.stages[k].residuals[t]->r[r]);
+      }
+    }
+  }
+  return Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size()));
+}
+
+void CheckCondensed(const std::string& path, int seed) {
+  std::mt19937 rng(seed);
+  for (int i = 0; i < kPoints; ++i) {
+    const ChainCase cc = MakeCase(path, rng, i);
+    const StagewiseProblem problem = BuildSpatialChainProblem(cc.robot, cc.config, cc.task);
+    ProblemData data = CreateProblemData(problem);
+    const Eigen::VectorXd us = RandomControls(problem, rng, i);
+    const double cost = Evaluate(problem, us, &data, true, true);
+    EXPECT_TRUE(std::isfinite(cost));
+    const int nu = problem.nu_total();
+    Eigen::VectorXd grad(nu);
+    Eigen::MatrixXd jr(StackedResiduals(problem, data).size(), nu), jc(problem.nc_total(), nu);
+    ProblemData tmp = CreateProblemData(problem);
+    const double h = 1e-6;
+    for (int c = 0; c < nu; ++c) {
+      Eigen::VectorXd p = us, m = us;
+      p[c] += h;
+      m[c] -= h;
+      const double fp = Evaluate(problem, p, &tmp, false);
+      const Eigen::VectorXd rp = StackedResiduals(problem, tmp), cp = tmp.constraints;
+      const double fm = Evaluate(problem, m, &tmp, false);
+      const Eigen::VectorXd rm = StackedResiduals(problem, tmp), cm = tmp.constraints;
+      grad[c] = (fp - fm) / (2 * h);
+      jr.col(c) = (rp - rm) / (2 * h);
+      jc.col(c) = (cp - cm) / (2 * h);
+    }
+    EXPECT_LT(RelativeError(data.gradient, grad), kTol) << path << " point " << i;
+    EXPECT_LT(RelativeError(data.hessian_gn, 2.0 * jr.transpose() * jr), kTol) << i;
+    EXPECT_LT(RelativeError(data.constraint_jacobian, jc), kTol) << i;
+    // Stage-wise gradients agree with the condensed one through the sensitivities.
+    Eigen::VectorXd g = Eigen::VectorXd::Zero(nu);
+    for (int k = 0; k <= problem.num_stages(); ++k) {
+      g += data.sensitivity[k].transpose() * data.stages[k].Lx;
+      if (k < problem.num_stages()) g[k] += data.stages[k].Lu[0];
+    }
+    EXPECT_LT(RelativeError(g, data.gradient), 1e-12);
+  }
+}
+
+TEST(SpatialChainProblem, CondensedDerivativesMatchFiniteDifferencesDefaultRobot) {
+  CheckCondensed(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", 41);
+}
+
+TEST(SpatialChainProblem, CondensedDerivativesMatchFiniteDifferencesTestArm) {
+  CheckCondensed(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", 42);
+}
+
+TEST(SpatialChainProblem, StageDerivativesMatchFiniteDifferences) {
+  std::mt19937 rng(43);
+  const PoseSpace space;
+  for (int i = 0; i < kPoints; ++i) {
+    const ChainCase cc = MakeCase(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", rng, i);
+    const StagewiseProblem problem = BuildSpatialChainProblem(cc.robot, cc.config, cc.task);
+    ProblemData data = CreateProblemData(problem);
+    const Eigen::VectorXd us = RandomControls(problem, rng, i);
+    Evaluate(problem, us, &data, true);
+    const int k = 1 + i % problem.num_stages();  // a knot with a target
+    const auto& costs = k < problem.num_stages() ? problem.stage(k).costs : problem.terminal().costs;
+    const Eigen::VectorXd uk = k < problem.num_stages() ? us.segment(k, 1) : Eigen::VectorXd();
+    auto cost_of = [&](const Eigen::VectorXd& x) {
+      double c = 0;
+      for (const auto& t : costs) {
+        auto d = t.residual->CreateData();
+        t.residual->Calc(d.get(), x, uk);
+        c += (t.weights.array() * d->r.array().square()).sum();
+      }
+      Eigen::VectorXd v(1);
+      v << c;
+      return v;
+    };
+    const Eigen::MatrixXd fd = NumDiffState(space, data.xs[k], cost_of);
+    EXPECT_LT(RelativeError(data.stages[k].Lx.transpose(), fd), kTol) << "knot " << k;
+  }
+}
+
+TEST(SpatialChainProblem, ControlBoundsFollowVelocityAndPositionLimits) {
+  const RobotModel robot = LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
+  ChainConfiguration c = ChainConfiguration::Neutral(robot);
+  const double dt = 0.05;
+  c.q[1] = 2.24 - 0.01;  // joint_2 near its upper limit: at most 0.01 rad in one step
+  c.q[2] = -2.57;        // joint_3 at its lower limit
+  c.q[4] = 2.2;          // joint_5 beyond its upper limit (2.09)
+  Eigen::VectorXd lo, hi;
+  ChainControlBounds(robot, c, dt, &lo, &hi);
+  EXPECT_DOUBLE_EQ(lo[0], -0.5);
+  EXPECT_DOUBLE_EQ(hi[2], 1.0);
+  EXPECT_DOUBLE_EQ(lo[3], -1.3963);  // continuous joint_1: velocity only
+  EXPECT_NEAR(hi[4], 0.01 / dt, 1e-9);
+  EXPECT_DOUBLE_EQ(lo[4], -1.3963);
+  EXPECT_NEAR(lo[5], 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(hi[5], 1.3963);
+  EXPECT_DOUBLE_EQ(lo[7], -1.2218);  // beyond the limit: back as fast as allowed
+  EXPECT_DOUBLE_EQ(hi[7], -1.2218);
+}
+
+TEST(SpatialChainProblem, InvalidInputsAreRejectedWithReasons) {
+  const RobotModel robot = LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
+  ChainConfiguration c = ChainConfiguration::Neutral(robot);
+  SpatialChainTask task;
+  c.q[3] = std::nan("");
+  try {
+    BuildSpatialChainProblem(robot, c, task);
+    FAIL() << "NaN accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("q[3]"), std::string::npos) << e.what();
+  }
+  c.q[3] = 0.0;
+  task.dt = -1;
+  EXPECT_THROW(BuildSpatialChainProblem(robot, c, task), std::invalid_argument);
+  task.dt = 0.05;
+  task.constraints.push_back({9, std::make_shared<HalfSpaceConstraint>(
+                                     Eigen::Vector3d::UnitZ(), 1.0, Eigen::Vector3d::Zero(), 1)});
+  try {
+    BuildSpatialChainProblem(robot, c, task);
+    FAIL() << "wrong nu accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("expected nu = 0"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SpatialChainProblem, EvaluationDoesNotAllocateOnceDataExists) {
+  std::mt19937 rng(44);
+  const ChainCase cc = MakeCase(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", rng, 1);
+  const StagewiseProblem problem = BuildSpatialChainProblem(cc.robot, cc.config, cc.task);
+  ProblemData data = CreateProblemData(problem);
+  const Eigen::VectorXd us = RandomControls(problem, rng, 1);
+  Evaluate(problem, us, &data, true, true);  // warm-up
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (int i = 0; i < 10; ++i) Evaluate(problem, us, &data, true, true);
+  g_count_allocations = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+}  // namespace
+}  // namespace spatialchain

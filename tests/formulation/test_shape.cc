@@ -1,0 +1,67 @@
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "spatialchain/formulation/shape.h"
+
+namespace spatialchain {
+namespace {
+
+// Support functions against brute-force maxima over points sampled on/in the shape.
+double SampledSupport(const Shape& s, const Eigen::Vector3d& u, std::mt19937& rng) {
+  std::uniform_real_distribution<double> d(-1.0, 1.0);
+  const Eigen::AlignedBox3d box = s.BoundingBox();
+  double best = -1e300;
+  for (int i = 0; i < 200000; ++i) {
+    Eigen::Vector3d x;
+    for (int k = 0; k < 3; ++k) x[k] = box.center()[k] + 0.5 * box.sizes()[k] * d(rng);
+    if (s.Contains(x)) best = std::max(best, u.dot(x));
+  }
+  return best;
+}
+
+TEST(Shape, SupportFunctionsBoundSampledMaxima) {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const std::vector<Shape> shapes = {
+      Shape::Box({0.1, 0.2, 0.3}),        Shape::Sphere(0.2),
+      Shape::Cylinder(0.1, 0.4),          Shape::Capsule(0.05, 0.3),
+      Shape::Ellipsoid({0.1, 0.2, 0.15}), Shape::Superellipsoid({0.1, 0.2, 0.15}, 4),
+      Shape::Parse("polytope:0,0,0;0.2,0,0;0,0.2,0;0,0,0.2;0.2,0.2,0.2")};
+  for (const auto& s : shapes) {
+    for (int t = 0; t < 3; ++t) {
+      const Eigen::Vector3d u(n(rng), n(rng), n(rng));
+      Eigen::Vector3d argmax;
+      const double h = s.Support(u, &argmax);
+      const double sampled = SampledSupport(s, u, rng);
+      EXPECT_GE(h + 1e-12, sampled) << s.Spec();
+      EXPECT_LT(h - sampled, 0.02 * u.norm()) << s.Spec();
+      EXPECT_NEAR(u.dot(argmax), h, 1e-9) << s.Spec();
+      EXPECT_TRUE(s.Contains(argmax, 1e-9)) << s.Spec();
+    }
+  }
+}
+
+TEST(Shape, ParseRoundTripAndErrors) {
+  for (const std::string spec : {"box:0.1,0.2,0.3", "sphere:0.5", "capsule:0.05,0.3",
+                                 "ellipsoid:0.1,0.2,0.3", "superellipsoid:0.1,0.2,0.3,4"}) {
+    EXPECT_EQ(Shape::Parse(Shape::Parse(spec).Spec()).Spec(), Shape::Parse(spec).Spec());
+  }
+  EXPECT_THROW(Shape::Parse("box:0.1,0.2"), std::invalid_argument);
+  EXPECT_THROW(Shape::Parse("box:0.1,-0.2,0.3"), std::invalid_argument);
+  EXPECT_THROW(Shape::Parse("blob:1"), std::invalid_argument);
+  EXPECT_THROW(Shape::Parse("superellipsoid:1,1,1,3"), std::invalid_argument);
+  EXPECT_THROW(Shape::Parse("polytope:0,0,0;1,0,0;0,1,0;1,1,0"), std::invalid_argument);  // flat
+  EXPECT_THROW(Shape::Parse("sphere"), std::invalid_argument);
+}
+
+TEST(Shape, PolytopeFacetsDescribeTheHull) {
+  const Shape cube = Shape::Parse(
+      "polytope:-1,-1,-1;1,-1,-1;-1,1,-1;1,1,-1;-1,-1,1;1,-1,1;-1,1,1;1,1,1;0,0,0");
+  EXPECT_EQ(cube.polynomial_inequalities().size(), 6u);
+  EXPECT_TRUE(cube.Contains({0.9, -0.9, 0.5}));
+  EXPECT_FALSE(cube.Contains({1.1, 0, 0}));
+}
+
+}  // namespace
+}  // namespace spatialchain

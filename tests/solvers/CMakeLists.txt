@@ -1,0 +1,1 @@
+# Backend tests: one sc_add_test per file.
