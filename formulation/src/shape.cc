@@ -1,6 +1,7 @@
 #include "spatialchain/formulation/shape.h"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -396,28 +397,37 @@ Shape Shape::Parse(const std::string& spec) {
                               "polytope)");
 }
 
+namespace {
+// Shortest text that reads back as the same double.
+std::string Num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof(buf), v);
+  return std::string(buf, r.ptr);
+}
+}  // namespace
+
 std::string Shape::Spec() const {
   std::ostringstream os;
-  os.precision(17);
   os << ShapeKindName(kind_) << ":";
   switch (kind_) {
     case ShapeKind::kBox:
     case ShapeKind::kEllipsoid:
-      os << size_[0] << "," << size_[1] << "," << size_[2];
+      os << Num(size_[0]) << "," << Num(size_[1]) << "," << Num(size_[2]);
       break;
     case ShapeKind::kSuperellipsoid:
-      os << size_[0] << "," << size_[1] << "," << size_[2] << "," << exponent_;
+      os << Num(size_[0]) << "," << Num(size_[1]) << "," << Num(size_[2]) << "," << exponent_;
       break;
     case ShapeKind::kSphere:
-      os << radius_;
+      os << Num(radius_);
       break;
     case ShapeKind::kCylinder:
     case ShapeKind::kCapsule:
-      os << radius_ << "," << length_;
+      os << Num(radius_) << "," << Num(length_);
       break;
     case ShapeKind::kPolytope:
       for (int i = 0; i < vertices_.cols(); ++i) {
-        os << (i ? ";" : "") << vertices_(0, i) << "," << vertices_(1, i) << "," << vertices_(2, i);
+        os << (i ? ";" : "") << Num(vertices_(0, i)) << "," << Num(vertices_(1, i)) << ","
+           << Num(vertices_(2, i));
       }
       break;
     case ShapeKind::kPolynomialSet:

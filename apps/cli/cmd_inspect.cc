@@ -1,0 +1,167 @@
+// spatialchain inspect: the chain of any URDF (stages, joints, limits, shapes) and, with
+// --config, the world pose of every link frame and of the tool.
+#include <cmath>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include "spatialchain/apps/command.h"
+#include "spatialchain/apps/json_io.h"
+#include "spatialchain/formulation/kinematics.h"
+#include "spatialchain/formulation/pose.h"
+#include "spatialchain/formulation/robot_loader.h"
+
+namespace spatialchain::cli {
+namespace {
+
+struct InspectArgs {
+  std::string robot;
+  std::string tip;
+  std::string sidecar;
+  std::string config;
+  bool json = false;
+};
+
+struct StageInfo {
+  std::string name, type, body;
+  double lower, upper, velocity;
+};
+
+std::vector<StageInfo> Stages(const RobotModel& r) {
+  std::vector<StageInfo> out = {
+      {"base_x", "virtual prismatic (body x)", r.bodies[0].name, -INFINITY,
+       INFINITY, r.base_limits.vx},
+      {"base_y", "virtual prismatic (body y)", r.bodies[0].name, -INFINITY, INFINITY,
+       r.base_limits.vy},
+      {"base_yaw", "virtual revolute (z)", r.bodies[0].name, -INFINITY, INFINITY,
+       r.base_limits.wz}};
+  for (int i = 0; i < r.num_joints(); ++i) {
+    const ChainJoint& j = r.joints[i];
+    out.push_back({j.name, JointTypeName(j.type), r.bodies[i + 1].name, j.lower, j.upper,
+                   j.velocity});
+  }
+  return out;
+}
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+nlohmann::json PoseJson(const std::string& link, const Eigen::Isometry3d& T) {
+  const PoseVector x = ToPoseVector(T);
+  return {{"link", link},
+          {"position", {x[0], x[1], x[2]}},
+          {"quaternion", {x[3], x[4], x[5], x[6]}}};
+}
+
+void Run(const InspectArgs& a) {
+  RobotLoadOptions options;
+  options.tip = a.tip;
+  options.sidecar = a.sidecar;
+  const RobotModel robot = LoadRobotModel(a.robot, options);
+  const auto stages = Stages(robot);
+  std::vector<std::pair<std::string, Eigen::Isometry3d>> poses;
+  Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
+  if (!a.config.empty()) {
+    ChainConfiguration c;
+    try {
+      c = ChainConfiguration::Parse(a.config, robot.num_joints());
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--config: ") + e.what());
+    }
+    poses = LinkPoses(robot, c);
+    std::vector<Eigen::Isometry3d> bodies;
+    ForwardKinematics(robot, c, &bodies, &tool);
+  }
+
+  if (a.json) {
+    nlohmann::json j;
+    j["robot"] = robot.name;
+    j["source"] = robot.source;
+    j["root"] = robot.root_link;
+    j["tip"] = robot.tip_link;
+    j["stages"] = nlohmann::json::array();
+    for (std::size_t k = 0; k < stages.size(); ++k) {
+      const auto& s = stages[k];
+      nlohmann::json shapes = nlohmann::json::array();
+      // Shapes belong to the body a stage moves (bodies start at stage 2 = base_yaw).
+      const int body = k < 2 ? -1 : static_cast<int>(k) - 2;
+      if (body >= 0) {
+        for (const auto& ps : robot.bodies[body].shapes) {
+          shapes.push_back({{"link", ps.link},
+                            {"spec", ps.shape.Spec()},
+                            {"source", ps.source},
+                            {"origin", PoseJson(ps.link, ps.origin)}});
+        }
+      }
+      j["stages"].push_back({{"index", k},
+                             {"name", s.name},
+                             {"type", s.type},
+                             {"moves_body", s.body},
+                             {"lower", Num(s.lower)},
+                             {"upper", Num(s.upper)},
+                             {"velocity_limit", Num(s.velocity)},
+                             {"shapes", shapes}});
+    }
+    if (!a.config.empty()) {
+      j["poses"] = nlohmann::json::array();
+      for (const auto& [link, T] : poses) j["poses"].push_back(PoseJson(link, T));
+      j["tool"] = PoseJson(robot.tip_link, tool);
+    }
+    j["warnings"] = robot.warnings;
+    std::cout << j.dump(2) << "\n";
+    return;
+  }
+
+  std::cout << fmt::format("robot {} ({}): root {}, tip {}, {} stages\n", robot.name, robot.source,
+                           robot.root_link, robot.tip_link, robot.num_stages());
+  std::cout << fmt::format("{:>3}  {:<24} {:<28} {:>9} {:>9} {:>9}  {}\n", "#", "stage", "type",
+                           "lower", "upper", "|vel|", "moves body");
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    const auto& s = stages[k];
+    auto f = [](double v) { return std::isfinite(v) ? fmt::format("{:.4g}", v) : std::string("-"); };
+    std::cout << fmt::format("{:>3}  {:<24} {:<28} {:>9} {:>9} {:>9}  {}\n", k, s.name, s.type,
+                             f(s.lower), f(s.upper), f(s.velocity), s.body);
+  }
+  std::cout << "\nlink shapes (body frame):\n";
+  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
+    const Body& body = robot.bodies[b];
+    for (const auto& ps : body.shapes) {
+      const Eigen::Vector3d t = ps.origin.translation();
+      std::cout << fmt::format("  {:<24} {:<22} {:<40} at ({:.4f}, {:.4f}, {:.4f}) [{}]\n",
+                               body.name, ps.link, ps.shape.Spec(), t.x(), t.y(), t.z(),
+                               ps.source);
+    }
+    if (body.shapes.empty()) std::cout << fmt::format("  {:<24} (no shape)\n", body.name);
+  }
+  for (const auto& w : robot.warnings) std::cout << "warning: " << w << "\n";
+  if (!a.config.empty()) {
+    std::cout << "\nworld poses [x y z | qx qy qz qw]:\n";
+    for (const auto& [link, T] : poses) {
+      const PoseVector x = ToPoseVector(T);
+      std::cout << fmt::format("  {:<24} {:>9.4f} {:>9.4f} {:>9.4f} | {:>8.5f} {:>8.5f} {:>8.5f} {:>8.5f}\n",
+                               link, x[0], x[1], x[2], x[3], x[4], x[5], x[6]);
+    }
+    const PoseVector x = ToPoseVector(tool);
+    std::cout << fmt::format("  {:<24} {:>9.4f} {:>9.4f} {:>9.4f} | {:>8.5f} {:>8.5f} {:>8.5f} {:>8.5f}\n",
+                             "tool (" + robot.tip_link + ")", x[0], x[1], x[2], x[3], x[4], x[5], x[6]);
+  }
+}
+
+void Setup(CLI::App& top) {
+  auto args = std::make_shared<InspectArgs>();
+  CLI::App* cmd = top.add_subcommand("inspect", "Print the spatial chain of a robot (any URDF)");
+  cmd->add_option("--robot", args->robot, "URDF file")->required();
+  cmd->add_option("--tip", args->tip, "tip link of the chain (default: the deepest chain)");
+  cmd->add_option("--sidecar", args->sidecar,
+                  "sidecar YAML (default: <urdf>.sidecar.yaml if present; 'none' to skip)");
+  cmd->add_option("--config", args->config,
+                  "x,y,yaw,q1,...,qn: also print the world pose of every link and the tool");
+  cmd->add_flag("--json", args->json, "machine-readable output");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace
+
+SC_REGISTER_COMMAND(inspect, "inspect", Setup);
+
+}  // namespace spatialchain::cli
