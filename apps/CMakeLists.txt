@@ -2,6 +2,7 @@
 file(GLOB SC_APPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(sc_apps ${SC_APPS_SOURCES})
 target_include_directories(sc_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_compile_definitions(sc_apps PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sc_apps PUBLIC sc_formulation nlohmann_json::nlohmann_json
                       fmt::fmt PRIVATE spatialchain_warnings)
 foreach(lib sc_solvers sc_sos sc_regions)

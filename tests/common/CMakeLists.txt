@@ -12,3 +12,4 @@ endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL sc_link_examples_into_bench)
 
 sc_add_test(test_example_problems SOURCES test_example_problems.cc LIBS sc_test_examples)
+
