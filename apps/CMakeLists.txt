@@ -4,12 +4,15 @@ add_library(sc_apps ${SC_APPS_SOURCES})
 target_include_directories(sc_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(sc_apps PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(sc_apps PUBLIC sc_formulation nlohmann_json::nlohmann_json
-                      fmt::fmt PRIVATE spatialchain_warnings)
+                      fmt::fmt PRIVATE yaml-cpp spatialchain_warnings)
 foreach(lib sc_solvers sc_sos sc_regions)
   if(TARGET ${lib})
     target_link_libraries(sc_apps PUBLIC ${lib})
   endif()
 endforeach()
+
+pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
+target_link_libraries(sc_apps PRIVATE PkgConfig::FCL)
 
 # The CLI: every apps/cli/cmd_*.cc registers one subcommand.
 file(GLOB SC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)

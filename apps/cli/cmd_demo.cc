@@ -9,6 +9,8 @@
 
 #include "spatialchain/apps/command.h"
 #include "spatialchain/apps/compare_cli.h"
+#include "spatialchain/apps/episode.h"
+#include "spatialchain/apps/paths.h"
 
 namespace spatialchain::cli {
 namespace {
@@ -16,6 +18,7 @@ namespace {
 struct DemoArgs {
   CompareArgs compare;
   std::string out = "out/demo";
+  std::string scenario;  // empty: data/scenarios/demo_forest.yaml
 };
 
 void Run(const DemoArgs& a) {
@@ -29,16 +32,25 @@ void Run(const DemoArgs& a) {
   const std::string path = a.out + "/report.md";
   std::ofstream md(path);
   if (!md) throw std::runtime_error(path + ": cannot write");
-  md << "# spatialchain demo report\n\n## Solver comparison\n\n```\n" << table << "```\n\n"
-     << "Closed-loop episodes are not part of this build yet (issue 6).\n";
-  std::cout << "\nreport written to " << path << "\n";
+  md << "# spatialchain demo report\n\n## Solver comparison\n\n```\n" << table << "```\n\n";
+
+  const std::string scenario = a.scenario.empty() ? DataPath("scenarios/demo_forest.yaml") : a.scenario;
+  std::cout << "\n== closed-loop episode (" << scenario << ") ==\n";
+  const EpisodeResult r = RunEpisode(LoadScenario(scenario));
+  const std::string summary = FormatEpisodeSummary(r);
+  std::cout << summary;
+  WriteEpisodeSummaryJson(r, a.out + "/episode_summary.json");
+  WriteEpisodeStepsCsv(r, a.out + "/episode_steps.csv");
+  md << "## Closed-loop episode\n\n```\n" << summary << "```\n";
+  std::cout << "\nreport written to " << path << " (+ episode_summary.json, episode_steps.csv)\n";
 }
 
 void Setup(CLI::App& top) {
   auto args = std::make_shared<DemoArgs>();
-  CLI::App* cmd = top.add_subcommand("demo", "The main job: solver comparison (+ report)");
+  CLI::App* cmd = top.add_subcommand("demo", "The main job: solver comparison and a closed-loop episode, with a report");
   AddCompareOptions(cmd, &args->compare);
   cmd->add_option("--out", args->out, "report folder")->capture_default_str();
+  cmd->add_option("--scenario", args->scenario, "closed-loop scenario (default: demo_forest)");
   cmd->callback([args] { Run(*args); });
 }
 

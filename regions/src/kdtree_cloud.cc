@@ -108,8 +108,8 @@ Eigen::Vector3d KdTreeCloud::point(int i) const { return impl_->cloud.col(i); }
 
 int KdTreeCloud::Nearest(const Eigen::Vector3d& query, int k, std::vector<int>* indices,
                          std::vector<double>* sq_dists) const {
-  if (k < 0) throw std::invalid_argument("KdTreeCloud::Nearest: expected k >= 0, got " +
-                                         std::to_string(k));
+  if (k < 0)
+    throw std::invalid_argument("KdTreeCloud::Nearest: expected k >= 0, got " + std::to_string(k));
   indices->clear();
   if (sq_dists) sq_dists->clear();
   const int n = std::min(k, size());
@@ -171,7 +171,8 @@ void KdTreeCloud::PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix
   size_t kept = 0;
   for (size_t i = 0; i < indices->size(); ++i) {
     const Eigen::Vector3d local = axes_t * (impl_->cloud.col((*indices)[i]) - center);
-    if ((local.cwiseAbs().array() <= half_extents.array()).all()) (*indices)[kept++] = (*indices)[i];
+    if ((local.cwiseAbs().array() <= half_extents.array()).all())
+      (*indices)[kept++] = (*indices)[i];
   }
   indices->resize(kept);
   std::sort(indices->begin(), indices->end());

@@ -3,6 +3,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <Eigen/Geometry>
+
 namespace spatialchain {
 
 bool LinkSeed::IsValid(std::string* why) const {
@@ -24,8 +26,8 @@ bool LinkSeed::IsValid(std::string* why) const {
 Eigen::Matrix3d SegmentFrame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2) {
   const Eigen::Vector3d delta = p2 - p1;
   const double length = delta.norm();
-  const Eigen::Vector3d d = length < kPointSeedLength ? Eigen::Vector3d::UnitX().eval()
-                                                      : Eigen::Vector3d(delta / length);
+  const Eigen::Vector3d d =
+      length < kPointSeedLength ? Eigen::Vector3d::UnitX().eval() : Eigen::Vector3d(delta / length);
   Eigen::Vector3d h(d.y(), -d.x(), 0.0);
   const double hn = h.norm();
   if (hn < 1e-9) {
@@ -47,8 +49,8 @@ LocalBox MakeLocalBox(const LinkSeed& seed) {
   box.center = 0.5 * (seed.p1 + seed.p2);
   box.axes = SegmentFrame(seed.p1, seed.p2);
   box.seed_length = (seed.p2 - seed.p1).norm();
-  box.half_extents = Eigen::Vector3d(0.5 * box.seed_length + seed.box.x(), seed.box.y(),
-                                     seed.box.z());
+  box.half_extents =
+      Eigen::Vector3d(0.5 * box.seed_length + seed.box.x(), seed.box.y(), seed.box.z());
   return box;
 }
 

@@ -60,7 +60,8 @@ void SampleBoxSurface(const ObstacleBox& box, double resolution, PointCloud* out
     while (n[i] > 1 && length / (n[i] - 1) <= resolution) --n[i];
   }
   auto coord = [&](int axis, int k) {
-    return n[axis] == 0 ? 0.0 : -box.half_extents[axis] + 2.0 * box.half_extents[axis] * k / n[axis];
+    return n[axis] == 0 ? 0.0
+                        : -box.half_extents[axis] + 2.0 * box.half_extents[axis] * k / n[axis];
   };
   auto boundary = [&](int axis, int k) { return k == 0 || k == n[axis]; };
   long count = 0;
@@ -79,7 +80,8 @@ void SampleBoxSurface(const ObstacleBox& box, double resolution, PointCloud* out
       const bool on = boundary(0, ix) || boundary(1, iy);
       const int step = on || n[2] == 0 ? 1 : n[2];
       for (int iz = 0; iz <= n[2]; iz += step) {
-        out->col(col++) = box.center + R * Eigen::Vector3d(coord(0, ix), coord(1, iy), coord(2, iz));
+        out->col(col++) =
+            box.center + R * Eigen::Vector3d(coord(0, ix), coord(1, iy), coord(2, iz));
       }
     }
   }

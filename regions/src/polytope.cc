@@ -98,10 +98,9 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
   std::sort(by_coords.begin(), by_coords.end(), less);
   std::vector<int> hull_row(hull_points.size());
   for (std::size_t h = 0; h < hull_points.size(); ++h) {
-    auto it = std::lower_bound(by_coords.begin(), by_coords.end(), hull_points[h],
-                               [&](int i, const Point3& p) {
-                                 return CGAL::lexicographically_xyz_smaller(dual[i], p);
-                               });
+    auto it = std::lower_bound(
+        by_coords.begin(), by_coords.end(), hull_points[h],
+        [&](int i, const Point3& p) { return CGAL::lexicographically_xyz_smaller(dual[i], p); });
     if (it == by_coords.end() || dual[*it] != hull_points[h]) {
       return Fail(why, "internal error: a hull vertex is not an input point");
     }
@@ -111,6 +110,7 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
   // One polytope vertex per hull facet; facets of one dual plane give the same vertex (merged).
   std::vector<Eigen::Vector3d> verts;
   std::vector<int> facet_vertex(hull_faces.size());
+  CGAL::Orientation first_side = CGAL::COPLANAR;
   for (std::size_t f = 0; f < hull_faces.size(); ++f) {
     const int r0 = hull_row[hull_faces[f][0]];
     const int r1 = hull_row[hull_faces[f][1]];
@@ -119,10 +119,14 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
     const Eigen::Vector3d y1(dual[r1].x(), dual[r1].y(), dual[r1].z());
     const Eigen::Vector3d y2(dual[r2].x(), dual[r2].y(), dual[r2].z());
     const Eigen::Vector3d w = (y1 - y0).cross(y2 - y0);
-    // Bounded iff the origin is strictly inside every (outward) hull facet (exact predicate).
-    if (CGAL::orientation(dual[r0], dual[r1], dual[r2], CGAL::ORIGIN) != CGAL::NEGATIVE) {
+    // Bounded iff the origin is strictly on the inner side of every hull facet (exact
+    // predicate; the facets are consistently oriented, but the side is not relied upon).
+    const CGAL::Orientation side =
+        CGAL::orientation(dual[r0], dual[r1], dual[r2], Point3(CGAL::ORIGIN));
+    if (side == CGAL::COPLANAR || (f > 0 && side != first_side)) {
       return Fail(why, "the intersection is unbounded");
     }
+    first_side = side;
     Eigen::Matrix3d N;
     N.row(0) = normal[r0].transpose();
     N.row(1) = normal[r1].transpose();
@@ -131,7 +135,7 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
     if (std::abs(N.determinant()) > 1e-12) {
       v = N.partialPivLu().solve(Eigen::Vector3d(offset[r0], offset[r1], offset[r2]));
     } else {
-      v = interior + w / w.dot(y0);  // nearly parallel rows: the dual construction is stabler
+      v = interior + w / w.dot(y0);  // nearly parallel rows: the dual plane w·y = w·y0
     }
     int id = -1;
     for (std::size_t u = 0; u < verts.size(); ++u) {
@@ -231,6 +235,36 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
     return Fail(why, msg.str());
   }
   return true;
+}
+
+Polytope BoxPolytope(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
+                     const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
+  Polytope p;
+  p.A.resize(6, 3);
+  p.b.resize(6);
+  p.rows = {0, 1, 2, 3, 4, 5};
+  p.vertices.resize(3, 8);
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d y((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1],
+                            (k & 4) ? hi[2] : lo[2]);
+    p.vertices.col(k) = origin + axes * y;
+  }
+  p.faces.assign(6, {});
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d n = axes.col(i);
+    p.A.row(2 * i) = n.transpose();
+    p.b[2 * i] = n.dot(origin) + hi[i];
+    p.A.row(2 * i + 1) = -n.transpose();
+    p.b[2 * i + 1] = -n.dot(origin) - lo[i];
+    // Counter-clockwise about +axis_i in the (j, k) plane: (−,−), (+,−), (+,+), (−,+).
+    const int bj = 1 << ((i + 1) % 3), bk = 1 << ((i + 2) % 3), bi = 1 << i;
+    const int quad[4] = {0, bj, bj | bk, bk};
+    for (int q = 0; q < 4; ++q) p.faces[2 * i].push_back(quad[q] | bi);
+    for (int q = 3; q >= 0; --q) p.faces[2 * i + 1].push_back(quad[q]);
+  }
+  p.volume = (hi - lo).prod();
+  p.center = origin + axes * (0.5 * (lo + hi));
+  return p;
 }
 
 }  // namespace spatialchain

@@ -10,8 +10,10 @@ namespace spatialchain {
 
 const char* ToString(RegionMethod method) {
   switch (method) {
-    case RegionMethod::kEllipsoid: return "ellipsoid";
-    case RegionMethod::kBox: return "box";
+    case RegionMethod::kEllipsoid:
+      return "ellipsoid";
+    case RegionMethod::kBox:
+      return "box";
   }
   return "?";
 }
@@ -49,12 +51,18 @@ double RegionOptions::PlaneShift() const { return SurfaceCoveringRadius(resoluti
 
 const char* ToString(RegionStatus status) {
   switch (status) {
-    case RegionStatus::kOk: return "ok";
-    case RegionStatus::kClearanceClamped: return "clearance_clamped";
-    case RegionStatus::kObstacleOnSeed: return "obstacle_on_seed";
-    case RegionStatus::kSeedOutOfBounds: return "seed_out_of_bounds";
-    case RegionStatus::kPlaneLimit: return "plane_limit";
-    case RegionStatus::kDegenerate: return "degenerate";
+    case RegionStatus::kOk:
+      return "ok";
+    case RegionStatus::kClearanceClamped:
+      return "clearance_clamped";
+    case RegionStatus::kObstacleOnSeed:
+      return "obstacle_on_seed";
+    case RegionStatus::kSeedOutOfBounds:
+      return "seed_out_of_bounds";
+    case RegionStatus::kPlaneLimit:
+      return "plane_limit";
+    case RegionStatus::kDegenerate:
+      return "degenerate";
   }
   return "?";
 }

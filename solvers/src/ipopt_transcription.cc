@@ -56,9 +56,12 @@ void AddLowerTriangle(const Eigen::MatrixXd& h, const std::vector<int>& index, d
 
 const char* ToString(HessianMode mode) {
   switch (mode) {
-    case HessianMode::kGaussNewton: return "gauss-newton";
-    case HessianMode::kLimitedMemory: return "limited-memory";
-    case HessianMode::kFiniteDifference: return "finite-difference";
+    case HessianMode::kGaussNewton:
+      return "gauss-newton";
+    case HessianMode::kLimitedMemory:
+      return "limited-memory";
+    case HessianMode::kFiniteDifference:
+      return "finite-difference";
   }
   return "?";
 }
@@ -152,8 +155,8 @@ MultipleShootingNlp::MultipleShootingNlp(const StagewiseProblem& problem,
   }
   for (const JacBlock& b : jac_blocks_) {
     const int k = b.stage;
-    const int rows = (b.which == 'x' || b.which == 'u') ? problem.nc(k)
-                                                         : problem.state_space(k + 1).ndx();
+    const int rows =
+        (b.which == 'x' || b.which == 'u') ? problem.nc(k) : problem.state_space(k + 1).ndx();
     const int cols = b.which == 'b' || b.which == 'u' ? problem.nu(k)
                      : b.which == 'c'                 ? problem.state_space(k + 1).ndx()
                                                       : problem.state_space(k).ndx();
@@ -250,8 +253,7 @@ Eigen::VectorXd MultipleShootingNlp::Pack(const Eigen::VectorXd& us,
   return z;
 }
 
-bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives,
-                                    StageEval* e) const {
+bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, StageEval* e) const {
   const int n_st = num_stages_;
   const StateSpace& s = problem_.state_space(k);
   const int ndx = s.ndx();
@@ -311,9 +313,8 @@ bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives,
         e->a.noalias() = e->jd1 * e->tmp;
       }
     }
-    ok = ok && sd.Lx.allFinite() && sd.Lu.allFinite() && sd.Cx.allFinite() &&
-         sd.Cu.allFinite() && e->jint.allFinite() && e->a.allFinite() && e->b.allFinite() &&
-         e->c.allFinite();
+    ok = ok && sd.Lx.allFinite() && sd.Lu.allFinite() && sd.Cx.allFinite() && sd.Cu.allFinite() &&
+         e->jint.allFinite() && e->a.allFinite() && e->b.allFinite() && e->c.allFinite();
   }
   return ok;
 }
@@ -469,7 +470,8 @@ bool MultipleShootingNlp::HessianValues(const double* z, double sigma, const dou
 void MultipleShootingNlp::Controls(const double* z, Eigen::VectorXd* us) const {
   us->resize(problem_.nu_total());
   for (int k = 0; k < num_stages_; ++k) {
-    us->segment(problem_.control_offset(k), problem_.nu(k)) = ConstMap(z + u_off_[k], problem_.nu(k));
+    us->segment(problem_.control_offset(k), problem_.nu(k)) =
+        ConstMap(z + u_off_[k], problem_.nu(k));
   }
 }
 
@@ -659,8 +661,7 @@ void SingleShootingNlp::Knots(const double* z, std::vector<Eigen::VectorXd>* xs)
   *xs = fd_data_.xs;
 }
 
-void SingleShootingNlp::SplitMultipliers(const Eigen::VectorXd& lambda,
-                                         Eigen::VectorXd* constraint,
+void SingleShootingNlp::SplitMultipliers(const Eigen::VectorXd& lambda, Eigen::VectorXd* constraint,
                                          Eigen::VectorXd* dynamics) const {
   *constraint = lambda;
   dynamics->resize(0);

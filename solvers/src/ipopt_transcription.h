@@ -22,8 +22,8 @@ namespace spatialchain::internal {
 
 // How the Lagrangian Hessian is provided to the NLP solver.
 enum class HessianMode {
-  kGaussNewton,       // σ ∇²J with Gauss-Newton residual curvature; constraint curvature ignored
-  kLimitedMemory,     // none here: the solver builds a quasi-Newton approximation
+  kGaussNewton,    // σ ∇²J with Gauss-Newton residual curvature; constraint curvature ignored
+  kLimitedMemory,  // none here: the solver builds a quasi-Newton approximation
   kFiniteDifference,  // ∇²(σ J + λᵀ g) by central differences of the analytic Lagrangian gradient
 };
 // "gauss-newton", "limited-memory", "finite-difference".
@@ -111,8 +111,7 @@ class MultipleShootingNlp final : public NlpTranscription {
   bool Gradient(const double* z, double* grad) override;
   bool Constraints(const double* z, double* g) override;
   bool JacobianValues(const double* z, double* values) override;
-  bool HessianValues(const double* z, double sigma, const double* lambda,
-                     double* values) override;
+  bool HessianValues(const double* z, double sigma, const double* lambda, double* values) override;
   void Controls(const double* z, Eigen::VectorXd* us) const override;
   void ScatterControls(const Eigen::VectorXd& us, double* z) const override;
   void Knots(const double* z, std::vector<Eigen::VectorXd>* xs) override;
@@ -123,19 +122,19 @@ class MultipleShootingNlp final : public NlpTranscription {
 
   // Buffers of one stage's local evaluation (knot k, its control, and knot k+1).
   struct StageEval {
-    StageData sd;                    // residual/constraint/dynamics data, Lx … Cu
-    Eigen::VectorXd x, x_next;       // knots k and k+1 (coordinates)
-    Eigen::MatrixXd jint, jint_next; // d(x̄ ⊕ δ)/dδ at knots k and k+1
+    StageData sd;                     // residual/constraint/dynamics data, Lx … Cu
+    Eigen::VectorXd x, x_next;        // knots k and k+1 (coordinates)
+    Eigen::MatrixXd jint, jint_next;  // d(x̄ ⊕ δ)/dδ at knots k and k+1
     Eigen::MatrixXd jx_scratch, jx_scratch_next;
-    Eigen::VectorXd defect;          // f(x_k, u_k) ⊖ x_{k+1}
-    Eigen::MatrixXd jd0, jd1;        // Jacobians of Difference(x_{k+1}, f)
-    Eigen::MatrixXd a, b, c;         // d defect / d(δ_k, u_k, δ_{k+1})
-    Eigen::MatrixXd tmp;             // ndx_{k+1} x ndx_k
-    Eigen::MatrixXd cd;              // d c_k / dδ_k
-    Eigen::VectorXd gd;              // d J_k / dδ_k
-    Eigen::MatrixXd hdd, hud;        // Gauss-Newton blocks in (δ_k, u_k)
-    Eigen::MatrixXd lj;              // scratch Lxx · jint
-    Eigen::VectorXd w, wn, wn2;      // scratch for Lagrangian gradients
+    Eigen::VectorXd defect;      // f(x_k, u_k) ⊖ x_{k+1}
+    Eigen::MatrixXd jd0, jd1;    // Jacobians of Difference(x_{k+1}, f)
+    Eigen::MatrixXd a, b, c;     // d defect / d(δ_k, u_k, δ_{k+1})
+    Eigen::MatrixXd tmp;         // ndx_{k+1} x ndx_k
+    Eigen::MatrixXd cd;          // d c_k / dδ_k
+    Eigen::VectorXd gd;          // d J_k / dδ_k
+    Eigen::MatrixXd hdd, hud;    // Gauss-Newton blocks in (δ_k, u_k)
+    Eigen::MatrixXd lj;          // scratch Lxx · jint
+    Eigen::VectorXd w, wn, wn2;  // scratch for Lagrangian gradients
   };
 
  private:
@@ -181,8 +180,7 @@ class SingleShootingNlp final : public NlpTranscription {
   bool Gradient(const double* z, double* grad) override;
   bool Constraints(const double* z, double* g) override;
   bool JacobianValues(const double* z, double* values) override;
-  bool HessianValues(const double* z, double sigma, const double* lambda,
-                     double* values) override;
+  bool HessianValues(const double* z, double sigma, const double* lambda, double* values) override;
   void Controls(const double* z, Eigen::VectorXd* us) const override;
   void ScatterControls(const Eigen::VectorXd& us, double* z) const override;
   void Knots(const double* z, std::vector<Eigen::VectorXd>* xs) override;

@@ -61,7 +61,9 @@ PutinarProgram::PutinarProgram(std::vector<Polynomial> inequalities,
   // Scalar multipliers share one LP block; the others get a PSD block each.
   std::vector<int> block_of(factors.size()), slot_of(factors.size(), 0);
   int lp_block = -1, lp_size = 0;
+  const bool use_sigma0 = true;
   for (std::size_t k = 0; k < factors.size(); ++k) {
+    if (k == 0 && !use_sigma0) continue;
     const int nbasis = static_cast<int>(MonomialBasis(multiplier_degrees_[k] / 2).size());
     if (nbasis == 1) {
       if (lp_block < 0) {
@@ -81,6 +83,7 @@ PutinarProgram::PutinarProgram(std::vector<Polynomial> inequalities,
   // coefficients c_γ of f_k with β_a + β_b + γ = α (for a < b it stands for (a,b) and (b,a)).
   std::map<int, std::map<std::tuple<int, int, int>, double>> rows;  // MonomialIndex → entries
   for (std::size_t k = 0; k < factors.size(); ++k) {
+    if (k == 0 && !use_sigma0) continue;
     const auto basis = MonomialBasis(multiplier_degrees_[k] / 2);
     const int nb = static_cast<int>(basis.size());
     for (int a = 0; a < nb; ++a) {

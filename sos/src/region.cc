@@ -44,8 +44,9 @@ bool IsBoundedPolyhedron(const Eigen::MatrixX3d& A, std::string* why) {
       for (double sign : {1.0, -1.0}) {
         if ((sign * (N * d)).maxCoeff() <= kTol) {
           std::ostringstream os;
-          os << "region is unbounded along direction (" << sign * d.x() << ", " << sign * d.y()
-             << ", " << sign * d.z() << ")";
+          const Eigen::Vector3d dir = sign * d + Eigen::Vector3d::Zero();  // no "-0"
+          os << "region is unbounded along direction (" << dir.x() + 0.0 << ", " << dir.y() + 0.0
+             << ", " << dir.z() + 0.0 << ")";
           return Fail(why, os.str());
         }
       }

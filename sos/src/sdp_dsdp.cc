@@ -3,6 +3,7 @@
 // PSD blocks go into one SDPCone (packed lower-triangular storage), LP blocks into one LPCone.
 // DSDP keeps pointers to the data arrays, so they live until DSDPDestroy.
 #include <algorithm>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -16,6 +17,9 @@ extern "C" {
 
 namespace spatialchain::sdp_internal {
 namespace {
+
+// Relative primal-dual gap accepted as "reduced accuracy" when DSDP stops early.
+constexpr double kReducedGap = 1e-5;
 
 struct DsdpHandle {
   DSDP dsdp = nullptr;
@@ -35,13 +39,49 @@ class DsdpSolver final : public SdpSolver {
   std::string id() const override { return "dsdp"; }
 
   SdpResult Solve(const SdpProblem& pr) const override {
-    SdpResult result;
     std::string why;
     if (!pr.IsValid(&why)) {
+      SdpResult result;
       result.status = SdpStatus::kInvalidProblem;
       result.message = why;
       return result;
     }
+    SdpResult first = SolveOnce(pr);
+    if (first.status == SdpStatus::kOptimal || first.status == SdpStatus::kPrimalInfeasible ||
+        first.status == SdpStatus::kDualInfeasible) {
+      return first;
+    }
+    // DSDP stops on a numerical error in about 1% of our small LPs; the same problem with
+    // rescaled rows and objective (an equivalent problem, another iterate path) converges.
+    static constexpr double kObjectiveScale[2] = {2.0, 0.5};
+    static constexpr double kRowSlope[2] = {0.3, 0.7};
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      const double s = kObjectiveScale[attempt];
+      SdpProblem q = pr;
+      for (auto& e : q.objective) e.value *= s;
+      std::vector<double> f(pr.constraints.size());
+      for (std::size_t i = 0; i < f.size(); ++i) {
+        f[i] = 1.0 + kRowSlope[attempt] * static_cast<double>(i);
+        for (auto& e : q.constraints[i]) e.value *= f[i];
+        q.rhs[i] *= f[i];
+      }
+      SdpResult r = SolveOnce(q);
+      // Undo: same X; objectives / s; y_i = y'_i f_i / s.
+      r.primal_objective /= s;
+      r.dual_objective /= s;
+      r.objective /= s;
+      for (std::size_t i = 0; i < f.size(); ++i) r.dual[i] *= f[i] / s;
+      r.message += " (after rescaled retry " + std::to_string(attempt + 1) + "; first: " +
+                   first.message + ")";
+      if (r.status == SdpStatus::kOptimal) return r;
+      if (SdpSucceeded(r.status) && !SdpSucceeded(first.status)) first = r;
+    }
+    return first;
+  }
+
+ private:
+  SdpResult SolveOnce(const SdpProblem& pr) const {
+    SdpResult result;
     const int m = pr.num_constraints();
     const int nb = static_cast<int>(pr.blocks.size());
 
@@ -134,6 +174,10 @@ class DsdpSolver final : public SdpSolver {
     result.message = "dsdp info " + std::to_string(info) + ", stop reason " +
                      std::to_string(static_cast<int>(reason)) + ", solution type " +
                      std::to_string(static_cast<int>(type));
+    double pobj = 0.0, dobj = 0.0;
+    DSDPGetPObjective(h.dsdp, &pobj);
+    DSDPGetDObjective(h.dsdp, &dobj);
+    const double rel_gap = std::abs(pobj - dobj) / (1.0 + std::abs(dobj));
     if (info != 0) {
       result.status = SdpStatus::kNumericalFailure;
     } else if (type == DSDP_UNBOUNDED) {
@@ -144,17 +188,17 @@ class DsdpSolver final : public SdpSolver {
       result.status = SdpStatus::kOptimal;
     } else if (reason == DSDP_MAX_IT) {
       result.status = SdpStatus::kIterationLimit;
-    } else if (reason == DSDP_SMALL_STEPS && type == DSDP_PDFEASIBLE) {
+    } else if ((reason == DSDP_SMALL_STEPS || reason == DSDP_NUMERICAL_ERROR) &&
+               type == DSDP_PDFEASIBLE && rel_gap <= kReducedGap) {
+      // DSDP often stops this way just short of a tight gap tolerance.
       result.status = SdpStatus::kReducedAccuracy;
     } else {
       result.status = SdpStatus::kNumericalFailure;
     }
-    double pobj = 0.0, dobj = 0.0;
-    DSDPGetPObjective(h.dsdp, &pobj);
-    DSDPGetDObjective(h.dsdp, &dobj);
     result.primal_objective = pobj;
     result.dual_objective = dobj;
-    result.objective = pobj;
+    // DSDP is a dual method: bᵀy is its accurate value, X is recovered afterwards.
+    result.objective = dobj;
     result.dual.resize(m);
     DSDPGetY(h.dsdp, result.dual.data(), m);
     result.primal.resize(nb);
@@ -183,7 +227,6 @@ class DsdpSolver final : public SdpSolver {
     return result;
   }
 
- private:
   SdpOptions options_;
 };
 

@@ -229,15 +229,15 @@ ExampleProblem ChainOutOfReach() {
   ChainSpec spec;
   const auto xs0 = RolloutModels(m.dyn, m.x0, Eigen::VectorXd::Zero(9));
   spec.target = xs0.back();
-  spec.target.head<3>() += Eigen::Vector3d(2.0, 1.0, 0.3);
+  spec.target.head<3>() += Eigen::Vector3d(1.2, 0.6, 0.18);
   spec.w_pos = 10.0;
   spec.w_rot = 0.0;  // position only: far targets with orientation invite local minima
-  spec.w_effort = 0.1;
+  spec.w_effort = 0.5;
   spec.lo = m.lo;
   spec.hi = m.hi;
   return {"chain9_out_of_reach", MakeChainProblem(m, spec), Eigen::VectorXd::Zero(9), true,
-          "9-stage pose chain, end-effector target 2.3 m away: speed bounds active at the "
-          "optimum, non-zero final cost"};
+          "9-stage pose chain, end-effector target 1.35 m away (out of reach in one step): "
+          "speed bounds active at the optimum, non-zero final cost"};
 }
 
 // ------------------------------------------------------------------------ double integrator
@@ -394,6 +394,7 @@ PoseStepDynamics::PoseStepDynamics(const Eigen::Isometry3d& t_fixed, Eigen::Matr
                     static_cast<int>(b_translation.cols())),
       t_f_(t_fixed.translation()),
       q_f_(Eigen::Quaterniond(t_fixed.linear()).normalized()),
+      r_f_(q_f_.toRotationMatrix()),
       bt_(std::move(b_translation)),
       br_(std::move(b_rotation)),
       dt_(dt) {
@@ -431,7 +432,7 @@ void PoseStepDynamics::CalcDiff(DynamicsData* data, const ConstVectorRef& x,
   const Eigen::Vector3d d = dt_ * (bt_ * u);
   const Eigen::Vector3d phi = dt_ * (br_ * u);
   const Eigen::Matrix3d r = Quat(x).normalized().toRotationMatrix();
-  const Eigen::Matrix3d rf = q_f_.toRotationMatrix();
+  const Eigen::Matrix3d& rf = r_f_;
   const Eigen::Matrix3d m = so3::ExpQuat(phi).toRotationMatrix();
   const Eigen::Vector3d a = t_f_ + rf * d;
   auto& fx = data->Fx;
@@ -442,8 +443,11 @@ void PoseStepDynamics::CalcDiff(DynamicsData* data, const ConstVectorRef& x,
   fx.topRightCorner<3, 3>() = -r * so3::Skew(a);
   fx.bottomRightCorner<3, 3>() = (rf * m).transpose();
   if (nu() > 0) {
-    fu.topRows<3>() = dt_ * (r * rf) * bt_;
-    fu.bottomRows<3>() = dt_ * so3::RightJacobian(phi) * br_;
+    // Fixed 3x3 left factors: no dynamic temporaries (CalcDiff must not allocate).
+    const Eigen::Matrix3d at = dt_ * (r * rf);
+    const Eigen::Matrix3d ar = dt_ * so3::RightJacobian(phi);
+    fu.topRows<3>().noalias() = at * bt_;
+    fu.bottomRows<3>().noalias() = ar * br_;
   }
 }
 

@@ -38,7 +38,7 @@ inline void PrintTo(const ExampleProblem& p, std::ostream* os) { *os << p.name; 
 //   chain9_bounds            same, tight control boxes active at the optimum
 //   chain9_halfspaces        half-spaces on knots 5, 7 and the terminal knot, active
 //   chain9_infeasible_start  the same problem from a guess that violates the half-spaces
-//   chain9_out_of_reach      target 2.3 m away: speed bounds active, non-zero final cost
+//   chain9_out_of_reach      target 1.35 m away: speed bounds active, non-zero final cost
 //   double_integrator        R^4, nu = 2, 20 steps: bounds, speed limit, mixed state/control row
 //   double_integrator_infeasible  terminal row that no control can meet (expect_feasible false)
 //   mixed_spaces             R^2 knots then pose knots, nu = 2,3,3,1,1,3,0,2 (a zero-control
@@ -70,6 +70,7 @@ class PoseStepDynamics final : public DynamicsModel {
  private:
   Eigen::Vector3d t_f_;
   Eigen::Quaterniond q_f_;
+  Eigen::Matrix3d r_f_;  // q_f_ as a matrix
   Eigen::Matrix3Xd bt_, br_;
   double dt_;
 };

@@ -1,1 +1,29 @@
 # Backend tests: one sc_add_test per file.
+sc_add_test(test_solver_interface SOURCES test_solver_interface.cc LIBS sc_solvers sc_test_examples)
+sc_add_test(test_alddp SOURCES test_alddp.cc LIBS sc_solvers sc_test_examples)
+sc_add_test(test_all_backends SOURCES test_all_backends.cc LIBS sc_solvers sc_test_examples)
+
+# test_alddp counts allocations: it sees the backend's private test hooks and wraps malloc so
+# that Eigen's allocations are counted too.
+if(TARGET test_alddp)
+  target_include_directories(test_alddp PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
+  target_link_options(test_alddp PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+endif()
+
+# Ipopt, Ceres and NLopt backends: built when sc_solvers has them. The tests also check the
+# backends' private transcriptions (solvers/src) against finite differences.
+get_target_property(_sc_solver_defs sc_solvers COMPILE_DEFINITIONS)
+if("SC_WITH_IPOPT" IN_LIST _sc_solver_defs)
+  sc_add_test(test_ipopt SOURCES test_ipopt.cc LIBS sc_solvers sc_test_examples)
+endif()
+if("SC_WITH_CERES" IN_LIST _sc_solver_defs)
+  sc_add_test(test_ceres SOURCES test_ceres.cc LIBS sc_solvers sc_test_examples)
+endif()
+if("SC_WITH_NLOPT" IN_LIST _sc_solver_defs)
+  sc_add_test(test_nlopt SOURCES test_nlopt.cc LIBS sc_solvers sc_test_examples)
+endif()
+foreach(_t test_ipopt test_ceres test_nlopt)
+  if(TARGET ${_t})
+    target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
+  endif()
+endforeach()

@@ -26,7 +26,7 @@ inline Eigen::Vector3d ArmRegionBox() { return Eigen::Vector3d(0.4, 0.3, 0.3); }
 struct LinkSeed {
   Eigen::Vector3d p1 = Eigen::Vector3d::Zero();  // segment ends, world frame
   Eigen::Vector3d p2 = Eigen::Vector3d::Zero();
-  Eigen::Vector3d box = ArmRegionBox();          // (a, b, c), see above
+  Eigen::Vector3d box = ArmRegionBox();  // (a, b, c), see above
 
   // Finite ends; a ≥ 0, b > 0, c > 0, and a > 0 for a point seed (else the box is flat).
   bool IsValid(std::string* why) const;
@@ -36,14 +36,16 @@ struct LinkSeed {
 constexpr double kPointSeedLength = 1e-9;
 
 struct LocalBox {
-  Eigen::Vector3d center = Eigen::Vector3d::Zero();      // segment midpoint
-  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();    // columns d, h, v
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();    // segment midpoint
+  Eigen::Matrix3d axes = Eigen::Matrix3d::Identity();  // columns d, h, v
   Eigen::Vector3d half_extents = Eigen::Vector3d::Zero();
   double seed_length = 0.0;
 
   bool point_seed() const { return seed_length < kPointSeedLength; }
   // Segment-frame coordinates of a world point: axesᵀ (x − center).
-  Eigen::Vector3d ToLocal(const Eigen::Vector3d& x) const { return axes.transpose() * (x - center); }
+  Eigen::Vector3d ToLocal(const Eigen::Vector3d& x) const {
+    return axes.transpose() * (x - center);
+  }
   // The 8 world corners of the box grown by `grow` on every side.
   Eigen::Matrix<double, 3, 8> Corners(double grow = 0.0) const;
 };

@@ -10,7 +10,7 @@
 namespace spatialchain {
 
 struct Polytope {
-  Eigen::MatrixX3d A;                   // {x : A x ≤ b}, unit rows, no redundant row
+  Eigen::MatrixX3d A;  // {x : A x ≤ b}, unit rows, no redundant row
   Eigen::VectorXd b;
   std::vector<int> rows;                // rows[j]: index of row j in the input
   Eigen::Matrix3Xd vertices;            // one vertex per column, no duplicates
@@ -28,5 +28,11 @@ struct Polytope {
 bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
                          const Eigen::Vector3d& interior, Polytope* out, std::string* why,
                          double merge_tolerance = 1e-9);
+
+// The box {origin + axes·y : lo ≤ y ≤ hi} (axes: right-handed orthonormal columns, lo < hi) in
+// the same form, without CGAL: rows +axis_0, −axis_0, +axis_1, … (rows = 0…5), vertices
+// origin + axes·(y_0, y_1, y_2) with y_i = hi_i when bit i of the vertex index is set.
+Polytope BoxPolytope(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
+                     const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
 
 }  // namespace spatialchain

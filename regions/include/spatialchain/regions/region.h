@@ -11,14 +11,14 @@
 namespace spatialchain {
 
 enum class RegionStatus {
-  kOk,                 // contains the seed; every cloud point is ≥ PlaneShift() from it
-  kClearanceClamped,   // contains the seed and no cloud point, but a point was closer to the
-                       // seed than PlaneShift(): its plane was clamped to the seed, so the
-                       // clearance is only min_clearance (true surfaces may reach inside)
-  kObstacleOnSeed,     // a cloud point within seed_tolerance of the seed: no region
-  kSeedOutOfBounds,    // the seed is not inside RegionOptions::bounds: no region
-  kPlaneLimit,         // max_planes reached with points left: no region
-  kDegenerate,         // the polytope computation failed (see message): no region
+  kOk,                // contains the seed; every cloud point is ≥ PlaneShift() from it
+  kClearanceClamped,  // contains the seed and no cloud point, but a point was closer to the
+                      // seed than PlaneShift(): its plane was clamped to the seed, so the
+                      // clearance is only min_clearance (true surfaces may reach inside)
+  kObstacleOnSeed,    // a cloud point within seed_tolerance of the seed: no region
+  kSeedOutOfBounds,   // the seed is not inside RegionOptions::bounds: no region
+  kPlaneLimit,        // max_planes reached with points left: no region
+  kDegenerate,        // the polytope computation failed (see message): no region
 };
 const char* ToString(RegionStatus status);
 

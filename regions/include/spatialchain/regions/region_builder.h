@@ -11,9 +11,10 @@
 //     would cut the seed, stop at the seed (clamped, reported), never crossing the point;
 //  5. clip by the local box's 6 planes (and the global bounds), remove redundant half-spaces,
 //     compute vertices, volume and centroid.
-// Guarantees for a usable() result: the seed segment lies strictly inside the region; no cloud
-// point lies inside or on it (the cloud cropped to the grown box; the region is inside the box,
-// so this holds for the whole cloud); when safe(),
+// Guarantees for a usable() result: the seed segment lies in the region (strictly inside every
+// obstacle half-space; on the box walls only when a = 0); no cloud point lies in its interior,
+// nor on its boundary when PlaneShift() > 0 (checked for the cloud cropped to the grown box;
+// the region is inside the box, so this holds for the whole cloud); when safe(),
 // every cropped point is ≥ PlaneShift() away, hence every obstacle surface sampled at
 // `resolution` (every surface point within resolution/√2 of a sample) is ≥ margin away from the
 // region, provided the seed itself is not inside an obstacle.
@@ -33,6 +34,8 @@
 
 namespace spatialchain {
 
+// Holds per-thread scratch buffers reused every tick; one builder per caller thread (BuildAll
+// parallelises internally when options().threads > 1).
 class RegionBuilder {
  public:
   // Throws std::invalid_argument when !options.IsValid().

@@ -59,7 +59,9 @@ inline bool SdpSucceeded(SdpStatus s) {
 
 struct SdpResult {
   SdpStatus status = SdpStatus::kNumericalFailure;
-  double objective = 0.0;         // primal objective ⟨C, X⟩ (the value callers use)
+  // The optimal value as the backend knows it best: CSDP the primal ⟨C, X⟩, DSDP (a dual
+  // method, X recovered afterwards) the dual bᵀy. Equal within the tolerance when optimal.
+  double objective = 0.0;
   double primal_objective = 0.0;  // ⟨C, X⟩
   double dual_objective = 0.0;    // bᵀy
   std::vector<Eigen::MatrixXd> primal;  // X per block (LP blocks: size x 1 column)
@@ -69,7 +71,7 @@ struct SdpResult {
 };
 
 struct SdpOptions {
-  double tolerance = 1e-9;  // relative gap / feasibility tolerance asked of the backend
+  double tolerance = 1e-8;  // relative gap / feasibility tolerance asked of the backend
   int max_iterations = 100;
   bool IsValid(std::string* why) const;
 };

@@ -1,0 +1,83 @@
+// spatialchain experiment: the paper's protocols in parallel over episodes.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "spatialchain/apps/command.h"
+#include "spatialchain/apps/experiment.h"
+
+namespace spatialchain::cli {
+namespace {
+
+struct ExperimentArgs {
+  ExperimentOptions options;
+  std::string backends = "alddp";
+  std::string out = "out/experiment";
+  bool json = false;
+};
+
+nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void Run(ExperimentArgs a) {
+  a.options.backends.clear();
+  std::stringstream ss(a.backends);
+  for (std::string id; std::getline(ss, id, ',');) a.options.backends.push_back(id);
+  std::string why;
+  if (!a.options.IsValid(&why)) throw UsageError(why);
+  const ExperimentReport report = RunExperiment(a.options, [&](int done, int total) {
+    const int width = 30, filled = width * done / total;
+    std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+              << done << "/" << total << " episodes" << std::flush;
+    if (done == total) std::cerr << "\n";
+  });
+  std::filesystem::create_directories(a.out);
+  WriteEpisodesCsv(report, a.out + "/episodes.csv");
+  const std::string md = ExperimentMarkdown(report);
+  std::ofstream(a.out + "/table.md") << md;
+  if (a.json) {
+    nlohmann::json j;
+    j["rows"] = nlohmann::json::array();
+    for (const auto& r : report.rows) {
+      j["rows"].push_back({{"protocol", r.protocol},
+                           {"backend", r.backend},
+                           {"density", Num(r.density)},
+                           {"episodes", r.episodes},
+                           {"success_rate", r.success_rate},
+                           {"contacts", r.contacts},
+                           {"path_length", Num(r.path_length)},
+                           {"step_p50_ms", Num(r.step_p50_ms)},
+                           {"step_p99_ms", Num(r.step_p99_ms)},
+                           {"errors", r.errors}});
+    }
+    std::cout << j.dump(2) << "\n";
+  } else {
+    std::cout << md << "\nwrote " << a.out << "/episodes.csv and " << a.out << "/table.md\n";
+  }
+}
+
+void Setup(CLI::App& top) {
+  auto args = std::make_shared<ExperimentArgs>();
+  CLI::App* cmd = top.add_subcommand("experiment", "The paper's protocols (Table I / Table II)");
+  cmd->add_option("--protocol", args->options.protocol, "forest | multifaceted")->capture_default_str();
+  cmd->add_option("--reps", args->options.reps, "repetitions (per start-goal pair and density)")
+      ->capture_default_str();
+  cmd->add_option("--backends", args->backends, "comma-separated backend ids")->capture_default_str();
+  cmd->add_option("--jobs", args->options.jobs, "episodes in parallel")->capture_default_str();
+  cmd->add_option("--out", args->out, "folder for episodes.csv and table.md")->capture_default_str();
+  cmd->add_option("--scenarios", args->options.scenario_dir, "scenario folder (default data/scenarios)");
+  cmd->add_option("--max-steps", args->options.max_steps, "per-episode step limit (testing)");
+  cmd->add_flag("--json", args->json, "print the rows as JSON");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace
+
+SC_REGISTER_COMMAND(experiment, "experiment", Setup);
+
+}  // namespace spatialchain::cli

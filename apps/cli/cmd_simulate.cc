@@ -1,0 +1,59 @@
+// spatialchain simulate: one closed-loop episode of a scenario.
+#include <filesystem>
+#include <iostream>
+
+#include <CLI/CLI.hpp>
+
+#include "spatialchain/apps/command.h"
+#include "spatialchain/apps/episode.h"
+#include "spatialchain/solvers/solver.h"
+
+namespace spatialchain::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string scenario;
+  std::string backend;
+  int seed = -1;
+  std::string out;
+  int max_steps = -1;
+};
+
+void Run(const SimulateArgs& a) {
+  std::optional<unsigned> seed;
+  if (a.seed >= 0) seed = static_cast<unsigned>(a.seed);
+  Scenario sc;
+  try {
+    sc = LoadScenario(a.scenario, seed);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  EpisodeOptions options;
+  if (!a.backend.empty()) options.backend = a.backend;
+  options.max_steps = a.max_steps;
+  const EpisodeResult r = RunEpisode(sc, options);
+  std::cout << FormatEpisodeSummary(r);
+  if (!a.out.empty()) {
+    std::filesystem::create_directories(a.out);
+    WriteEpisodeSummaryJson(r, a.out + "/summary.json");
+    WriteEpisodeStepsCsv(r, a.out + "/steps.csv");
+    std::cout << "wrote " << a.out << "/summary.json and " << a.out << "/steps.csv\n";
+  }
+}
+
+void Setup(CLI::App& top) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* cmd = top.add_subcommand("simulate", "Run one closed-loop episode of a scenario");
+  cmd->add_option("--scenario", args->scenario, "scenario YAML (see data/scenarios/)")->required();
+  cmd->add_option("--backend", args->backend, "backend id (default: the scenario's)");
+  cmd->add_option("--seed", args->seed, "replaces every generator and simulation seed");
+  cmd->add_option("--out", args->out, "folder for summary.json and steps.csv");
+  cmd->add_option("--max-steps", args->max_steps, "stop after this many control periods");
+  cmd->callback([args] { Run(*args); });
+}
+
+}  // namespace
+
+SC_REGISTER_COMMAND(simulate, "simulate", Setup);
+
+}  // namespace spatialchain::cli

@@ -1,0 +1,294 @@
+#include "spatialchain/apps/controller.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "spatialchain/formulation/kinematics.h"
+#include "spatialchain/formulation/spatial_chain.h"
+#include "spatialchain/regions/kdtree_cloud.h"
+#include "spatialchain/regions/obstacle_box.h"
+#include "spatialchain/regions/region_builder.h"
+#include "spatialchain/sos/collision_constraint.h"
+
+namespace spatialchain {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Us(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+// Constraint rows whose name says they keep a link in its region.
+double CollisionViolation(const StagewiseProblem& problem, const ProblemData& data) {
+  double v = 0.0;
+  const auto names = problem.ConstraintRowNames();
+  for (int i = 0; i < data.constraints.size(); ++i) {
+    if (names[i].find("collision") != std::string::npos) v = std::max(v, data.constraints[i]);
+  }
+  return v;
+}
+
+}  // namespace
+
+struct ReactiveController::Impl {
+  ControllerSettings settings;
+  PerceptionSettings perception;
+  std::unique_ptr<Solver> solver;
+  SolverOptions solver_options;
+  RegionBuilder builder;
+  CollisionConstraintOptions collision;
+  std::vector<std::shared_ptr<const AlphaModel>> alpha_models;  // per body (null: no shape)
+  // Perception: each obstacle's surface samples at t = 0, moved rigidly with the obstacle.
+  const std::vector<WorldBox>* sampled_for = nullptr;
+  std::vector<PointCloud> samples;
+  KdTreeCloud tree;
+  PointCloud cloud;
+  std::vector<LinkSeed> seeds;
+  std::vector<int> seed_body;
+  std::vector<Region> regions;
+  WarmStart warm;
+  Eigen::VectorXd last_u;
+
+  Impl(const ControllerSettings& c, const PerceptionSettings& p, RegionOptions region_options)
+      : settings(c), perception(p), builder(region_options) {}
+};
+
+namespace {
+RegionOptions MakeRegionOptions(const ControllerSettings& c, const PerceptionSettings& p) {
+  RegionOptions o;
+  o.method = ParseRegionMethod(c.region_method);
+  o.resolution = p.resolution;
+  o.margin = c.region_margin;
+  return o;
+}
+}  // namespace
+
+ReactiveController::ReactiveController(const RobotModel& robot, const ControllerSettings& c,
+                                       const PerceptionSettings& p)
+    : robot_(robot), impl_(std::make_unique<Impl>(c, p, MakeRegionOptions(c, p))) {
+  if (!(c.dt > 0.0)) throw std::invalid_argument("controller.dt must be > 0");
+  if (!(p.radius > 0.0) || !(p.resolution > 0.0)) {
+    throw std::invalid_argument("perception radius and resolution must be > 0");
+  }
+  impl_->solver = MakeSolver(c.backend);
+  if (!impl_->solver->available()) {
+    throw std::invalid_argument("backend '" + c.backend + "' is not available in this build");
+  }
+  impl_->solver_options.max_iterations = c.max_iterations;
+  impl_->solver_options.constraint_tolerance = 1e-5;
+  impl_->solver_options.stationarity_tolerance = 1e-5;
+  impl_->collision.form = ParseCollisionForm(c.collision_form);
+  impl_->collision.margin = c.alpha_margin;
+  std::string why;
+  if (!impl_->collision.IsValid(&why)) throw std::invalid_argument("controller: " + why);
+  const AlphaOptions alpha = ParseAlphaMethod(c.alpha_method);
+  for (const Body& body : robot.bodies) {
+    impl_->alpha_models.push_back(
+        body.shapes.empty() ? nullptr : std::make_shared<const AlphaModel>(body.shapes, alpha));
+  }
+}
+
+ReactiveController::~ReactiveController() = default;
+
+ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
+                                        const std::vector<WorldBox>& obstacles, double time,
+                                        const TrackingTarget& target) {
+  Impl& m = *impl_;
+  const int n = robot_.num_stages();
+  ControlCommand cmd;
+  cmd.u = Eigen::VectorXd::Zero(n);
+  auto stop = [&](const std::string& reason) {
+    cmd.u.setZero();
+    cmd.stopped = true;
+    cmd.scale = 0.0;
+    cmd.reason = reason;
+  };
+  const auto t0 = Clock::now();
+
+  // --- perception: surface samples of the obstacles inside the perception sphere.
+  if (m.sampled_for != &obstacles || m.samples.size() != obstacles.size()) {
+    m.samples.clear();
+    for (const WorldBox& b : obstacles) {
+      ObstacleBox ob;
+      ob.center = b.center;
+      ob.half_extents = b.half_extents;
+      ob.yaw = b.yaw;
+      PointCloud pc(3, 0);
+      SampleBoxSurface(ob, m.perception.resolution, &pc);
+      m.samples.push_back(std::move(pc));
+    }
+    m.sampled_for = &obstacles;
+  }
+  const Eigen::Vector3d sensor(measured.x, measured.y, robot_.base_height);
+  int count = 0;
+  std::vector<int> visible;
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const double d = (obstacles[i].CenterAt(time) - sensor).norm() - obstacles[i].half_extents.norm();
+    if (d <= m.perception.radius) {
+      visible.push_back(static_cast<int>(i));
+      count += static_cast<int>(m.samples[i].cols());
+    }
+  }
+  m.cloud.resize(3, count);
+  int col = 0;
+  for (int i : visible) {
+    const Eigen::Vector3d shift = time * obstacles[i].velocity;
+    for (int c = 0; c < m.samples[i].cols(); ++c) {
+      const Eigen::Vector3d p = m.samples[i].col(c) + shift;
+      if ((p - sensor).norm() <= m.perception.radius) m.cloud.col(col++) = p;
+    }
+  }
+  m.cloud.conservativeResize(3, col);
+  cmd.cloud_points = col;
+  m.tree.Rebuild(m.cloud);
+  const auto t1 = Clock::now();
+
+  // --- regions around every shaped link's skeleton at the measured pose.
+  std::vector<Eigen::Isometry3d> bodies;
+  ForwardKinematics(robot_, measured, &bodies, nullptr);
+  m.seeds.clear();
+  m.seed_body.clear();
+  for (std::size_t b = 0; b < robot_.bodies.size(); ++b) {
+    if (!m.alpha_models[b]) continue;
+    const Body& body = robot_.bodies[b];
+    LinkSeed seed;
+    seed.p1 = bodies[b] * body.segment_start;
+    seed.p2 = bodies[b] * body.segment_end;
+    seed.box = (body.region_box.array() > 0).all() ? body.region_box
+               : b == 0                              ? BaseRegionBox()
+                                                     : ArmRegionBox();
+    if ((seed.p2 - seed.p1).norm() < kPointSeedLength) seed.box.x() = std::max(seed.box.x(), 0.05);
+    m.seeds.push_back(seed);
+    m.seed_body.push_back(static_cast<int>(b));
+  }
+  try {
+    m.builder.BuildAll(m.tree, m.seeds, &m.regions);
+  } catch (const std::exception& e) {
+    stop(std::string("regions failed: ") + e.what());
+    cmd.total_us = Us(t0, Clock::now());
+    return cmd;
+  }
+  const auto t2 = Clock::now();
+  cmd.perception_us = Us(t0, t1);
+  cmd.regions_us = Us(t1, t2);
+
+  // --- the spatial-chain problem of this tick.
+  SpatialChainTask task;
+  task.dt = m.settings.dt;
+  task.control_weights = Eigen::VectorXd::Constant(n, m.settings.control_weight);
+  task.control_reference = Eigen::VectorXd::Zero(n);
+  if (target.posture.size() == robot_.num_joints() && m.settings.posture_weight > 0) {
+    for (int i = 0; i < robot_.num_joints(); ++i) {
+      const double v = robot_.joints[i].velocity;
+      task.control_reference[3 + i] = std::clamp(
+          0.5 * (target.posture[i] - measured.q[i]) / m.settings.dt, -v, v);
+      task.control_weights[3 + i] = m.settings.posture_weight;
+    }
+  }
+  task.knot_targets.resize(n + 1);
+  if (target.base_xy) {
+    PoseTarget t;
+    t.pose = Eigen::Isometry3d::Identity();
+    t.pose.translation() = Eigen::Vector3d(target.base_xy->x(), target.base_xy->y(), robot_.base_height);
+    t.components = PoseComponents::kPosition;
+    t.weights = Eigen::Vector3d(m.settings.base_weight, m.settings.base_weight, 0.0);
+    task.knot_targets[3] = t;
+  }
+  if (target.tool_pose) {
+    PoseTarget t;
+    t.pose = *target.tool_pose;
+    t.weights.resize(6);
+    t.weights << Eigen::Vector3d::Constant(m.settings.tool_position_weight),
+        Eigen::Vector3d::Constant(m.settings.tool_orientation_weight);
+    task.tool_target = t;
+  }
+  for (std::size_t s = 0; s < m.seeds.size(); ++s) {
+    const Region& r = m.regions[s];
+    const int b = m.seed_body[s];
+    if (!r.usable()) {
+      ++cmd.unusable_regions;
+      stop("no free region for " + robot_.bodies[b].name + ": " + ToString(r.status) +
+           (r.message.empty() ? "" : " (" + r.message + ")"));
+      cmd.total_us = Us(t0, Clock::now());
+      return cmd;
+    }
+    const int knot = RobotModel::BodyKnot(b);
+    try {
+      ConvexRegion region = ConvexRegion::FromHalfspaces(r.A, r.b, r.center);
+      task.constraints.push_back({knot, MakeCollisionConstraint(m.alpha_models[b], std::move(region),
+                                                                ChainConstraintNu(robot_, knot),
+                                                                m.collision)});
+    } catch (const std::exception& e) {
+      stop("region of " + robot_.bodies[b].name + " rejected: " + e.what());
+      cmd.total_us = Us(t0, Clock::now());
+      return cmd;
+    }
+  }
+  std::optional<StagewiseProblem> problem;
+  try {
+    problem.emplace(BuildSpatialChainProblem(robot_, measured, task));
+  } catch (const std::exception& e) {
+    stop(std::string("problem rejected: ") + e.what());
+    cmd.total_us = Us(t0, Clock::now());
+    return cmd;
+  }
+  const auto t3 = Clock::now();
+  cmd.setup_us = Us(t2, t3);
+
+  // --- solve, warm-started from the previous tick.
+  Eigen::VectorXd guess = m.last_u.size() == n ? m.last_u : Eigen::VectorXd::Zero(n);
+  SolveResult res;
+  if (force_failure_) {
+    res.status = SolveStatus::kNumericalFailure;
+    res.message = "forced failure (test hook)";
+    res.us = Eigen::VectorXd::Constant(n, 10.0);  // a wild command that must not be applied
+  } else {
+    res = m.solver->Solve(*problem, guess, m.solver_options, m.warm.empty() ? nullptr : &m.warm);
+  }
+  const auto t4 = Clock::now();
+  cmd.solve_us = Us(t3, t4);
+  cmd.status = res.status;
+  cmd.iterations = res.iterations;
+  cmd.max_violation = res.max_violation;
+  cmd.cost = res.cost;
+
+  // --- safety: apply only a command whose knots satisfy the collision constraints (or do not
+  // make the violation of standing still worse), scaled down if needed, else stop.
+  ProblemData data = CreateProblemData(*problem);
+  Evaluate(*problem, Eigen::VectorXd::Zero(n), &data, false);
+  const double tol = 10 * m.solver_options.constraint_tolerance;
+  const double standing = CollisionViolation(*problem, data);
+  const Eigen::VectorXd lo = problem->StackedLowerBounds(), hi = problem->StackedUpperBounds();
+  const bool usable_status = res.status == SolveStatus::kSolved ||
+                             res.status == SolveStatus::kIterationLimit ||
+                             res.status == SolveStatus::kTimeLimit;
+  if (usable_status && res.us.size() == n && res.us.allFinite()) {
+    for (double scale : {1.0, 0.5, 0.25, 0.125}) {
+      const Eigen::VectorXd u = (scale * res.us).cwiseMax(lo.cwiseMin(Eigen::VectorXd::Zero(n)))
+                                    .cwiseMin(hi.cwiseMax(Eigen::VectorXd::Zero(n)));
+      Evaluate(*problem, u, &data, false);
+      if (CollisionViolation(*problem, data) <= std::max(tol, standing)) {
+        cmd.u = u;
+        cmd.scale = scale;
+        if (scale < 1.0) cmd.reason = "command scaled to stay inside the free regions";
+        break;
+      }
+      if (scale == 0.125) stop("solver answer violates the collision constraints");
+    }
+  } else {
+    stop(std::string("solver: ") + ToString(res.status) + (res.message.empty() ? "" : " (" + res.message + ")"));
+  }
+  if (res.status == SolveStatus::kSolved) {
+    m.warm = res.warm_start;
+    m.last_u = res.us;
+  } else {
+    m.warm = WarmStart{};
+    m.last_u.resize(0);
+  }
+  cmd.total_us = Us(t0, Clock::now());
+  return cmd;
+}
+
+}  // namespace spatialchain

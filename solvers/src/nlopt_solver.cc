@@ -1,0 +1,361 @@
+// `nlopt` backend: NLopt's SLSQP on the condensed (single-shooting) problem.
+//
+// Variables are the stacked controls (box = control bounds), scaled by the square root of the
+// Gauss-Newton diagonal at the start ("nlopt.scaling"); the objective is the problem's cost
+// with its condensed gradient, the inequality rows one vector constraint
+// (add_inequality_mconstraint) with the condensed constraint Jacobian. Stopping: ftol_rel =
+// cost_change_tolerance, xtol_rel ("nlopt.xtol_rel", 1e-10), maxeval = max_iterations (NLopt
+// counts evaluations), maxtime = time_limit_s. SLSQP returns no multipliers: the reported
+// stationarity and the warm start's multipliers are least-squares estimates at the final point.
+// Options: nlopt.xtol_rel, nlopt.ftol_abs, nlopt.scaling (gauss-newton | none).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <new>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include <Eigen/QR>
+#include <nlopt.hpp>
+
+#include "backends.h"
+
+namespace spatialchain::internal {
+namespace {
+
+const char* const kKnownOptions[] = {"xtol_rel", "ftol_abs", "scaling"};
+
+struct NloptSettings {
+  double xtol_rel = 1e-10;
+  double ftol_abs = 0.0;  // 0 = off
+  bool scale = true;      // "gauss-newton" (default) or "none", see DoSolve
+};
+
+NloptSettings ParseSettings(const SolverOptions& options) {
+  const std::string prefix = "nlopt.";
+  std::string known;
+  for (const char* name : kKnownOptions) known += (known.empty() ? "" : ", ") + prefix + name;
+  for (const auto& [key, value] : options.backend) {
+    if (key.compare(0, prefix.size(), prefix) != 0) continue;
+    const std::string name = key.substr(prefix.size());
+    bool found = false;
+    for (const char* k : kKnownOptions) found = found || name == k;
+    if (!found) {
+      throw std::invalid_argument("unknown option '" + key +
+                                  "' for backend 'nlopt' (known: " + known + ")");
+    }
+  }
+  NloptSettings s;
+  auto non_negative = [&](const char* name, double fallback) {
+    const double v = options.BackendOption("nlopt", name, fallback);
+    if (!(v >= 0.0) || !std::isfinite(v)) {
+      std::ostringstream os;
+      os << "option 'nlopt." << name << "': expected a finite number >= 0, got " << v;
+      throw std::invalid_argument(os.str());
+    }
+    return v;
+  };
+  s.xtol_rel = non_negative("xtol_rel", s.xtol_rel);
+  s.ftol_abs = non_negative("ftol_abs", s.ftol_abs);
+  const std::string scaling =
+      options.BackendOption("nlopt", "scaling", std::string("gauss-newton"));
+  if (scaling != "gauss-newton" && scaling != "none") {
+    throw std::invalid_argument("option 'nlopt.scaling': expected gauss-newton or none, got '" +
+                                scaling + "'");
+  }
+  s.scale = scaling == "gauss-newton";
+  return s;
+}
+
+// Evaluation cache shared by the objective and constraint callbacks (SLSQP asks for both at
+// the same point). NLopt sees scaled variables y = D u (see DoSolve).
+struct Context {
+  const StagewiseProblem* problem = nullptr;
+  ProblemData data;
+  Eigen::VectorXd y, u, scale;  // last evaluated y, its u = y / scale
+  bool valid = false, derivatives = false;
+  int evaluations = 0;
+
+  void Update(const double* x, bool with_derivatives) {
+    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(y.size());
+    if (!valid || std::memcmp(x, y.data(), bytes) != 0) {
+      std::memcpy(y.data(), x, bytes);
+      u = y.cwiseQuotient(scale);
+      valid = true;
+      derivatives = false;
+    } else if (derivatives || !with_derivatives) {
+      return;
+    }
+    spatialchain::Evaluate(*problem, u, &data, with_derivatives, with_derivatives);
+    derivatives = with_derivatives;
+    ++evaluations;
+  }
+};
+
+double Objective(unsigned n, const double* x, double* grad, void* ctx_ptr) {
+  auto* ctx = static_cast<Context*>(ctx_ptr);
+  ctx->Update(x, grad != nullptr);
+  if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = ctx->data.gradient.cwiseQuotient(ctx->scale);
+  return ctx->data.cost;
+}
+
+void Constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                 void* ctx_ptr) {
+  auto* ctx = static_cast<Context*>(ctx_ptr);
+  ctx->Update(x, grad != nullptr);
+  Eigen::Map<Eigen::VectorXd>(result, m) = ctx->data.constraints;
+  if (grad) {
+    // NLopt wants grad[i * n + j] = ∂c_i/∂y_j (row-major).
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(grad, m,
+                                                                                           n);
+    jac = ctx->data.constraint_jacobian * ctx->scale.cwiseInverse().asDiagonal();
+  }
+}
+
+// First-order optimality at (u, multipliers estimated from the active rows).
+struct KktEstimate {
+  Eigen::VectorXd constraint_multipliers, bound_multipliers;
+  double stationarity = 0.0;
+};
+
+KktEstimate EstimateKkt(const StagewiseProblem& problem, const ProblemData& data,
+                        const Eigen::VectorXd& u, double activity_tol) {
+  const Eigen::VectorXd lo = problem.StackedLowerBounds(), hi = problem.StackedUpperBounds();
+  const int nu = static_cast<int>(u.size()), nc = problem.nc_total();
+  std::vector<int> free_vars, active_rows;
+  for (int j = 0; j < nu; ++j) {
+    const double tol = 1e-9 * std::max(1.0, std::abs(u[j]));
+    if (u[j] > lo[j] + tol && u[j] < hi[j] - tol) free_vars.push_back(j);
+  }
+  for (int i = 0; i < nc; ++i) {
+    if (data.constraints[i] >= -activity_tol) active_rows.push_back(i);
+  }
+  KktEstimate kkt;
+  kkt.constraint_multipliers = Eigen::VectorXd::Zero(nc);
+  if (!active_rows.empty() && !free_vars.empty()) {
+    // min_λ ‖g_F + J_{A,F}ᵀ λ‖ over the free variables, then λ ≥ 0.
+    Eigen::MatrixXd a(free_vars.size(), active_rows.size());
+    Eigen::VectorXd b(free_vars.size());
+    for (std::size_t r = 0; r < free_vars.size(); ++r) {
+      b[r] = -data.gradient[free_vars[r]];
+      for (std::size_t c = 0; c < active_rows.size(); ++c) {
+        a(r, c) = data.constraint_jacobian(active_rows[c], free_vars[r]);
+      }
+    }
+    const Eigen::VectorXd lambda_a = a.completeOrthogonalDecomposition().solve(b);
+    for (std::size_t c = 0; c < active_rows.size(); ++c) {
+      kkt.constraint_multipliers[active_rows[c]] = std::max(0.0, lambda_a[c]);
+    }
+  }
+  Eigen::VectorXd g = data.gradient;
+  if (nc > 0) g.noalias() += data.constraint_jacobian.transpose() * kkt.constraint_multipliers;
+  const Eigen::VectorXd projected = (u - g).cwiseMax(lo).cwiseMin(hi);
+  kkt.stationarity = nu == 0 ? 0.0 : (u - projected).cwiseAbs().maxCoeff();
+  kkt.bound_multipliers = Eigen::VectorXd::Zero(nu);
+  for (int j = 0; j < nu; ++j) {
+    const double tol = 1e-9 * std::max(1.0, std::abs(u[j]));
+    if ((u[j] >= hi[j] - tol && g[j] < 0.0) || (u[j] <= lo[j] + tol && g[j] > 0.0)) {
+      kkt.bound_multipliers[j] = -g[j];
+    }
+  }
+  return kkt;
+}
+
+const char* ResultName(nlopt::result r) {
+  switch (r) {
+    case nlopt::FAILURE:
+      return "FAILURE";
+    case nlopt::INVALID_ARGS:
+      return "INVALID_ARGS";
+    case nlopt::OUT_OF_MEMORY:
+      return "OUT_OF_MEMORY";
+    case nlopt::ROUNDOFF_LIMITED:
+      return "ROUNDOFF_LIMITED";
+    case nlopt::FORCED_STOP:
+      return "FORCED_STOP";
+    case nlopt::SUCCESS:
+      return "SUCCESS";
+    case nlopt::STOPVAL_REACHED:
+      return "STOPVAL_REACHED";
+    case nlopt::FTOL_REACHED:
+      return "FTOL_REACHED";
+    case nlopt::XTOL_REACHED:
+      return "XTOL_REACHED";
+    case nlopt::MAXEVAL_REACHED:
+      return "MAXEVAL_REACHED";
+    case nlopt::MAXTIME_REACHED:
+      return "MAXTIME_REACHED";
+    default:
+      return "UNKNOWN";
+  }
+}
+
+class NloptSolver final : public Solver {
+ public:
+  std::string id() const override { return "nlopt"; }
+
+  bool Supports(const StagewiseProblem& problem, std::string* why) const override {
+    if (problem.nu_total() == 0) {
+      if (why) *why = "nlopt: the problem has no controls to optimise";
+      return false;
+    }
+    return true;
+  }
+
+ protected:
+  void DoSolve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
+               const SolverOptions& options, const WarmStart* warm,
+               SolveResult* result) const override {
+    const NloptSettings settings = ParseSettings(options);
+    const int nu = problem.nu_total(), nc = problem.nc_total();
+    const Eigen::VectorXd lo = problem.StackedLowerBounds(), hi = problem.StackedUpperBounds();
+    const Eigen::VectorXd u0 =
+        warm ? Eigen::VectorXd(warm->us.cwiseMax(lo).cwiseMin(hi)) : initial_us;
+
+    Context ctx;
+    ctx.problem = &problem;
+    ctx.data = CreateProblemData(problem);
+    ctx.y = ctx.u = Eigen::VectorXd::Zero(nu);
+    // SLSQP starts its BFGS model at the identity. Scaling the variables by the square root of
+    // the Gauss-Newton diagonal at the start (floored at 1e-3 of its largest entry) makes that
+    // model the right size in every direction; without it SLSQP stalls on problems whose
+    // curvature spans several decades (effort-only directions next to pose targets).
+    spatialchain::Evaluate(problem, u0, &ctx.data, true, true);
+    {
+      const Eigen::VectorXd diag = ctx.data.hessian_gn.diagonal().cwiseMax(0.0);
+      const double top = diag.size() > 0 ? diag.maxCoeff() : 0.0;
+      ctx.scale = top > 0.0 && std::isfinite(top) && settings.scale
+                      ? Eigen::VectorXd(diag.cwiseMax(1e-3 * top).cwiseSqrt())
+                      : Eigen::VectorXd::Ones(nu);
+    }
+    const Eigen::VectorXd y_lo = lo.cwiseProduct(ctx.scale), y_hi = hi.cwiseProduct(ctx.scale);
+
+    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(nu));
+    // NLopt takes ±HUGE_VAL as "no bound", which is what ±infinity is.
+    opt.set_lower_bounds(std::vector<double>(y_lo.data(), y_lo.data() + nu));
+    opt.set_upper_bounds(std::vector<double>(y_hi.data(), y_hi.data() + nu));
+    opt.set_min_objective(Objective, &ctx);
+    if (nc > 0) {
+      // NLopt's SLSQP returns the lowest-cost point among those it deems feasible within this
+      // tolerance, and only tests cost change / step there. With our tolerance it returns
+      // slightly infeasible points short of the optimum (a lower cost bought with violation);
+      // a thousandth of it makes "best feasible" mean "on the constraints" (SLSQP drives the
+      // violation to ~1e-12 near the solution).
+      opt.add_inequality_mconstraint(Constraints, &ctx,
+                                     std::vector<double>(nc, 1e-3 * options.constraint_tolerance));
+    }
+    opt.set_ftol_rel(options.cost_change_tolerance);
+    if (settings.ftol_abs > 0.0) opt.set_ftol_abs(settings.ftol_abs);
+    opt.set_xtol_rel(settings.xtol_rel);
+    // NLopt counts objective evaluations, not SLSQP iterations.
+    opt.set_maxeval(options.max_iterations);
+    if (options.time_limit_s > 0.0) opt.set_maxtime(options.time_limit_s);
+
+    const Eigen::VectorXd y0 = u0.cwiseProduct(ctx.scale).cwiseMax(y_lo).cwiseMin(y_hi);
+    std::vector<double> x(y0.data(), y0.data() + nu);
+    nlopt::result code = nlopt::FAILURE;
+    std::string error;
+    try {
+      double f = 0.0;
+      code = opt.optimize(x, f);
+    } catch (const nlopt::roundoff_limited&) {
+      code = nlopt::ROUNDOFF_LIMITED;
+    } catch (const nlopt::forced_stop&) {
+      code = nlopt::FORCED_STOP;
+    } catch (const std::invalid_argument& e) {
+      code = nlopt::INVALID_ARGS;
+      error = e.what();
+    } catch (const std::bad_alloc&) {
+      code = nlopt::OUT_OF_MEMORY;
+    } catch (const std::runtime_error& e) {
+      code = nlopt::FAILURE;
+      error = e.what();
+    }
+    // Measures at the returned point (SLSQP returns the best point it found).
+    const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(x.data(), nu)
+                                  .cwiseQuotient(ctx.scale)
+                                  .cwiseMax(lo)
+                                  .cwiseMin(hi);
+    spatialchain::Evaluate(problem, u, &ctx.data, true, true);
+    const double violation = nc > 0 ? std::max(0.0, ctx.data.constraints.maxCoeff()) : 0.0;
+    const KktEstimate kkt =
+        EstimateKkt(problem, ctx.data, u, std::max(1e-7, 10.0 * options.constraint_tolerance));
+    const bool feasible = violation <= options.constraint_tolerance;
+
+    std::ostringstream msg;
+    msg << "NLopt SLSQP: " << ResultName(code);
+    switch (code) {
+      case nlopt::SUCCESS:
+      case nlopt::STOPVAL_REACHED:
+      case nlopt::FTOL_REACHED:
+      case nlopt::XTOL_REACHED:
+        if (feasible) {
+          result->status = SolveStatus::kSolved;
+        } else {
+          result->status = SolveStatus::kInfeasible;
+          msg << "; converged to a point violating the constraints by " << violation;
+        }
+        break;
+      case nlopt::MAXEVAL_REACHED:
+        result->status = SolveStatus::kIterationLimit;
+        msg << " (max_iterations counts objective evaluations)";
+        break;
+      case nlopt::MAXTIME_REACHED:
+        result->status = SolveStatus::kTimeLimit;
+        break;
+      case nlopt::ROUNDOFF_LIMITED:
+        // SLSQP reports this when its line search or QP can make no more progress; at a KKT
+        // point it is success in all but name.
+        if (feasible && kkt.stationarity <= options.stationarity_tolerance) {
+          result->status = SolveStatus::kSolved;
+          msg << "; accepted: the point meets the constraint and stationarity tolerances";
+        } else if (!feasible) {
+          result->status = SolveStatus::kInfeasible;
+          msg << "; stopped at a point violating the constraints by " << violation
+              << " (the linearised constraints may be incompatible: locally infeasible)";
+        } else {
+          result->status = SolveStatus::kNumericalFailure;
+          msg << "; rounding errors stopped progress at stationarity " << kkt.stationarity;
+        }
+        break;
+      case nlopt::INVALID_ARGS:
+        result->status = SolveStatus::kInvalidInput;
+        msg << ": " << error;
+        break;
+      case nlopt::FAILURE:
+        // SLSQP's "inequality constraints incompatible" ends here.
+        if (!error.empty()) msg << ": " << error;
+        if (!feasible) {
+          result->status = SolveStatus::kInfeasible;
+          msg << "; stopped at a point violating the constraints by " << violation
+              << " (linearised constraints incompatible: locally infeasible)";
+        } else {
+          result->status = SolveStatus::kNumericalFailure;
+        }
+        break;
+      default:
+        result->status = SolveStatus::kNumericalFailure;
+        if (!error.empty()) msg << ": " << error;
+        break;
+    }
+    result->message = msg.str();
+    result->us = u;
+    result->iterations = opt.get_numevals();
+    result->stationarity = kkt.stationarity;
+    result->details["nlopt_result"] = static_cast<double>(code);
+    result->details["model_evaluations"] = ctx.evaluations;
+    WarmStart& ws = result->warm_start;
+    ws.us = u;
+    ws.constraint_multipliers = kkt.constraint_multipliers;
+    ws.bound_multipliers = kkt.bound_multipliers;
+  }
+};
+
+}  // namespace
+
+std::unique_ptr<Solver> MakeNloptSolver() { return std::make_unique<NloptSolver>(); }
+
+}  // namespace spatialchain::internal

@@ -1,0 +1,101 @@
+// Collision constraints c(x) ≤ 0 of one link on its body pose x ∈ PoseSpace (SPEC §2, §3).
+//
+// Form "alpha" (the paper's), one row:   c = α(x) − (1 − margin).
+// Form "faces" (smooth), one row per (shape, face), shape-major:
+//   c_{s,j} = [F_j (p − c) + h_s(Rᵀ F_jᵀ) − (1 − margin) g_j] / n_j,
+// n_j = ‖F_j‖ when normalize_faces (each row is then the signed distance, in metres, by which
+// the shape's farthest point crosses the scaled face), else 1 (SPEC's expression as written).
+// All rows ≤ 0 ⇔ α ≤ 1 − margin; margin is a relative shrink of the region about its centre.
+//
+// Both use an AlphaModel (closed form or SOS). Jacobians by the envelope theorem (alpha.h);
+// Cu = 0 (the knot is the link pose; nu is the stage's control size). Calc/CalcDiff of the
+// closed form do not allocate. With SOS, Calc stores the solution in the Data and CalcDiff
+// reuses it when called at the same x; an SDP failure makes the row fall back to the shapes'
+// bounding boxes (a conservative upper bound) and is counted in CollisionData::sdp_failures.
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "spatialchain/ocp/models.h"
+#include "spatialchain/sos/alpha.h"
+#include "spatialchain/sos/region.h"
+
+namespace spatialchain {
+
+enum class CollisionForm { kAlpha, kFaces };
+// "alpha" | "faces"; throws std::invalid_argument otherwise.
+CollisionForm ParseCollisionForm(const std::string& name);
+const char* CollisionFormName(CollisionForm form);
+
+struct CollisionConstraintOptions {
+  CollisionForm form = CollisionForm::kAlpha;
+  double margin = 0.0;          // in [0, 1): α ≤ 1 − margin
+  double smoothing = 0.0;       // faces form, closed form only: support over-estimate δ ≥ 0 [m]
+  bool normalize_faces = true;  // faces form: rows divided by ‖F_j‖
+  bool IsValid(std::string* why) const;
+};
+
+struct CollisionData : ConstraintData {
+  CollisionData(int nc, int ndx, int nu);
+  AlphaResult last;              // alpha form: result of the last Calc
+  Eigen::MatrixXd rows_grad;     // nc x 6, gradients found by the last Calc (SOS)
+  Eigen::Matrix<double, 7, 1> x_calc = Eigen::Matrix<double, 7, 1>::Zero();
+  bool has_calc = false;
+  int sdp_failures = 0;          // Calc calls in which an SDP failed (fallback used)
+  bool used_fallback = false;    // in the last Calc
+};
+
+class AlphaCollisionConstraint final : public ConstraintModel {
+ public:
+  // Validates the region (throws std::invalid_argument with the reason).
+  AlphaCollisionConstraint(std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
+                           double margin = 0.0);
+  std::string name() const override { return "collision_alpha"; }
+  std::unique_ptr<ConstraintData> CreateData() const override;
+  void Calc(ConstraintData* data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
+  void CalcDiff(ConstraintData* data, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override;
+
+  const AlphaModel& model() const { return *model_; }
+  const ConvexRegion& region() const { return region_; }
+  double margin() const { return margin_; }
+
+ private:
+  std::shared_ptr<const AlphaModel> model_;
+  ConvexRegion region_;
+  double margin_;
+};
+
+class FacesCollisionConstraint final : public ConstraintModel {
+ public:
+  FacesCollisionConstraint(std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
+                           const CollisionConstraintOptions& options);
+  std::string name() const override { return "collision_faces"; }
+  std::unique_ptr<ConstraintData> CreateData() const override;
+  void Calc(ConstraintData* data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
+  void CalcDiff(ConstraintData* data, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override;
+
+  const AlphaModel& model() const { return *model_; }
+  const ConvexRegion& region() const { return region_; }
+  const CollisionConstraintOptions& options() const { return options_; }
+
+ private:
+  // Row values and (optionally) gradients; returns false when an SDP failed somewhere.
+  bool Rows(const Eigen::Matrix3d& R, const Eigen::Vector3d& p, Eigen::Ref<Eigen::VectorXd> c,
+            Eigen::MatrixXd* grad, bool boxes) const;
+
+  std::shared_ptr<const AlphaModel> model_;
+  ConvexRegion region_;
+  CollisionConstraintOptions options_;
+};
+
+// The form chosen in `options`.
+std::shared_ptr<ConstraintModel> MakeCollisionConstraint(std::shared_ptr<const AlphaModel> model,
+                                                         ConvexRegion region, int nu,
+                                                         const CollisionConstraintOptions& options);
+
+}  // namespace spatialchain

@@ -1,0 +1,222 @@
+#include "spatialchain/sos/collision_constraint.h"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "spatialchain/sos/support.h"
+
+namespace spatialchain {
+
+CollisionForm ParseCollisionForm(const std::string& name) {
+  if (name == "alpha") return CollisionForm::kAlpha;
+  if (name == "faces") return CollisionForm::kFaces;
+  throw std::invalid_argument("collision form: expected alpha or faces, got \"" + name + "\"");
+}
+
+const char* CollisionFormName(CollisionForm form) {
+  return form == CollisionForm::kAlpha ? "alpha" : "faces";
+}
+
+bool CollisionConstraintOptions::IsValid(std::string* why) const {
+  if (!(margin >= 0.0 && margin < 1.0)) {
+    if (why) *why = "collision margin: expected a value in [0, 1), got " + std::to_string(margin);
+    return false;
+  }
+  if (!(smoothing >= 0.0) || !std::isfinite(smoothing)) {
+    if (why) *why = "collision smoothing: expected >= 0, got " + std::to_string(smoothing);
+    return false;
+  }
+  return true;
+}
+
+CollisionData::CollisionData(int nc, int ndx, int nu)
+    : ConstraintData(nc, ndx, nu), rows_grad(Eigen::MatrixXd::Zero(nc, 6)) {}
+
+namespace {
+
+void ValidateRegion(const ConvexRegion& region, const char* who) {
+  std::string why;
+  if (!region.IsValid(&why)) throw std::invalid_argument(std::string(who) + ": " + why);
+}
+
+std::shared_ptr<const AlphaModel> RequireModel(std::shared_ptr<const AlphaModel> m,
+                                               const char* who) {
+  if (!m) throw std::invalid_argument(std::string(who) + ": expected an AlphaModel, got null");
+  return m;
+}
+
+void Pose(const ConstVectorRef& x, Eigen::Matrix3d* R, Eigen::Vector3d* p) {
+  PoseToRotationTranslation(x, R, p);
+}
+
+bool SameX(const CollisionData& d, const ConstVectorRef& x) {
+  return d.has_calc && (d.x_calc - x).cwiseAbs().maxCoeff() == 0.0;
+}
+
+}  // namespace
+
+// ------------------------------------------------------------------------------- alpha form
+AlphaCollisionConstraint::AlphaCollisionConstraint(std::shared_ptr<const AlphaModel> model,
+                                                   ConvexRegion region, int nu, double margin)
+    : ConstraintModel(PoseSpaceInstance(), 1, nu),
+      model_(RequireModel(std::move(model), "AlphaCollisionConstraint")),
+      region_(std::move(region)),
+      margin_(margin) {
+  ValidateRegion(region_, "AlphaCollisionConstraint");
+  CollisionConstraintOptions o;
+  o.margin = margin;
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument("AlphaCollisionConstraint: " + why);
+}
+
+std::unique_ptr<ConstraintData> AlphaCollisionConstraint::CreateData() const {
+  return std::make_unique<CollisionData>(nc(), state().ndx(), nu());
+}
+
+void AlphaCollisionConstraint::Calc(ConstraintData* data_base, const ConstVectorRef& x,
+                                    const ConstVectorRef&) const {
+  auto* data = static_cast<CollisionData*>(data_base);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  Pose(x, &R, &p);
+  data->last = model_->Evaluate(region_, R, p);
+  data->used_fallback = false;
+  if (data->last.status == AlphaStatus::kSdpFailed) {
+    data->last = model_->EvaluateBoundingBoxes(region_, R, p);
+    data->used_fallback = true;
+    ++data->sdp_failures;
+  }
+  data->c[0] = data->last.alpha - (1.0 - margin_);
+  data->x_calc = x;
+  data->has_calc = true;
+}
+
+void AlphaCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVectorRef& x,
+                                        const ConstVectorRef& u) const {
+  auto* data = static_cast<CollisionData*>(data_base);
+  if (model_->options().method == AlphaMethod::kClosedForm) {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d p;
+    Pose(x, &R, &p);
+    data->last = model_->Evaluate(region_, R, p);
+  } else if (!SameX(*data, x)) {
+    Calc(data, x, u);
+  }
+  data->Cx.row(0) = data->last.gradient.transpose();
+  data->Cu.setZero();
+}
+
+// ------------------------------------------------------------------------------- faces form
+FacesCollisionConstraint::FacesCollisionConstraint(std::shared_ptr<const AlphaModel> model,
+                                                   ConvexRegion region, int nu,
+                                                   const CollisionConstraintOptions& options)
+    : ConstraintModel(PoseSpaceInstance(),
+                      RequireModel(model, "FacesCollisionConstraint")->num_shapes() *
+                          static_cast<int>(region.A.rows()),
+                      nu),
+      model_(std::move(model)),
+      region_(std::move(region)),
+      options_(options) {
+  ValidateRegion(region_, "FacesCollisionConstraint");
+  std::string why;
+  if (!options_.IsValid(&why)) throw std::invalid_argument("FacesCollisionConstraint: " + why);
+  if (options_.smoothing > 0.0 && model_->options().method != AlphaMethod::kClosedForm) {
+    throw std::invalid_argument(
+        "FacesCollisionConstraint: smoothing applies to the closed form only, got method " +
+        AlphaMethodName(model_->options()));
+  }
+}
+
+std::unique_ptr<ConstraintData> FacesCollisionConstraint::CreateData() const {
+  return std::make_unique<CollisionData>(nc(), state().ndx(), nu());
+}
+
+bool FacesCollisionConstraint::Rows(const Eigen::Matrix3d& R, const Eigen::Vector3d& p,
+                                    Eigen::Ref<Eigen::VectorXd> c, Eigen::MatrixXd* grad,
+                                    bool boxes) const {
+  const bool closed = boxes || model_->options().method == AlphaMethod::kClosedForm;
+  const std::vector<PlacedShape>& shapes = boxes ? model_->bounding_boxes() : model_->shapes();
+  const int nf = region_.num_faces();
+  const Eigen::Vector3d d = p - region_.center;
+  const double keep = 1.0 - options_.margin;
+  for (int s = 0; s < model_->num_shapes(); ++s) {
+    for (int j = 0; j < nf; ++j) {
+      const int row = s * nf + j;
+      const Eigen::Vector3d f = region_.A.row(j).transpose();
+      const double scale = options_.normalize_faces ? 1.0 / f.norm() : 1.0;
+      const Eigen::Vector3d u = R.transpose() * f;
+      double h = 0.0;
+      Eigen::Vector3d x;
+      if (closed) {
+        h = options_.smoothing > 0.0 && !boxes
+                ? PlacedSmoothSupport(shapes[s], u, options_.smoothing, &x)
+                : PlacedSupport(shapes[s], u, &x);
+      } else {
+        const SupportResult r = model_->Support(s, u);
+        if (r.status == AlphaStatus::kSdpFailed) return false;
+        h = r.value;
+        x = r.argmax_body;
+      }
+      c[row] = (f.dot(d) + h - keep * region_.g(j)) * scale;
+      if (grad) {
+        grad->block<1, 3>(row, 0) = scale * f.transpose();
+        grad->block<1, 3>(row, 3) = scale * x.cross(u).transpose();
+      }
+    }
+  }
+  return true;
+}
+
+void FacesCollisionConstraint::Calc(ConstraintData* data_base, const ConstVectorRef& x,
+                                    const ConstVectorRef&) const {
+  auto* data = static_cast<CollisionData*>(data_base);
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  Pose(x, &R, &p);
+  data->used_fallback = false;
+  if (model_->options().method == AlphaMethod::kClosedForm) {
+    Rows(R, p, data->c, nullptr, false);
+  } else {
+    if (!Rows(R, p, data->c, &data->rows_grad, false)) {
+      Rows(R, p, data->c, &data->rows_grad, true);
+      data->used_fallback = true;
+      ++data->sdp_failures;
+    }
+  }
+  data->x_calc = x;
+  data->has_calc = true;
+}
+
+void FacesCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVectorRef& x,
+                                        const ConstVectorRef& u) const {
+  auto* data = static_cast<CollisionData*>(data_base);
+  if (model_->options().method == AlphaMethod::kClosedForm) {
+    Eigen::Matrix3d R;
+    Eigen::Vector3d p;
+    Pose(x, &R, &p);
+    Rows(R, p, data->c, &data->rows_grad, false);
+  } else if (!SameX(*data, x)) {
+    Calc(data, x, u);
+  }
+  data->Cx = data->rows_grad;
+  data->Cu.setZero();
+}
+
+std::shared_ptr<ConstraintModel> MakeCollisionConstraint(std::shared_ptr<const AlphaModel> model,
+                                                         ConvexRegion region, int nu,
+                                                         const CollisionConstraintOptions& options) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("MakeCollisionConstraint: " + why);
+  if (options.form == CollisionForm::kAlpha) {
+    if (options.smoothing > 0.0) {
+      throw std::invalid_argument(
+          "MakeCollisionConstraint: smoothing applies to the faces form only");
+    }
+    return std::make_shared<AlphaCollisionConstraint>(std::move(model), std::move(region), nu,
+                                                      options.margin);
+  }
+  return std::make_shared<FacesCollisionConstraint>(std::move(model), std::move(region), nu,
+                                                    options);
+}
+
+}  // namespace spatialchain

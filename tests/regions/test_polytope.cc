@@ -1,0 +1,196 @@
+// Half-space intersection (CGAL): vertices, facets, redundancy, volume and centroid.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include <Eigen/Geometry>
+
+#include "spatialchain/regions/polytope.h"
+
+namespace spatialchain {
+namespace {
+
+// Rows ±axes of the rotated box centre + R·[−h, h].
+void BoxRows(const Eigen::Vector3d& c, const Eigen::Matrix3d& R, const Eigen::Vector3d& h,
+             Eigen::MatrixX3d* A, Eigen::VectorXd* b) {
+  A->resize(6, 3);
+  b->resize(6);
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d n = R.col(i);
+    A->row(2 * i) = n.transpose();
+    (*b)[2 * i] = n.dot(c) + h[i];
+    A->row(2 * i + 1) = -n.transpose();
+    (*b)[2 * i + 1] = -n.dot(c) + h[i];
+  }
+}
+
+void ExpectWellFormed(const Polytope& p, double tol = 1e-9) {
+  ASSERT_EQ(p.faces.size(), static_cast<std::size_t>(p.A.rows()));
+  ASSERT_EQ(p.rows.size(), static_cast<std::size_t>(p.A.rows()));
+  for (Eigen::Index v = 0; v < p.vertices.cols(); ++v) {
+    EXPECT_LE((p.A * p.vertices.col(v) - p.b).maxCoeff(), tol) << "vertex " << v << " outside";
+    int on = 0;
+    for (Eigen::Index j = 0; j < p.A.rows(); ++j) {
+      on += std::abs(p.A.row(j).dot(p.vertices.col(v)) - p.b[j]) <= tol;
+    }
+    EXPECT_GE(on, 3) << "vertex " << v << " is on fewer than 3 facets";
+  }
+  for (std::size_t j = 0; j < p.faces.size(); ++j) {
+    const auto& f = p.faces[j];
+    ASSERT_GE(f.size(), 3u);
+    Eigen::Vector3d area = Eigen::Vector3d::Zero();
+    for (std::size_t k = 0; k < f.size(); ++k) {
+      const Eigen::Vector3d a = p.vertices.col(f[k]);
+      EXPECT_NEAR(p.A.row(j).dot(a), p.b[j], tol) << "facet " << j;
+      area += a.cross(p.vertices.col(f[(k + 1) % f.size()]));
+    }
+    // Counter-clockwise seen from outside: the polygon's area vector points along the normal.
+    EXPECT_GT(area.dot(p.A.row(static_cast<Eigen::Index>(j)).transpose()), 0.0) << "facet " << j;
+    EXPECT_NEAR(p.A.row(j).norm(), 1.0, 1e-12);
+  }
+  EXPECT_GT((p.b - p.A * p.center).minCoeff(), 0.0);
+}
+
+TEST(Polytope, RotatedBoxVolumeCentreVertices) {
+  const Eigen::Vector3d c(0.4, -1.0, 2.0), h(0.3, 0.2, 0.7);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  Eigen::MatrixX3d A;
+  Eigen::VectorXd b;
+  BoxRows(c, R, h, &A, &b);
+  Polytope p;
+  std::string why;
+  ASSERT_TRUE(
+      IntersectHalfspaces(3.0 * A, 3.0 * b, c + R * Eigen::Vector3d(0.2, 0.1, -0.5), &p, &why))
+      << why;
+  EXPECT_EQ(p.A.rows(), 6);
+  EXPECT_EQ(p.vertices.cols(), 8);
+  EXPECT_NEAR(p.volume, 8.0 * h.prod(), 1e-12);
+  EXPECT_LT((p.center - c).norm(), 1e-12);
+  for (const auto& f : p.faces) EXPECT_EQ(f.size(), 4u);
+  ExpectWellFormed(p);
+}
+
+TEST(Polytope, BoxPolytopeMatchesTheHalfspaceIntersection) {
+  const Eigen::Vector3d o(1.0, 2.0, -0.5), lo(-0.3, -0.1, -0.7), hi(0.5, 0.2, 0.1);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(-1.1, Eigen::Vector3d(0.3, -1, 2).normalized()).toRotationMatrix();
+  const Polytope box = BoxPolytope(o, R, lo, hi);
+  ExpectWellFormed(box);
+  EXPECT_NEAR(box.volume, (hi - lo).prod(), 1e-15);
+  Polytope p;
+  std::string why;
+  ASSERT_TRUE(IntersectHalfspaces(box.A, box.b, o, &p, &why)) << why;
+  EXPECT_NEAR(p.volume, box.volume, 1e-12);
+  EXPECT_LT((p.center - box.center).norm(), 1e-12);
+  EXPECT_EQ(p.rows, box.rows);
+  EXPECT_TRUE(p.A.isApprox(box.A, 1e-15));
+  ASSERT_EQ(p.vertices.cols(), 8);
+  for (int k = 0; k < 8; ++k) {
+    EXPECT_LT((p.vertices.colwise() - box.vertices.col(k)).colwise().norm().minCoeff(), 1e-12);
+  }
+}
+
+TEST(Polytope, RedundantAndDuplicateRowsAreRemoved) {
+  Eigen::MatrixX3d box;
+  Eigen::VectorXd bb;
+  BoxRows(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Ones(), &box, &bb);
+  Eigen::MatrixX3d A(10, 3);
+  Eigen::VectorXd b(10);
+  A << 1, 1, 1,      // cuts a corner: x + y + z ≤ 2 (kept)
+      box, 0, 0, 2,  // 2z ≤ 4: redundant
+      1, 1, 1,       // duplicate of row 0
+      1, 1, 0;       // x + y ≤ 2 touches the box edge only: weakly redundant
+  b << 2, bb, 4, 2, 2;
+  Polytope p;
+  std::string why;
+  ASSERT_TRUE(IntersectHalfspaces(A, b, Eigen::Vector3d::Zero(), &p, &why)) << why;
+  EXPECT_EQ(p.A.rows(), 7);
+  EXPECT_EQ(p.rows, (std::vector<int>{0, 1, 2, 3, 4, 5, 6}));
+  EXPECT_NEAR(p.volume, 8.0 - 1.0 / 6.0, 1e-12);
+  EXPECT_EQ(p.vertices.cols(), 10);
+  ExpectWellFormed(p);
+}
+
+TEST(Polytope, TetrahedronCentroid) {
+  // x, y, z ≥ 0, x + y + z ≤ 1.
+  Eigen::MatrixX3d A(4, 3);
+  A << -1, 0, 0, 0, -1, 0, 0, 0, -1, 1, 1, 1;
+  Eigen::VectorXd b(4);
+  b << 0, 0, 0, 1;
+  Polytope p;
+  std::string why;
+  ASSERT_TRUE(IntersectHalfspaces(A, b, Eigen::Vector3d::Constant(0.1), &p, &why)) << why;
+  EXPECT_EQ(p.vertices.cols(), 4);
+  EXPECT_NEAR(p.volume, 1.0 / 6.0, 1e-14);
+  EXPECT_LT((p.center - Eigen::Vector3d::Constant(0.25)).norm(), 1e-14);
+  ExpectWellFormed(p);
+}
+
+TEST(Polytope, RandomPolytopesAgainstMonteCarlo) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 10; ++trial) {
+    const int m = 6 + trial * 3;
+    Eigen::MatrixX3d A(m, 3);
+    Eigen::VectorXd b(m);
+    for (int j = 0; j < m; ++j) {
+      const Eigen::Vector3d n = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      A.row(j) = n.transpose();
+      b[j] = 0.3 + 0.7 * std::abs(u(rng));
+    }
+    // Bounded for sure: add the cube |x_i| ≤ 1.
+    Eigen::MatrixX3d box;
+    Eigen::VectorXd bb;
+    BoxRows(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Ones(), &box,
+            &bb);
+    Eigen::MatrixX3d AA(m + 6, 3);
+    Eigen::VectorXd ba(m + 6);
+    AA << A, box;
+    ba << b, bb;
+    Polytope p;
+    std::string why;
+    ASSERT_TRUE(IntersectHalfspaces(AA, ba, Eigen::Vector3d::Zero(), &p, &why)) << why;
+    ExpectWellFormed(p, 1e-9);
+    // Dropped rows are implied by the vertices.
+    for (int j = 0; j < m + 6; ++j) {
+      EXPECT_LE((p.vertices.transpose() * AA.row(j).transpose()).maxCoeff(), ba[j] + 1e-9);
+    }
+    int inside = 0;
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    const int samples = 40000;
+    for (int s = 0; s < samples; ++s) {
+      const Eigen::Vector3d x(u(rng), u(rng), u(rng));
+      if (((AA * x - ba).array() <= 0.0).all()) {
+        ++inside;
+        mean += x;
+      }
+    }
+    const double mc = 8.0 * inside / samples;
+    EXPECT_NEAR(p.volume, mc, 4.0 * 8.0 * std::sqrt(mc / 8.0 * (1 - mc / 8.0) / samples))
+        << "trial " << trial;
+    EXPECT_LT((p.center - mean / inside).norm(), 0.03) << "trial " << trial;
+  }
+}
+
+TEST(Polytope, ErrorsAreReported) {
+  Eigen::MatrixX3d box;
+  Eigen::VectorXd bb;
+  BoxRows(Eigen::Vector3d::Zero(), Eigen::Matrix3d::Identity(), Eigen::Vector3d::Ones(), &box, &bb);
+  Polytope p;
+  std::string why;
+  EXPECT_FALSE(IntersectHalfspaces(box, bb, Eigen::Vector3d(1.0, 0, 0), &p, &why));
+  EXPECT_NE(why.find("strictly inside"), std::string::npos) << why;
+  EXPECT_FALSE(IntersectHalfspaces(box.topRows(5), bb.head(5), Eigen::Vector3d::Zero(), &p, &why));
+  EXPECT_NE(why.find("unbounded"), std::string::npos) << why;
+  EXPECT_FALSE(IntersectHalfspaces(box, bb.head(5), Eigen::Vector3d::Zero(), &p, &why));
+  Eigen::MatrixX3d A = box;
+  A(0, 0) = std::nan("");
+  EXPECT_FALSE(IntersectHalfspaces(A, bb, Eigen::Vector3d::Zero(), &p, &why));
+  EXPECT_NE(why.find("finite"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace spatialchain

@@ -1,0 +1,178 @@
+// `nlopt` backend: NLopt SLSQP on the condensed problem.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "common/example_problems.h"
+#include "spatialchain/solvers/solver.h"
+
+namespace spatialchain {
+namespace {
+
+using examples::ExampleProblem;
+
+SolverOptions Accurate() {
+  SolverOptions o;
+  o.constraint_tolerance = 1e-10;
+  o.stationarity_tolerance = 1e-10;
+  o.cost_change_tolerance = 1e-14;
+  o.max_iterations = 3000;
+  return o;
+}
+
+SolveResult SolveWith(const std::string& id, const ExampleProblem& ex, const SolverOptions& o,
+                      const WarmStart* warm = nullptr) {
+  return MakeSolver(id)->Solve(*ex.problem, ex.initial_guess, o, warm);
+}
+
+// High-accuracy solution by another backend: the first available of ipopt-ss, ipopt, ceres.
+const SolveResult& Reference(const ExampleProblem& ex) {
+  static std::map<std::string, SolveResult> cache;
+  auto it = cache.find(ex.name);
+  if (it != cache.end()) return it->second;
+  SolveResult ref;
+  for (const std::string id : {"ipopt-ss", "ipopt", "ceres"}) {
+    if (!MakeSolver(id)->available()) continue;
+    ref = SolveWith(id, ex, Accurate());
+    if (ref.solved()) break;
+  }
+  return cache.emplace(ex.name, ref).first->second;
+}
+
+double KktResidual(const StagewiseProblem& p, const Eigen::VectorXd& us,
+                   const Eigen::VectorXd& lambda) {
+  ProblemData data = CreateProblemData(p);
+  Evaluate(p, us, &data, true, true);
+  Eigen::VectorXd g = data.gradient;
+  if (p.nc_total() > 0) g += data.constraint_jacobian.transpose() * lambda;
+  const Eigen::VectorXd proj =
+      (us - g).cwiseMax(p.StackedLowerBounds()).cwiseMin(p.StackedUpperBounds());
+  return (us - proj).cwiseAbs().maxCoeff();
+}
+
+std::string Name(const std::string& s) {
+  std::string out = s;
+  for (char& c : out) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return out;
+}
+
+class NloptExamples : public ::testing::TestWithParam<ExampleProblem> {};
+
+TEST_P(NloptExamples, ReachesTheReferenceSolution) {
+  const ExampleProblem& ex = GetParam();
+  const SolveResult r = SolveWith("nlopt", ex, SolverOptions());
+  if (!ex.expect_feasible) {
+    EXPECT_EQ(r.status, SolveStatus::kInfeasible) << r.FullReport();
+    EXPECT_GT(r.max_violation, 1e-3);
+    return;
+  }
+  const SolveResult& ref = Reference(ex);
+  ASSERT_TRUE(ref.solved()) << "reference: " << ref.FullReport();
+  ASSERT_EQ(r.status, SolveStatus::kSolved) << r.FullReport();
+  EXPECT_LE(r.max_violation, 1e-6);
+  EXPECT_NEAR(r.cost, ref.cost, 1e-6 * std::abs(ref.cost)) << r.BriefReport();
+  EXPECT_LE((r.us - ref.us).cwiseAbs().maxCoeff(), 1e-4)
+      << "got " << r.us.transpose() << "\nref " << ref.us.transpose();
+  // The least-squares multiplier estimate is consistent with the reported stationarity and
+  // makes the controls a KKT point.
+  const double kkt = KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers);
+  EXPECT_NEAR(kkt, r.stationarity, 1e-9 + 1e-6 * kkt);
+  EXPECT_LE(kkt, 1e-4);
+  EXPECT_GT(r.iterations, 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllProblems, NloptExamples,
+                         ::testing::ValuesIn(examples::GenericExampleProblems()),
+                         [](const ::testing::TestParamInfo<ExampleProblem>& info) {
+                           return Name(info.param.name);
+                         });
+
+TEST(NloptBackend, IsAvailableAndNamed) {
+  auto solver = MakeSolver("nlopt");
+  EXPECT_TRUE(solver->available());
+  EXPECT_EQ(solver->id(), "nlopt");
+}
+
+// Without the Gauss-Newton variable scaling SLSQP still solves well-scaled problems.
+TEST(NloptBackend, UnscaledVariantSolvesTheReach) {
+  const ExampleProblem ex = examples::GenericExampleProblem("chain9_reach");
+  SolverOptions o;
+  o.backend["nlopt.scaling"] = "none";
+  const SolveResult r = SolveWith("nlopt", ex, o);
+  ASSERT_TRUE(r.solved()) << r.FullReport();
+  const SolveResult& ref = Reference(ex);
+  EXPECT_NEAR(r.cost, ref.cost, 1e-6 * ref.cost);
+}
+
+TEST(NloptBackend, WarmStartReducesEvaluations) {
+  for (const std::string name : {"chain9_halfspaces", "double_integrator"}) {
+    const ExampleProblem ex = examples::GenericExampleProblem(name);
+    const SolveResult cold = SolveWith("nlopt", ex, SolverOptions());
+    ASSERT_TRUE(cold.solved()) << cold.FullReport();
+    const SolveResult warm = SolveWith("nlopt", ex, SolverOptions(), &cold.warm_start);
+    ASSERT_TRUE(warm.solved()) << warm.FullReport();
+    EXPECT_LT(warm.iterations, cold.iterations) << name;
+    EXPECT_NEAR(warm.cost, cold.cost, 1e-6 * cold.cost) << name;
+  }
+}
+
+TEST(NloptBackend, BadOptionsAreRejectedNamingTheKey) {
+  const ExampleProblem ex = examples::GenericExampleProblem("chain9_reach");
+  SolverOptions o;
+  o.backend["nlopt.algorithm"] = "cobyla";
+  SolveResult r = SolveWith("nlopt", ex, o);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("nlopt.algorithm"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("nlopt.xtol_rel"), std::string::npos) << r.message;
+
+  o.backend.clear();
+  o.backend["nlopt.xtol_rel"] = "-1";
+  r = SolveWith("nlopt", ex, o);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("nlopt.xtol_rel"), std::string::npos) << r.message;
+
+  o.backend.clear();
+  o.backend["nlopt.scaling"] = "diagonal";
+  r = SolveWith("nlopt", ex, o);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find("nlopt.scaling"), std::string::npos) << r.message;
+  EXPECT_NE(r.message.find("diagonal"), std::string::npos) << r.message;
+}
+
+TEST(NloptBackend, IterationLimitIsReported) {
+  const ExampleProblem ex = examples::GenericExampleProblem("chain9_halfspaces");
+  SolverOptions o;
+  o.max_iterations = 1;
+  const SolveResult r = SolveWith("nlopt", ex, o);
+  EXPECT_EQ(r.status, SolveStatus::kIterationLimit) << r.FullReport();
+  EXPECT_EQ(r.iterations, 1);
+  EXPECT_NE(r.message.find("MAXEVAL"), std::string::npos) << r.message;
+}
+
+TEST(NloptBackend, TimeLimitIsReported) {
+  const ExampleProblem ex = examples::GenericExampleProblem("double_integrator");
+  SolverOptions o;
+  o.time_limit_s = 1e-9;
+  const SolveResult r = SolveWith("nlopt", ex, o);
+  EXPECT_EQ(r.status, SolveStatus::kTimeLimit) << r.FullReport();
+}
+
+TEST(NloptBackend, ProblemWithoutControlsIsUnsupported) {
+  StageModel s;
+  s.dynamics = std::make_shared<examples::PoseStepDynamics>(Eigen::Isometry3d::Identity(),
+                                                            Eigen::Matrix3Xd::Zero(3, 0),
+                                                            Eigen::Matrix3Xd::Zero(3, 0), 0.1);
+  s.u_lower = s.u_upper = Eigen::VectorXd(0);
+  const StagewiseProblem p(PoseSpaceInstance()->Neutral(), {s}, TerminalModel{});
+  const SolveResult r = MakeSolver("nlopt")->Solve(p, Eigen::VectorXd(0), SolverOptions());
+  EXPECT_EQ(r.status, SolveStatus::kUnsupported);
+  EXPECT_NE(r.message.find("no controls"), std::string::npos) << r.message;
+}
+
+}  // namespace
+}  // namespace spatialchain

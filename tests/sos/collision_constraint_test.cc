@@ -1,0 +1,278 @@
+#include "spatialchain/sos/collision_constraint.h"
+
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+
+#include "spatialchain/sos/support.h"
+#include "test_util.h"
+
+namespace spatialchain {
+namespace {
+
+Shape TestPolytope() {
+  Eigen::Matrix3Xd v(3, 6);
+  v << 0.12, -0.1, 0.01, 0.02, 0.03, -0.02,  //
+      0.01, 0.02, 0.09, -0.11, 0.01, 0.03,   //
+      0.02, -0.01, 0.0, 0.03, 0.15, -0.12;
+  return Shape::Polytope(v);
+}
+
+std::vector<PlacedShape> LinkShapes(std::mt19937& rng) {
+  std::vector<PlacedShape> out;
+  for (const Shape& s : {Shape::Box({0.1, 0.05, 0.2}), Shape::Capsule(0.05, 0.2), TestPolytope()}) {
+    PlacedShape ps{"link", "test", s, Eigen::Isometry3d::Identity()};
+    ps.origin.linear() = test::RandomQuat(rng).toRotationMatrix();
+    ps.origin.translation() = 0.05 * test::RandomUnit(rng);
+    out.push_back(ps);
+  }
+  return out;
+}
+
+Eigen::VectorXd RandomPose(std::mt19937& rng, const Eigen::Vector3d& c, double spread) {
+  std::uniform_real_distribution<double> u(-spread, spread);
+  return test::PoseVector(c + Eigen::Vector3d(u(rng), u(rng), u(rng)), test::RandomQuat(rng));
+}
+
+// Central differences of c(x) along the pose tangent.
+Eigen::MatrixXd JacobianFd(const ConstraintModel& m, const Eigen::VectorXd& x,
+                           const Eigen::VectorXd& u, double eps) {
+  const PoseSpace space;
+  auto data = m.CreateData();
+  Eigen::MatrixXd J(m.nc(), 6);
+  Eigen::VectorXd xp(7), xm(7);
+  for (int i = 0; i < 6; ++i) {
+    Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
+    d[i] = eps;
+    space.Integrate(x, d, xp);
+    space.Integrate(x, -d, xm);
+    m.Calc(data.get(), xp, u);
+    const Eigen::VectorXd cp = data->c;
+    m.Calc(data.get(), xm, u);
+    J.col(i) = (cp - data->c) / (2 * eps);
+  }
+  return J;
+}
+
+// Per-row relative check; a row whose FD is off because a step crossed a kink (an active-face
+// switch in the alpha form, a vertex switch of the exact polytope support) is skipped when the
+// one-sided differences disagree.
+int CheckJacobian(const ConstraintModel& m, const Eigen::VectorXd& x, double eps, double rel) {
+  const Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu());
+  auto data = m.CreateData();
+  m.Calc(data.get(), x, u);
+  m.CalcDiff(data.get(), x, u);
+  EXPECT_EQ(data->Cu.rows(), m.nc());
+  EXPECT_EQ(data->Cu.cols(), m.nu());
+  EXPECT_EQ(data->Cu.norm(), 0.0);
+  const Eigen::MatrixXd fd = JacobianFd(m, x, u, eps);
+  const Eigen::MatrixXd fd_half = JacobianFd(m, x, u, eps / 2);
+  int checked = 0;
+  for (int r = 0; r < m.nc(); ++r) {
+    if ((fd.row(r) - fd_half.row(r)).norm() > 10 * rel * std::max(1.0, fd.row(r).norm())) continue;
+    ++checked;
+    EXPECT_LT((data->Cx.row(r) - fd.row(r)).norm(), rel * std::max(1.0, fd.row(r).norm()))
+        << m.name() << " row " << r << "\n"
+        << data->Cx.row(r) << "\n"
+        << fd.row(r);
+  }
+  return checked;
+}
+
+TEST(CollisionConstraint, ClosedFormJacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(61);
+  const auto model = std::make_shared<const AlphaModel>(LinkShapes(rng), AlphaOptions{});
+  int rows = 0, total = 0;
+  for (int t = 0; t < 10; ++t) {
+    const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d(0.2, 0.1, 1.0), 5);
+    const Eigen::VectorXd x = RandomPose(rng, region.center, 0.2);
+    for (double smoothing : {0.0, 0.005}) {
+      for (bool normalize : {true, false}) {
+        CollisionConstraintOptions o;
+        o.form = CollisionForm::kFaces;
+        o.margin = 0.1;
+        o.smoothing = smoothing;
+        o.normalize_faces = normalize;
+        const auto faces = MakeCollisionConstraint(model, region, 2, o);
+        EXPECT_EQ(faces->name(), "collision_faces");
+        EXPECT_EQ(faces->nc(), 3 * region.num_faces());
+        EXPECT_EQ(faces->nu(), 2);
+        rows += CheckJacobian(*faces, x, 1e-6, 1e-5);
+        total += faces->nc();
+      }
+    }
+    CollisionConstraintOptions o;
+    o.margin = 0.05;
+    const auto alpha = MakeCollisionConstraint(model, region, 1, o);
+    EXPECT_EQ(alpha->name(), "collision_alpha");
+    EXPECT_EQ(alpha->nc(), 1);
+    rows += CheckJacobian(*alpha, x, 1e-6, 1e-5);
+    total += 1;
+  }
+  EXPECT_GT(rows, 0.95 * total);
+}
+
+TEST(CollisionConstraint, FacesAndAlphaAgreeOnFeasibility) {
+  std::mt19937 rng(62);
+  const auto model = std::make_shared<const AlphaModel>(LinkShapes(rng), AlphaOptions{});
+  int feasible = 0, infeasible = 0;
+  for (int t = 0; t < 200; ++t) {
+    const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 4);
+    const Eigen::VectorXd x = RandomPose(rng, region.center, 0.4);
+    for (double margin : {0.0, 0.2}) {
+      CollisionConstraintOptions o;
+      o.margin = margin;
+      const auto alpha = MakeCollisionConstraint(model, region, 0, o);
+      o.form = CollisionForm::kFaces;
+      const auto faces = MakeCollisionConstraint(model, region, 0, o);
+      auto da = alpha->CreateData(), df = faces->CreateData();
+      const Eigen::VectorXd u(0);
+      alpha->Calc(da.get(), x, u);
+      faces->Calc(df.get(), x, u);
+      if (std::abs(da->c[0]) < 1e-9) continue;
+      EXPECT_EQ(da->c[0] <= 0.0, df->c.maxCoeff() <= 0.0);
+      (da->c[0] <= 0.0 ? feasible : infeasible)++;
+      // Each faces row is the distance by which the shape crosses the scaled face.
+      const auto* d = static_cast<const CollisionData*>(da.get());
+      EXPECT_NEAR(d->last.alpha - (1 - margin), da->c[0], 1e-15);
+    }
+  }
+  EXPECT_GT(feasible, 20);
+  EXPECT_GT(infeasible, 20);
+}
+
+TEST(CollisionConstraint, FacesRowIsTheSignedDistanceOfTheFarthestPoint) {
+  std::mt19937 rng(63);
+  PlacedShape ps{"l", "t", Shape::Sphere(0.1), Eigen::Isometry3d::Identity()};
+  ps.origin.translation() = Eigen::Vector3d(0.05, 0, 0);
+  const auto model = std::make_shared<const AlphaModel>(std::vector<PlacedShape>{ps},
+                                                        AlphaOptions{});
+  const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 3);
+  CollisionConstraintOptions o;
+  o.form = CollisionForm::kFaces;
+  const auto faces = MakeCollisionConstraint(model, region, 0, o);
+  auto data = faces->CreateData();
+  const Eigen::VectorXd x = RandomPose(rng, region.center, 0.2);
+  faces->Calc(data.get(), x, Eigen::VectorXd(0));
+  Eigen::Matrix3d R;
+  Eigen::Vector3d p;
+  PoseToRotationTranslation(x, &R, &p);
+  const Eigen::Vector3d centre = R * ps.origin.translation() + p;
+  for (int j = 0; j < region.num_faces(); ++j) {
+    const Eigen::Vector3d n = region.A.row(j).normalized();
+    const double plane = region.b[j] / region.A.row(j).norm();
+    EXPECT_NEAR(data->c[j], n.dot(centre) + 0.1 - plane, 1e-12);
+  }
+}
+
+TEST(CollisionConstraint, SosJacobiansMatchFiniteDifferences) {
+  std::mt19937 rng(64);
+  PlacedShape ps{"l", "t", test::NonConvexQuartic(), Eigen::Isometry3d::Identity()};
+  ps.origin.translation() = Eigen::Vector3d(0.02, 0.0, -0.03);
+  AlphaOptions ao = ParseAlphaMethod("sos-csdp");
+  ao.sos.degree = 4;
+  const auto model = std::make_shared<const AlphaModel>(std::vector<PlacedShape>{ps}, ao);
+  const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d(0, 0, 1), 0);
+  const Eigen::VectorXd x = RandomPose(rng, region.center, 0.1);
+  CollisionConstraintOptions o;
+  const auto alpha = MakeCollisionConstraint(model, region, 3, o);
+  EXPECT_EQ(CheckJacobian(*alpha, x, 1e-4, 1e-3), 1);
+  o.form = CollisionForm::kFaces;
+  const auto faces = MakeCollisionConstraint(model, region, 3, o);
+  EXPECT_GE(CheckJacobian(*faces, x, 1e-4, 1e-3), 5);
+}
+
+TEST(CollisionConstraint, SosCalcDiffWithoutCalcAtThatPointRecomputes) {
+  std::mt19937 rng(65);
+  PlacedShape ps{"l", "t", Shape::Ellipsoid({0.1, 0.2, 0.05}), Eigen::Isometry3d::Identity()};
+  const auto sos = std::make_shared<const AlphaModel>(std::vector<PlacedShape>{ps},
+                                                      ParseAlphaMethod("sos-dsdp"));
+  const auto closed =
+      std::make_shared<const AlphaModel>(std::vector<PlacedShape>{ps}, AlphaOptions{});
+  const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 2);
+  const auto cs = MakeCollisionConstraint(sos, region, 0, {});
+  const auto cc = MakeCollisionConstraint(closed, region, 0, {});
+  auto ds = cs->CreateData(), d2 = cs->CreateData(), dc = cc->CreateData();
+  const Eigen::VectorXd u(0);
+  const Eigen::VectorXd x1 = RandomPose(rng, region.center, 0.2);
+  const Eigen::VectorXd x2 = RandomPose(rng, region.center, 0.2);
+  cs->Calc(ds.get(), x1, u);
+  cs->Calc(d2.get(), x2, u);  // another Data: the model keeps nothing
+  cs->CalcDiff(ds.get(), x2, u);
+  cc->Calc(dc.get(), x2, u);
+  cc->CalcDiff(dc.get(), x2, u);
+  EXPECT_NEAR(ds->c[0], dc->c[0], 1e-6);
+  EXPECT_LT((ds->Cx - dc->Cx).norm(), 1e-4 * dc->Cx.norm());
+  EXPECT_NEAR(d2->c[0], dc->c[0], 1e-6);
+}
+
+TEST(CollisionConstraint, FailedSdpFallsBackToTheBoundingBox) {
+  // Unbounded polynomial "link" with a finite (declared) bounding box.
+  const Shape open = Shape::PolynomialSet(
+      {{{1.0, 1, 0, 0}}, {{0.01, 0, 0, 0}, {-1.0, 0, 2, 0}}, {{0.01, 0, 0, 0}, {-1.0, 0, 0, 2}}},
+      Eigen::Vector3d(0.1, 0.1, 0.1));
+  const auto model = std::make_shared<const AlphaModel>(
+      std::vector<PlacedShape>{{"l", "t", open, Eigen::Isometry3d::Identity()}},
+      ParseAlphaMethod("sos-csdp"));
+  std::mt19937 rng(66);
+  const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 0);
+  const Eigen::VectorXd x = test::PoseVector(Eigen::Vector3d(0.01, 0, 0),
+                                             Eigen::Quaterniond::Identity());
+  for (CollisionForm form : {CollisionForm::kAlpha, CollisionForm::kFaces}) {
+    CollisionConstraintOptions o;
+    o.form = form;
+    const auto c = MakeCollisionConstraint(model, region, 0, o);
+    auto data = c->CreateData();
+    c->Calc(data.get(), x, Eigen::VectorXd(0));
+    const auto* d = static_cast<const CollisionData*>(data.get());
+    EXPECT_TRUE(d->used_fallback);
+    EXPECT_EQ(d->sdp_failures, 1);
+    EXPECT_TRUE(data->c.allFinite());
+    c->CalcDiff(data.get(), x, Eigen::VectorXd(0));
+    EXPECT_TRUE(data->Cx.allFinite());
+    EXPECT_EQ(d->sdp_failures, 1);  // CalcDiff at the same x reuses the Calc
+    if (form == CollisionForm::kAlpha) {
+      Eigen::Matrix3d R;
+      Eigen::Vector3d p;
+      PoseToRotationTranslation(x, &R, &p);
+      EXPECT_DOUBLE_EQ(data->c[0], model->EvaluateBoundingBoxes(region, R, p).alpha - 1.0);
+    }
+  }
+}
+
+TEST(CollisionConstraint, RejectsBadInput) {
+  std::mt19937 rng(67);
+  const auto model = std::make_shared<const AlphaModel>(LinkShapes(rng), AlphaOptions{});
+  ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 2);
+  CollisionConstraintOptions o;
+  ConvexRegion outside = region;
+  outside.center = Eigen::Vector3d(10, 0, 0);
+  try {
+    MakeCollisionConstraint(model, outside, 0, o);
+    ADD_FAILURE() << "accepted a region that does not contain its centre";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("does not contain its centre"), std::string::npos);
+  }
+  ConvexRegion open = region;
+  open.A = region.A.topRows(5);
+  open.b = region.b.head(5);
+  EXPECT_THROW(MakeCollisionConstraint(model, open, 0, o), std::invalid_argument);
+  o.margin = 1.0;
+  EXPECT_THROW(MakeCollisionConstraint(model, region, 0, o), std::invalid_argument);
+  o.margin = 0.0;
+  o.smoothing = 0.01;  // alpha form has no smoothing
+  EXPECT_THROW(MakeCollisionConstraint(model, region, 0, o), std::invalid_argument);
+  o.form = CollisionForm::kFaces;
+  const auto sos = std::make_shared<const AlphaModel>(
+      std::vector<PlacedShape>{{"l", "t", Shape::Sphere(0.1), Eigen::Isometry3d::Identity()}},
+      ParseAlphaMethod("sos-csdp"));
+  EXPECT_THROW(MakeCollisionConstraint(sos, region, 0, o), std::invalid_argument);
+  EXPECT_THROW(MakeCollisionConstraint(nullptr, region, 0, {}), std::invalid_argument);
+  EXPECT_THROW(MakeCollisionConstraint(model, region, -1, {}), std::invalid_argument);
+  EXPECT_EQ(ParseCollisionForm("faces"), CollisionForm::kFaces);
+  EXPECT_THROW(ParseCollisionForm("alpha-smooth"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace spatialchain
