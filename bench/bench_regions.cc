@@ -122,7 +122,7 @@ void BM_RegionsAllLinks(benchmark::State& state) {
   RegionBuilder builder(options);
   std::vector<Region> regions;
   std::size_t i = 0;
-  double planes = 0, points = 0, usable = 0, links = 0, facets = 0;
+  double planes = 0, points = 0, usable = 0, links = 0, facets = 0, volume = 0;
   for (auto _ : state) {
     const Spot& spot = scene.spots[i++ % scene.spots.size()];
     builder.BuildAll(*spot.tree, spot.seeds, &regions);
@@ -132,6 +132,7 @@ void BM_RegionsAllLinks(benchmark::State& state) {
       points += r.cloud_points;
       facets += static_cast<double>(r.A.rows());
       usable += r.usable();
+      volume += r.volume;
       links += 1;
     }
   }
@@ -140,6 +141,7 @@ void BM_RegionsAllLinks(benchmark::State& state) {
   state.counters["planes/link"] = planes / links;
   state.counters["facets/link"] = facets / links;
   state.counters["usable"] = usable / links;
+  state.counters["m3/link"] = volume / links;
   state.SetLabel(std::string(ToString(options.method)) + ", threads " +
                  std::to_string(options.threads) +
                  (state.range(2) == 0 ? ", 0.7 cubes/m2" : ", 2 cubes/m2 (stress)"));
@@ -160,14 +162,16 @@ void BM_PerceptionCropAndTree(benchmark::State& state) {
   KdTreeCloud tree;
   PointCloud cropped;
   std::size_t i = 0;
+  double points = 0;
   for (auto _ : state) {
     const Spot& spot = scene.spots[i++ % scene.spots.size()];
     CropToSphere(scene.cloud, spot.base, kPerceptionRadius, &cropped);
     tree.Rebuild(cropped);
     benchmark::DoNotOptimize(tree.size());
+    points += tree.size();
   }
   state.counters["forest_pts"] = static_cast<double>(scene.cloud.cols());
-  state.counters["sphere_pts"] = static_cast<double>(tree.size());
+  state.counters["sphere_pts"] = points / static_cast<double>(i);
 }
 BENCHMARK(BM_PerceptionCropAndTree)->Unit(benchmark::kMicrosecond);
 
