@@ -45,8 +45,8 @@ struct BackwardStageInput {
 };
 
 template <int ND, int NDN, int NU>
-BackwardStatus BackwardStage(const BackwardStageInput& in, BackwardStageData* s,
-                             BoxQpWorkspace* qp, Eigen::VectorXd* col, double* dv1, double* dv2) {
+BackwardStatus BackwardStage(const BackwardStageInput& in, BackwardStageData* s, BoxQpWorkspace* qp,
+                             Eigen::VectorXd* col, double* dv1, double* dv2) {
   using Eigen::Map;
   using Eigen::Matrix;
   const int nd = static_cast<int>(in.Fx->cols());

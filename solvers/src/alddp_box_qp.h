@@ -16,11 +16,11 @@ void CholeskySolveInPlace(const Eigen::Ref<const Eigen::MatrixXd>& l, int n,
                           Eigen::Ref<Eigen::VectorXd> b);
 
 enum class BoxQpStatus {
-  kConverged,           // projected gradient below tolerance on the free set
-  kAllClamped,          // every variable at a bound with the gradient pointing out
-  kSmallImprovement,    // relative improvement below tolerance
-  kNoDescent,           // Newton direction is not a descent direction (numerical limit)
-  kLineSearchFailed,    // projected line search did not find a decrease
+  kConverged,         // projected gradient below tolerance on the free set
+  kAllClamped,        // every variable at a bound with the gradient pointing out
+  kSmallImprovement,  // relative improvement below tolerance
+  kNoDescent,         // Newton direction is not a descent direction (numerical limit)
+  kLineSearchFailed,  // projected line search did not find a decrease
   kMaxIterations,
   kNotPositiveDefinite  // free block of H is not positive definite
 };
@@ -28,7 +28,7 @@ enum class BoxQpStatus {
 struct BoxQpWorkspace {
   explicit BoxQpWorkspace(int n_max);
   int n_max;
-  Eigen::MatrixXd chol;      // Cholesky factor of H_ff (top-left num_free block)
+  Eigen::MatrixXd chol;  // Cholesky factor of H_ff (top-left num_free block)
   Eigen::VectorXd grad, search, xc, rhs;
   Eigen::VectorXi free_index;  // first num_free entries: indices of the free variables
   Eigen::VectorXi clamped, old_clamped;
@@ -47,8 +47,6 @@ BoxQpStatus SolveBoxQp(const Eigen::Ref<const Eigen::MatrixXd>& h,
                        const Eigen::Ref<const Eigen::VectorXd>& hi, Eigen::Ref<Eigen::VectorXd> x,
                        BoxQpWorkspace* ws, int max_iterations = 100);
 
-inline bool BoxQpSucceeded(BoxQpStatus s) {
-  return s != BoxQpStatus::kNotPositiveDefinite;
-}
+inline bool BoxQpSucceeded(BoxQpStatus s) { return s != BoxQpStatus::kNotPositiveDefinite; }
 
 }  // namespace spatialchain::internal

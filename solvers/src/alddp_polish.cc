@@ -6,8 +6,7 @@
 
 namespace spatialchain::internal {
 
-PolishWorkspace::PolishWorkspace(const StagewiseProblem& p)
-    : nt_(p.nu_total()), nc_(p.nc_total()) {
+PolishWorkspace::PolishWorkspace(const StagewiseProblem& p) : nt_(p.nu_total()), nc_(p.nc_total()) {
   const int n = p.num_stages();
   int ndx_max = 0;
   for (int k = 0; k <= n; ++k) {
@@ -115,11 +114,11 @@ void PolishWorkspace::Condense(const StagewiseProblem& p, const ProblemData& d) 
     const int ndx = p.state_space(k).ndx();
     const int nu = k < n ? p.nu(k) : 0;
     if (ndx == 6) {
-      CondenseKnot<6>(sd, ndx, m, nu, p.nc(k), p.constraint_offset(k), k < n, sens_[k], &tmp_,
-                      &H_, &g_, &J_);
+      CondenseKnot<6>(sd, ndx, m, nu, p.nc(k), p.constraint_offset(k), k < n, sens_[k], &tmp_, &H_,
+                      &g_, &J_);
     } else {
-      CondenseKnot<Eigen::Dynamic>(sd, ndx, m, nu, p.nc(k), p.constraint_offset(k), k < n,
-                                   sens_[k], &tmp_, &H_, &g_, &J_);
+      CondenseKnot<Eigen::Dynamic>(sd, ndx, m, nu, p.nc(k), p.constraint_offset(k), k < n, sens_[k],
+                                   &tmp_, &H_, &g_, &J_);
     }
   }
   for (int j = 0; j < nt_; ++j) {

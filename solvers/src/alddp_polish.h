@@ -48,12 +48,12 @@ class PolishWorkspace {
   const Eigen::MatrixXd& J() const { return J_; }
   const Eigen::VectorXd& g() const { return g_; }
 
-  Eigen::VectorXi fixed;          // per control
-  Eigen::VectorXi active_row;     // per constraint row
-  Eigen::VectorXd delta;          // per control
-  Eigen::VectorXd row_multiplier; // per constraint row
+  Eigen::VectorXi fixed;                // per control
+  Eigen::VectorXi active_row;           // per constraint row
+  Eigen::VectorXd delta;                // per control
+  Eigen::VectorXd row_multiplier;       // per constraint row
   Eigen::VectorXd lagrangian_gradient;  // per control
-  Eigen::VectorXd backup_us;      // per control (state kept by the caller)
+  Eigen::VectorXd backup_us;            // per control (state kept by the caller)
 
  private:
   int nt_, nc_;

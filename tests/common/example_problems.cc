@@ -97,11 +97,14 @@ ChainModels MakeChainModels() {
   m.dyn.push_back(PoseStepDynamics::Prismatic(id, Eigen::Vector3d::UnitY(), dt));
   m.dyn.push_back(PoseStepDynamics::Revolute(id, Eigen::Vector3d::UnitZ(), dt));
   const Eigen::Isometry3d mount = Origin(0.2625, 0, 0.2745, 0, 0, 0);
-  const Eigen::Isometry3d joints[6] = {
-      Origin(0, 0, 0.15643, -kPi, 0, 0),          Origin(0, 0.005375, -0.12838, kPi / 2, 0, 0),
-      Origin(0, -0.41, 0, kPi, 0, 0),             Origin(0, 0.20843, -0.006375, kPi / 2, 0, 0),
-      Origin(0, -0.000175, -0.10593, -kPi / 2, 0, 0), Origin(0, 0.10593, -0.000175, kPi / 2, 0, 0)};
-  const double theta[6] = {0.3, 0.6, 2.0, -0.4, 1.1, 0.2};  // measured angles, away from singularity
+  const Eigen::Isometry3d joints[6] = {Origin(0, 0, 0.15643, -kPi, 0, 0),
+                                       Origin(0, 0.005375, -0.12838, kPi / 2, 0, 0),
+                                       Origin(0, -0.41, 0, kPi, 0, 0),
+                                       Origin(0, 0.20843, -0.006375, kPi / 2, 0, 0),
+                                       Origin(0, -0.000175, -0.10593, -kPi / 2, 0, 0),
+                                       Origin(0, 0.10593, -0.000175, kPi / 2, 0, 0)};
+  const double theta[6] = {0.3,  0.6, 2.0,
+                           -0.4, 1.1, 0.2};  // measured angles, away from singularity
   for (int i = 0; i < 6; ++i) {
     const Eigen::Isometry3d t = (i == 0 ? mount * joints[0] : joints[i]) * RotZ(theta[i]);
     m.dyn.push_back(PoseStepDynamics::Revolute(t, Eigen::Vector3d::UnitZ(), dt));
@@ -113,7 +116,9 @@ ChainModels MakeChainModels() {
 }
 
 // Controls from which the reach targets are generated (inside the speed limits).
-Eigen::VectorXd ChainReachControls() { return Vec({0.3, -0.2, 0.4, 0.5, -0.6, 0.7, 0.4, -0.8, 0.6}); }
+Eigen::VectorXd ChainReachControls() {
+  return Vec({0.3, -0.2, 0.4, 0.5, -0.6, 0.7, 0.4, -0.8, 0.6});
+}
 
 struct ChainSpec {
   Eigen::VectorXd target;
@@ -153,8 +158,8 @@ std::shared_ptr<const StagewiseProblem> MakeChainProblem(const ChainModels& m,
 
 // Half-space at knot k letting it move only `fraction` of the way from p(u=0) towards p(u*).
 std::shared_ptr<const ConstraintModel> BlockingPlane(const std::vector<Eigen::VectorXd>& xs0,
-                                                     const std::vector<Eigen::VectorXd>& xs1,
-                                                     int k, double fraction, int nu,
+                                                     const std::vector<Eigen::VectorXd>& xs1, int k,
+                                                     double fraction, int nu,
                                                      const std::string& name) {
   const Eigen::Vector3d d = xs1[k].head<3>() - xs0[k].head<3>();
   const Eigen::Vector3d nrm = d.normalized();
@@ -273,8 +278,8 @@ std::shared_ptr<const StagewiseProblem> MakeDoubleIntegrator(bool infeasible) {
     s.dynamics = dyn;
     s.costs.push_back({"effort", std::make_shared<ControlResidual>(space, Eigen::VectorXd::Zero(2)),
                        Eigen::VectorXd::Constant(2, 0.1)});
-    s.costs.push_back({"track", std::make_shared<StateResidual>(space, goal, 2),
-                       Vec({1.0, 1.0, 0.0, 0.0})});
+    s.costs.push_back(
+        {"track", std::make_shared<StateResidual>(space, goal, 2), Vec({1.0, 1.0, 0.0, 0.0})});
     if (k > 0) s.constraints.push_back(con);
     s.u_lower = Vec({-1.0, -1.0});
     s.u_upper = Vec({1.0, 1.0});
@@ -329,14 +334,15 @@ ExampleProblem MixedSpaces() {
     br(2, 2) = 1.0;
     dyn.push_back(std::make_shared<PoseStepDynamics>(Origin(0.1, 0, 0.2, 0, 0, 0), bt, br, dt));
   }
-  dyn.push_back(PoseStepDynamics::Revolute(Origin(0, 0, 0.3, 0.3, 0, 0), Eigen::Vector3d::UnitY(), dt));
-  dyn.push_back(PoseStepDynamics::Prismatic(Origin(0.3, 0, 0, 0, 0.2, 0), Eigen::Vector3d::UnitZ(), dt));
+  dyn.push_back(
+      PoseStepDynamics::Revolute(Origin(0, 0, 0.3, 0.3, 0, 0), Eigen::Vector3d::UnitY(), dt));
+  dyn.push_back(
+      PoseStepDynamics::Prismatic(Origin(0.3, 0, 0, 0, 0.2, 0), Eigen::Vector3d::UnitZ(), dt));
   dyn.push_back(std::make_shared<PoseStepDynamics>(Origin(0, 0, 0.25, 0, 0, 0.4),
                                                    Eigen::Matrix3Xd::Zero(3, 3),
                                                    Eigen::Matrix3Xd::Identity(3, 3), dt));
-  dyn.push_back(std::make_shared<PoseStepDynamics>(Origin(0.12, 0, 0, 0, 0, 0),
-                                                   Eigen::Matrix3Xd::Zero(3, 0),
-                                                   Eigen::Matrix3Xd::Zero(3, 0), dt));
+  dyn.push_back(std::make_shared<PoseStepDynamics>(
+      Origin(0.12, 0, 0, 0, 0, 0), Eigen::Matrix3Xd::Zero(3, 0), Eigen::Matrix3Xd::Zero(3, 0), dt));
   {
     Eigen::Matrix3Xd br = Eigen::Matrix3Xd::Zero(3, 2);
     br(0, 0) = br(1, 1) = 1.0;
@@ -577,9 +583,14 @@ Eigen::VectorXd PoseVector(const Eigen::Isometry3d& t) {
 
 // ------------------------------------------------------------------------------ lists
 std::vector<ExampleProblem> GenericExampleProblems() {
-  return {ChainReach(),       ChainBounds(),      ChainHalfSpaces(),
-          ChainInfeasibleStart(), ChainOutOfReach(), DoubleIntegrator(),
-          DoubleIntegratorInfeasible(), MixedSpaces()};
+  return {ChainReach(),
+          ChainBounds(),
+          ChainHalfSpaces(),
+          ChainInfeasibleStart(),
+          ChainOutOfReach(),
+          DoubleIntegrator(),
+          DoubleIntegratorInfeasible(),
+          MixedSpaces()};
 }
 
 ExampleProblem GenericExampleProblem(const std::string& name) {

@@ -58,8 +58,9 @@ TEST_P(ExampleModels, JacobiansMatchFiniteDifferences) {
       const StateSpace& s = p.state_space(k);
       const Eigen::VectorXd x = Perturb(s, data.xs[k], 0.3, &rng);
       const int nu = k < p.num_stages() ? p.nu(k) : 0;
-      const Eigen::VectorXd u = k < p.num_stages() ? Eigen::VectorXd(us.segment(p.control_offset(k), nu))
-                                                   : Eigen::VectorXd();
+      const Eigen::VectorXd u = k < p.num_stages()
+                                    ? Eigen::VectorXd(us.segment(p.control_offset(k), nu))
+                                    : Eigen::VectorXd();
       // Generic FD of a function g(x, u) with values in space `out` (or R^m when null).
       auto check = [&](auto eval, const StateSpace* out, const Eigen::MatrixXd& jx,
                        const Eigen::MatrixXd& ju, const std::string& what) {
@@ -78,8 +79,8 @@ TEST_P(ExampleModels, JacobiansMatchFiniteDifferences) {
           s.Integrate(x, -e, xm);
           const Eigen::VectorXd fd = (diff(g0, eval(xp, u)) - diff(g0, eval(xm, u))) / (2 * kStep);
           EXPECT_LT((fd - jx.col(j)).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + fd.norm()))
-              << ex.name << " knot " << k << " " << what << " d/dx col " << j << "\nfd " << fd.transpose()
-              << "\nan " << jx.col(j).transpose();
+              << ex.name << " knot " << k << " " << what << " d/dx col " << j << "\nfd "
+              << fd.transpose() << "\nan " << jx.col(j).transpose();
         }
         for (int j = 0; j < nu; ++j) {
           Eigen::VectorXd up = u, um = u;
@@ -87,8 +88,8 @@ TEST_P(ExampleModels, JacobiansMatchFiniteDifferences) {
           um[j] -= kStep;
           const Eigen::VectorXd fd = (diff(g0, eval(x, up)) - diff(g0, eval(x, um))) / (2 * kStep);
           EXPECT_LT((fd - ju.col(j)).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + fd.norm()))
-              << ex.name << " knot " << k << " " << what << " d/du col " << j << "\nfd " << fd.transpose()
-              << "\nan " << ju.col(j).transpose();
+              << ex.name << " knot " << k << " " << what << " d/du col " << j << "\nfd "
+              << fd.transpose() << "\nan " << ju.col(j).transpose();
         }
       };
       if (k < p.num_stages()) {
@@ -136,7 +137,8 @@ INSTANTIATE_TEST_SUITE_P(Generic, ExampleModels, ::testing::ValuesIn(GenericExam
 
 TEST(ExampleProblems, NamesAreUniqueAndLookupWorks) {
   std::set<std::string> names;
-  for (const auto& ex : GenericExampleProblems()) EXPECT_TRUE(names.insert(ex.name).second) << ex.name;
+  for (const auto& ex : GenericExampleProblems())
+    EXPECT_TRUE(names.insert(ex.name).second) << ex.name;
   EXPECT_EQ(GenericExampleProblem("double_integrator").name, "double_integrator");
   EXPECT_THROW(GenericExampleProblem("nope"), std::invalid_argument);
 }

@@ -339,9 +339,9 @@ TEST(Alddp, NanInTheProblemIsANumericalFailure) {
     bool value, jacobian, constraint;
     const char* expect;
   };
-  for (const Case& c : {Case{true, false, false, "initial rollout"},
-                        Case{false, true, false, "non-finite"},
-                        Case{false, false, true, "initial rollout"}}) {
+  for (const Case& c :
+       {Case{true, false, false, "initial rollout"}, Case{false, true, false, "non-finite"},
+        Case{false, false, true, "initial rollout"}}) {
     const StagewiseProblem p =
         ScalarProblem(std::make_shared<NanDynamics>(c.value, c.jacobian), c.constraint);
     const SolveResult r = Alddp()->Solve(p, Eigen::VectorXd::Constant(2, 0.5), SolverOptions());

@@ -76,7 +76,8 @@ TEST_P(AllBackends, AgreeOrDeclineWithAReason) {
     const SolveStatus s = run.result.status;
     run.declined = s == SolveStatus::kUnsupported || s == SolveStatus::kUnavailable;
     if (run.declined) {
-      EXPECT_FALSE(run.result.message.empty()) << id << " declined " << ex.name << " without a reason";
+      EXPECT_FALSE(run.result.message.empty())
+          << id << " declined " << ex.name << " without a reason";
       if (s == SolveStatus::kUnavailable) {
         EXPECT_FALSE(solver->available()) << id;
       }

@@ -71,8 +71,8 @@ TEST(Solve, RejectsAnInitialGuessOfTheWrongSize) {
 
 TEST(Solve, RejectsANonFiniteInitialGuess) {
   const ExampleProblem ex = GenericExampleProblem("chain9_reach");
-  for (const double bad : {std::numeric_limits<double>::quiet_NaN(),
-                           std::numeric_limits<double>::infinity()}) {
+  for (const double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
     Eigen::VectorXd guess = ex.initial_guess;
     guess[3] = bad;
     const SolveResult r = MakeSolver("alddp")->Solve(*ex.problem, guess, {});
@@ -191,10 +191,10 @@ TEST(SolverOptions, BackendOptionParsing) {
 
 TEST(SolveStatus, NamesAreDistinct) {
   std::set<std::string> names;
-  for (SolveStatus s : {SolveStatus::kSolved, SolveStatus::kIterationLimit, SolveStatus::kTimeLimit,
-                        SolveStatus::kInfeasible, SolveStatus::kNumericalFailure,
-                        SolveStatus::kUnsupported, SolveStatus::kInvalidInput,
-                        SolveStatus::kUnavailable}) {
+  for (SolveStatus s :
+       {SolveStatus::kSolved, SolveStatus::kIterationLimit, SolveStatus::kTimeLimit,
+        SolveStatus::kInfeasible, SolveStatus::kNumericalFailure, SolveStatus::kUnsupported,
+        SolveStatus::kInvalidInput, SolveStatus::kUnavailable}) {
     EXPECT_TRUE(names.insert(ToString(s)).second) << ToString(s);
   }
   EXPECT_STREQ(ToString(SolveStatus::kSolved), "solved");
