@@ -53,8 +53,8 @@ Shape NonConvexQuartic() {
   const Polynomial X = Polynomial::Monomial({1, 0, 0}, 1 / a[0]);
   const Polynomial Y = Polynomial::Monomial({0, 1, 0}, 1 / a[1]);
   const Polynomial Z = Polynomial::Monomial({0, 0, 1}, 1 / a[2]);
-  const Polynomial f = Polynomial::Constant(1) - X.Pow(4) - Y.Pow(4) - Z.Pow(4) +
-                       1.5 * X.Pow(2) * Y.Pow(2);
+  const Polynomial f =
+      Polynomial::Constant(1) - X.Pow(4) - Y.Pow(4) - Z.Pow(4) + 1.5 * X.Pow(2) * Y.Pow(2);
   return Shape::PolynomialSet({f.ToTerms()}, Eigen::Vector3d(1.5 * a[0], 1.5 * a[1], a[2]));
 }
 
@@ -68,9 +68,9 @@ const std::vector<ShapeCase>& Cases() {
   static const std::vector<ShapeCase> cases = [] {
     Eigen::Matrix3Xd v(3, 8);
     for (int k = 0; k < 8; ++k) {
-      v.col(k) = Eigen::Vector3d((k & 1) ? 0.1 : -0.1, (k & 2) ? 0.05 : -0.05,
-                                 (k & 4) ? 0.2 : -0.2) *
-                 (1.0 + 0.1 * k / 8.0);
+      v.col(k) =
+          Eigen::Vector3d((k & 1) ? 0.1 : -0.1, (k & 2) ? 0.05 : -0.05, (k & 4) ? 0.2 : -0.2) *
+          (1.0 + 0.1 * k / 8.0);
     }
     return std::vector<ShapeCase>{
         {"box", Shape::Box({0.1, 0.05, 0.2}), 0},
@@ -116,9 +116,19 @@ void BM_AlphaSos(benchmark::State& state, const std::string& backend) {
                  std::to_string(region.num_faces()) + " SDPs");
 }
 BENCHMARK_CAPTURE(BM_AlphaSos, csdp, std::string("csdp"))
-    ->Arg(0)->Arg(4)->Arg(5)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
+    ->Arg(0)
+    ->Arg(4)
+    ->Arg(5)
+    ->Arg(6)
+    ->Arg(7)
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_AlphaSos, dsdp, std::string("dsdp"))
-    ->Arg(0)->Arg(4)->Arg(5)->Arg(6)->Arg(7)->Unit(benchmark::kMillisecond);
+    ->Arg(0)
+    ->Arg(4)
+    ->Arg(5)
+    ->Arg(6)
+    ->Arg(7)
+    ->Unit(benchmark::kMillisecond);
 
 // One Calc + CalcDiff of the closed-form constraints for a link with two shapes.
 void BM_CollisionConstraint(benchmark::State& state) {

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "spatialchain/apps/command.h"
@@ -59,8 +59,8 @@ Eigen::VectorXd ParsePose(const std::string& text, const std::string& option) {
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(v.data(), 7);
   const double n = x.tail<4>().norm();
   if (std::abs(n - 1.0) > 1e-3) {
-    throw UsageError(fmt::format("{}: expected a unit quaternion qx,qy,qz,qw, got norm {:.6g}",
-                                 option, n));
+    throw UsageError(
+        fmt::format("{}: expected a unit quaternion qx,qy,qz,qw, got norm {:.6g}", option, n));
   }
   x.tail<4>() /= n;
   return x;
@@ -84,13 +84,11 @@ ConvexRegion ReadRegion(const std::string& path) {
     const Eigen::MatrixXd A = json_io::MatrixFromJson(j["A"], "A");
     const Eigen::VectorXd b = json_io::VectorFromJson(j["b"], "b");
     if (A.cols() != 3) {
-      throw std::invalid_argument("A: expected rows of 3 numbers, got " +
-                                  std::to_string(A.cols()));
+      throw std::invalid_argument("A: expected rows of 3 numbers, got " + std::to_string(A.cols()));
     }
     if (A.rows() != b.size()) {
       throw std::invalid_argument("expected as many entries in b as rows in A (" +
-                                  std::to_string(A.rows()) + "), got " +
-                                  std::to_string(b.size()));
+                                  std::to_string(A.rows()) + "), got " + std::to_string(b.size()));
     }
     if (j.contains("center")) {
       const Eigen::VectorXd c = json_io::VectorFromJson(j["center"], "center");
@@ -144,8 +142,8 @@ void Run(const AlphaArgs& a) {
   PlacedShape placed{"link", "--shape", shape, Eigen::Isometry3d::Identity()};
   if (!a.origin.empty()) {
     const Eigen::VectorXd o = ParsePose(a.origin, "--shape-origin");
-    placed.origin = Eigen::Translation3d(o.head<3>()) *
-                    Eigen::Quaterniond(o[6], o[3], o[4], o[5]).normalized();
+    placed.origin =
+        Eigen::Translation3d(o.head<3>()) * Eigen::Quaterniond(o[6], o[3], o[4], o[5]).normalized();
   }
   const ConvexRegion region = ReadRegion(a.region);
   const Eigen::VectorXd pose = ParsePose(a.pose, "--pose");
@@ -210,9 +208,10 @@ void Run(const AlphaArgs& a) {
                                r.result.alpha, r.result.active_face,
                                AlphaStatusName(r.result.status), r.us);
       const auto& g = r.result.gradient;
-      std::cout << fmt::format("  gradient dp ({:+.6f}, {:+.6f}, {:+.6f})  dtheta ({:+.6f}, "
-                               "{:+.6f}, {:+.6f})\n",
-                               g[0], g[1], g[2], g[3], g[4], g[5]);
+      std::cout << fmt::format(
+          "  gradient dp ({:+.6f}, {:+.6f}, {:+.6f})  dtheta ({:+.6f}, "
+          "{:+.6f}, {:+.6f})\n",
+          g[0], g[1], g[2], g[3], g[4], g[5]);
       if (!r.result.message.empty()) std::cout << "  " << r.result.message << "\n";
     }
   }

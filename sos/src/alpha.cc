@@ -33,15 +33,17 @@ std::string AlphaMethodName(const AlphaOptions& options) {
 
 const char* AlphaStatusName(AlphaStatus s) {
   switch (s) {
-    case AlphaStatus::kOk: return "ok";
-    case AlphaStatus::kReducedAccuracy: return "reduced_accuracy";
-    case AlphaStatus::kSdpFailed: return "sdp_failed";
+    case AlphaStatus::kOk:
+      return "ok";
+    case AlphaStatus::kReducedAccuracy:
+      return "reduced_accuracy";
+    case AlphaStatus::kSdpFailed:
+      return "sdp_failed";
   }
   return "?";
 }
 
-void PoseToRotationTranslation(const ConstVectorRef& pose, Eigen::Matrix3d* R,
-                               Eigen::Vector3d* p) {
+void PoseToRotationTranslation(const ConstVectorRef& pose, Eigen::Matrix3d* R, Eigen::Vector3d* p) {
   *p = pose.head<3>();
   *R = Eigen::Quaterniond(pose[6], pose[3], pose[4], pose[5]).normalized().toRotationMatrix();
 }
@@ -50,11 +52,12 @@ AlphaModel::AlphaModel(std::vector<PlacedShape> shapes, AlphaOptions options)
     : shapes_(std::move(shapes)), options_(std::move(options)) {
   std::string why;
   if (!options_.IsValid(&why)) throw std::invalid_argument(why);
-  if (shapes_.empty()) throw std::invalid_argument("AlphaModel: expected at least one shape, got 0");
+  if (shapes_.empty())
+    throw std::invalid_argument("AlphaModel: expected at least one shape, got 0");
   for (std::size_t s = 0; s < shapes_.size(); ++s) {
     const Shape& shape = shapes_[s].shape;
-    const std::string name = "AlphaModel: shape " + std::to_string(s) + " (" +
-                             ShapeKindName(shape.kind()) + ")";
+    const std::string name =
+        "AlphaModel: shape " + std::to_string(s) + " (" + ShapeKindName(shape.kind()) + ")";
     if (!shapes_[s].origin.matrix().allFinite()) {
       throw std::invalid_argument(name + ": expected a finite origin");
     }
@@ -65,18 +68,21 @@ AlphaModel::AlphaModel(std::vector<PlacedShape> shapes, AlphaOptions options)
     boxes_.push_back(box);
     if (options_.method == AlphaMethod::kClosedForm) {
       if (!shape.IsConvex()) {
-        throw std::invalid_argument(name + ": the closed form needs a convex shape with a support "
+        throw std::invalid_argument(name +
+                                    ": the closed form needs a convex shape with a support "
                                     "function; use the SOS method for polynomial sets");
       }
       programs_.push_back(nullptr);
       continue;
     }
     if (shape.polynomial_inequalities().empty()) {
-      throw std::invalid_argument(name + ": expected a polynomial description for the SOS method, "
+      throw std::invalid_argument(name +
+                                  ": expected a polynomial description for the SOS method, "
                                   "got none (use the closed form)");
     }
     std::vector<Polynomial> f;
-    for (const auto& terms : shape.polynomial_inequalities()) f.push_back(Polynomial::FromTerms(terms));
+    for (const auto& terms : shape.polynomial_inequalities())
+      f.push_back(Polynomial::FromTerms(terms));
     programs_.push_back(std::make_shared<const PutinarProgram>(std::move(f), bb, options_.sos));
   }
 }
@@ -170,8 +176,7 @@ AlphaResult AlphaModel::Evaluate(const ConvexRegion& region, const ConstVectorRe
   return Evaluate(region, R, p);
 }
 
-AlphaResult AlphaModel::EvaluateBoundingBoxes(const ConvexRegion& region,
-                                              const Eigen::Matrix3d& R,
+AlphaResult AlphaModel::EvaluateBoundingBoxes(const ConvexRegion& region, const Eigen::Matrix3d& R,
                                               const Eigen::Vector3d& p) const {
   return ClosedForm(boxes_, region, R, p);
 }

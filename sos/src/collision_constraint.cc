@@ -202,9 +202,9 @@ void FacesCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVe
   data->Cu.setZero();
 }
 
-std::shared_ptr<ConstraintModel> MakeCollisionConstraint(std::shared_ptr<const AlphaModel> model,
-                                                         ConvexRegion region, int nu,
-                                                         const CollisionConstraintOptions& options) {
+std::shared_ptr<ConstraintModel> MakeCollisionConstraint(
+    std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
+    const CollisionConstraintOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("MakeCollisionConstraint: " + why);
   if (options.form == CollisionForm::kAlpha) {

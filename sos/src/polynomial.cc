@@ -95,9 +95,9 @@ Polynomial3Terms Polynomial::ToTerms() const {
 
 void Polynomial::AddTerm(const Exponent3& e, double c) {
   if (c == 0.0) return;
-  auto it = std::lower_bound(terms_.begin(), terms_.end(), e, [](const Term& t, const Exponent3& x) {
-    return GradedLexLess(t.exponent, x);
-  });
+  auto it = std::lower_bound(
+      terms_.begin(), terms_.end(), e,
+      [](const Term& t, const Exponent3& x) { return GradedLexLess(t.exponent, x); });
   if (it != terms_.end() && it->exponent == e) {
     it->coefficient += c;
     if (it->coefficient == 0.0) terms_.erase(it);
@@ -106,14 +106,12 @@ void Polynomial::AddTerm(const Exponent3& e, double c) {
   }
 }
 
-int Polynomial::Degree() const {
-  return terms_.empty() ? -1 : TotalDegree(terms_.back().exponent);
-}
+int Polynomial::Degree() const { return terms_.empty() ? -1 : TotalDegree(terms_.back().exponent); }
 
 double Polynomial::Coefficient(const Exponent3& e) const {
-  auto it = std::lower_bound(terms_.begin(), terms_.end(), e, [](const Term& t, const Exponent3& x) {
-    return GradedLexLess(t.exponent, x);
-  });
+  auto it = std::lower_bound(
+      terms_.begin(), terms_.end(), e,
+      [](const Term& t, const Exponent3& x) { return GradedLexLess(t.exponent, x); });
   return (it != terms_.end() && it->exponent == e) ? it->coefficient : 0.0;
 }
 
@@ -196,7 +194,8 @@ bool Polynomial::operator==(const Polynomial& o) const {
 }
 
 Polynomial Polynomial::Pow(int n) const {
-  if (n < 0) throw std::invalid_argument("Polynomial::Pow: expected n >= 0, got " + std::to_string(n));
+  if (n < 0)
+    throw std::invalid_argument("Polynomial::Pow: expected n >= 0, got " + std::to_string(n));
   Polynomial result = Constant(1.0);
   Polynomial base = *this;
   while (n > 0) {
@@ -222,8 +221,8 @@ Polynomial Polynomial::Substitute(const Eigen::Matrix3d& m, const Eigen::Vector3
   }
   Polynomial out;
   for (const auto& term : terms_) {
-    out += term.coefficient *
-           (powers[0][term.exponent[0]] * powers[1][term.exponent[1]] * powers[2][term.exponent[2]]);
+    out += term.coefficient * (powers[0][term.exponent[0]] * powers[1][term.exponent[1]] *
+                               powers[2][term.exponent[2]]);
   }
   return out;
 }
@@ -234,8 +233,10 @@ std::string Polynomial::ToString() const {
   os.precision(10);
   bool first = true;
   for (const auto& t : terms_) {
-    if (!first) os << (t.coefficient < 0 ? " - " : " + ");
-    else if (t.coefficient < 0) os << "-";
+    if (!first)
+      os << (t.coefficient < 0 ? " - " : " + ");
+    else if (t.coefficient < 0)
+      os << "-";
     first = false;
     const double c = std::abs(t.coefficient);
     const bool constant = TotalDegree(t.exponent) == 0;

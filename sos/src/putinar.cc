@@ -20,8 +20,8 @@ bool SosOptions::IsValid(std::string* why) const {
   return sdp.IsValid(why);
 }
 
-PutinarProgram::PutinarProgram(std::vector<Polynomial> inequalities,
-                               const Eigen::AlignedBox3d& box, const SosOptions& options)
+PutinarProgram::PutinarProgram(std::vector<Polynomial> inequalities, const Eigen::AlignedBox3d& box,
+                               const SosOptions& options)
     : options_(options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument(why);
@@ -120,9 +120,9 @@ PutinarProgram::PutinarProgram(std::vector<Polynomial> inequalities,
 
 PutinarProgram::Bound PutinarProgram::UpperBound(const Polynomial& target) const {
   if (target.Degree() > degree_) {
-    throw std::invalid_argument("PutinarProgram::UpperBound: expected a target of degree <= " +
-                                std::to_string(degree_) + ", got " +
-                                std::to_string(target.Degree()));
+    throw std::invalid_argument(
+        "PutinarProgram::UpperBound: expected a target of degree <= " + std::to_string(degree_) +
+        ", got " + std::to_string(target.Degree()));
   }
   Bound out;
   const Polynomial scaled = target.Substitute(scale_.asDiagonal(), offset_);

@@ -72,8 +72,7 @@ bool ConvexRegion::IsValid(std::string* why) const {
     if (!(gj > 0.0)) {
       std::ostringstream os;
       os << "region does not contain its centre (" << center.x() << ", " << center.y() << ", "
-         << center.z() << ") strictly: face " << j << " has b - A c = " << gj
-         << ", expected > 0";
+         << center.z() << ") strictly: face " << j << " has b - A c = " << gj << ", expected > 0";
       return Fail(why, os.str());
     }
   }

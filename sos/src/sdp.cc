@@ -26,20 +26,27 @@ int TotalSize(const SdpProblem& problem) {
 
 const char* SdpStatusName(SdpStatus s) {
   switch (s) {
-    case SdpStatus::kOptimal: return "optimal";
-    case SdpStatus::kReducedAccuracy: return "reduced_accuracy";
-    case SdpStatus::kPrimalInfeasible: return "primal_infeasible";
-    case SdpStatus::kDualInfeasible: return "dual_infeasible";
-    case SdpStatus::kIterationLimit: return "iteration_limit";
-    case SdpStatus::kNumericalFailure: return "numerical_failure";
-    case SdpStatus::kInvalidProblem: return "invalid_problem";
+    case SdpStatus::kOptimal:
+      return "optimal";
+    case SdpStatus::kReducedAccuracy:
+      return "reduced_accuracy";
+    case SdpStatus::kPrimalInfeasible:
+      return "primal_infeasible";
+    case SdpStatus::kDualInfeasible:
+      return "dual_infeasible";
+    case SdpStatus::kIterationLimit:
+      return "iteration_limit";
+    case SdpStatus::kNumericalFailure:
+      return "numerical_failure";
+    case SdpStatus::kInvalidProblem:
+      return "invalid_problem";
   }
   return "?";
 }
 
 namespace {
-bool CheckEntries(const SdpProblem& p, const std::vector<SdpEntry>& entries, const std::string& what,
-                  std::string* why) {
+bool CheckEntries(const SdpProblem& p, const std::vector<SdpEntry>& entries,
+                  const std::string& what, std::string* why) {
   std::set<std::tuple<int, int, int>> seen;
   for (const auto& e : entries) {
     std::ostringstream os;
@@ -101,7 +108,8 @@ bool SdpProblem::IsValid(std::string* why) const {
 
 bool SdpOptions::IsValid(std::string* why) const {
   if (!(tolerance > 0.0 && tolerance < 1.0)) {
-    if (why) *why = "SdpOptions.tolerance: expected a value in (0, 1), got " + std::to_string(tolerance);
+    if (why)
+      *why = "SdpOptions.tolerance: expected a value in (0, 1), got " + std::to_string(tolerance);
     return false;
   }
   if (max_iterations < 1) {

@@ -34,8 +34,7 @@ std::size_t Col(int i, int j, int n) {  // zero-based (i, j) in a column-major n
 // Work storage of sdp(), released in the destructor.
 struct Workspace {
   int n = 0, k = 0;
-  blockmatrix work1{}, work2{}, work3{}, bestx{}, bestz{}, cholxinv{}, cholzinv{}, Zi{}, dZ{},
-      dX{};
+  blockmatrix work1{}, work2{}, work3{}, bestx{}, bestz{}, cholxinv{}, cholzinv{}, Zi{}, dZ{}, dX{};
   std::vector<double> besty, wv[8], diagO, rhs, dy, dy1, Fp, O;
   std::vector<sparseblock*> byblocks;
   constraintmatrix fill{nullptr};
@@ -173,17 +172,29 @@ class CsdpSolver final : public SdpSolver {
                 w.cholxinv, w.cholzinv, &pobj, &dobj, w.work1, w.work2, w.work3, w.wv[0].data(),
                 w.wv[1].data(), w.wv[2].data(), w.wv[3].data(), w.wv[4].data(), w.wv[5].data(),
                 w.wv[6].data(), w.wv[7].data(), w.diagO.data(), w.bestx, w.besty.data(), w.bestz,
-                w.Zi, w.O.data(), w.rhs.data(), w.dZ, w.dX, w.dy.data(), w.dy1.data(),
-                w.Fp.data(), /*printlevel=*/0, params);
+                w.Zi, w.O.data(), w.rhs.data(), w.dZ, w.dX, w.dy.data(), w.dy1.data(), w.Fp.data(),
+                /*printlevel=*/0, params);
     }
     result.message = "csdp return code " + std::to_string(ret);
     switch (ret) {
-      case 0: result.status = SdpStatus::kOptimal; break;
-      case 1: result.status = SdpStatus::kPrimalInfeasible; break;
-      case 2: result.status = SdpStatus::kDualInfeasible; break;
-      case 3: result.status = SdpStatus::kReducedAccuracy; break;
-      case 4: result.status = SdpStatus::kIterationLimit; break;
-      default: result.status = SdpStatus::kNumericalFailure; break;
+      case 0:
+        result.status = SdpStatus::kOptimal;
+        break;
+      case 1:
+        result.status = SdpStatus::kPrimalInfeasible;
+        break;
+      case 2:
+        result.status = SdpStatus::kDualInfeasible;
+        break;
+      case 3:
+        result.status = SdpStatus::kReducedAccuracy;
+        break;
+      case 4:
+        result.status = SdpStatus::kIterationLimit;
+        break;
+      default:
+        result.status = SdpStatus::kNumericalFailure;
+        break;
     }
     // CSDP maximises tr(C' X) with C' = -C; its dual variable is -y of our form.
     result.primal_objective = -pobj;
@@ -263,8 +274,10 @@ class CsdpSolver final : public SdpSolver {
         sb->constraintnum = i + 1;
         sb->next = nullptr;
         sb->nextbyblock = nullptr;
-        if (tail) tail->next = sb;
-        else P->constraints[i + 1].blocks = sb;
+        if (tail)
+          tail->next = sb;
+        else
+          P->constraints[i + 1].blocks = sb;
         tail = sb;
       }
     }
@@ -278,8 +291,10 @@ class CsdpSolver final : public SdpSolver {
         const bool dense = p->numentries > 0.25 * p->blocksize && p->numentries > 15;
         p->issparse = (dense && P->C.blocks[p->blocknum].blockcategory != DIAG) ? 0 : 1;
         p->nextbyblock = nullptr;
-        if (last[p->blocknum]) last[p->blocknum]->nextbyblock = p;
-        else w->byblocks[p->blocknum] = p;
+        if (last[p->blocknum])
+          last[p->blocknum]->nextbyblock = p;
+        else
+          w->byblocks[p->blocknum] = p;
         last[p->blocknum] = p;
       }
     }

@@ -71,8 +71,8 @@ class DsdpSolver final : public SdpSolver {
       r.dual_objective /= s;
       r.objective /= s;
       for (std::size_t i = 0; i < f.size(); ++i) r.dual[i] *= f[i] / s;
-      r.message += " (after rescaled retry " + std::to_string(attempt + 1) + "; first: " +
-                   first.message + ")";
+      r.message += " (after rescaled retry " + std::to_string(attempt + 1) +
+                   "; first: " + first.message + ")";
       if (r.status == SdpStatus::kOptimal) return r;
       if (SdpSucceeded(r.status) && !SdpSucceeded(first.status)) first = r;
     }
@@ -150,7 +150,8 @@ class DsdpSolver final : public SdpSolver {
     }
     if (info == 0 && n_lp > 0) {
       info = DSDPCreateLPCone(h.dsdp, &lpcone);
-      if (info == 0) info = LPConeSetData(lpcone, n_lp, lp_ik.data(), lp_rows.data(), lp_vals.data());
+      if (info == 0)
+        info = LPConeSetData(lpcone, n_lp, lp_ik.data(), lp_rows.data(), lp_vals.data());
     }
     if (info == 0) info = DSDPSetGapTolerance(h.dsdp, options_.tolerance);
     if (info == 0) info = DSDPSetPTolerance(h.dsdp, options_.tolerance);

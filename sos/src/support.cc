@@ -29,8 +29,7 @@ inline double SoftAbs(double s, double e, double* ds) {
 double SmoothSupport(const Shape& shape, const Eigen::Vector3d& u, double delta,
                      Eigen::Vector3d* gradient) {
   if (!(delta >= 0.0) || !std::isfinite(delta)) {
-    throw std::invalid_argument("SmoothSupport: expected delta >= 0, got " +
-                                std::to_string(delta));
+    throw std::invalid_argument("SmoothSupport: expected delta >= 0, got " + std::to_string(delta));
   }
   const double n = u.norm();
   Eigen::Vector3d g = Eigen::Vector3d::Zero();
@@ -131,8 +130,8 @@ double PlacedSmoothSupport(const PlacedShape& placed, const Eigen::Vector3d& u_b
   const Eigen::Matrix3d Ro = placed.origin.linear();
   const Eigen::Vector3d po = placed.origin.translation();
   Eigen::Vector3d gs;
-  const double h = SmoothSupport(placed.shape, Ro.transpose() * u_body, delta, &gs) +
-                   u_body.dot(po);
+  const double h =
+      SmoothSupport(placed.shape, Ro.transpose() * u_body, delta, &gs) + u_body.dot(po);
   if (gradient_body) *gradient_body = Ro * gs + po;
   return h;
 }

@@ -14,6 +14,9 @@ namespace {
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// GCC pairs the replaced operator new with free() below and warns; both are ours and match.
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
 void* operator new(std::size_t n) {
   g_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
@@ -33,9 +36,9 @@ TEST(CollisionConstraintAllocation, ClosedFormCalcAndCalcDiffDoNotAllocate) {
   Eigen::Matrix3Xd v(3, 5);
   v << 0.1, -0.1, 0, 0, 0.02, 0, 0.02, 0.1, -0.1, 0.01, 0.01, 0, 0.02, 0.03, 0.15;
   std::vector<PlacedShape> shapes;
-  for (const Shape& s : {Shape::Box({0.1, 0.05, 0.2}), Shape::Ellipsoid({0.1, 0.2, 0.1}),
-                         Shape::Capsule(0.05, 0.2), Shape::Polytope(v),
-                         Shape::Superellipsoid({0.1, 0.1, 0.2}, 4)}) {
+  for (const Shape& s :
+       {Shape::Box({0.1, 0.05, 0.2}), Shape::Ellipsoid({0.1, 0.2, 0.1}), Shape::Capsule(0.05, 0.2),
+        Shape::Polytope(v), Shape::Superellipsoid({0.1, 0.1, 0.2}, 4)}) {
     PlacedShape ps{"l", "t", s, Eigen::Isometry3d::Identity()};
     ps.origin.translation() = 0.03 * test::RandomUnit(rng);
     shapes.push_back(ps);

@@ -19,9 +19,12 @@ Shape TestPolytope() {
 }
 
 std::vector<Shape> ConvexShapes() {
-  return {Shape::Box({0.1, 0.05, 0.2}),       Shape::Sphere(0.07),
-          Shape::Cylinder(0.04, 0.3),         Shape::Capsule(0.05, 0.2),
-          Shape::Ellipsoid({0.1, 0.2, 0.05}), Shape::Superellipsoid({0.1, 0.15, 0.08}, 4),
+  return {Shape::Box({0.1, 0.05, 0.2}),
+          Shape::Sphere(0.07),
+          Shape::Cylinder(0.04, 0.3),
+          Shape::Capsule(0.05, 0.2),
+          Shape::Ellipsoid({0.1, 0.2, 0.05}),
+          Shape::Superellipsoid({0.1, 0.15, 0.08}, 4),
           TestPolytope()};
 }
 
@@ -129,7 +132,8 @@ TEST(ClosedFormAlpha, GradientMatchesFiniteDifferences) {
         if (!AlphaGradientFd(m, region, x, 1e-6, &fd)) continue;
         ++checked;
         EXPECT_LT((r.gradient - fd).norm(), 1e-5 * std::max(1.0, fd.norm()))
-            << r.gradient.transpose() << "\n" << fd.transpose();
+            << r.gradient.transpose() << "\n"
+            << fd.transpose();
       }
     }
   }
@@ -245,8 +249,8 @@ TEST_P(SosAlpha, GradientMatchesFiniteDifferences) {
       Eigen::Matrix<double, 6, 1> fd;
       if (!AlphaGradientFd(m, region, x, 1e-4, &fd)) continue;
       ++checked;
-      EXPECT_LT((r.gradient - fd).norm(), 1e-3 * fd.norm())
-          << r.gradient.transpose() << "\n" << fd.transpose();
+      EXPECT_LT((r.gradient - fd).norm(), 1e-3 * fd.norm()) << r.gradient.transpose() << "\n"
+                                                            << fd.transpose();
     }
   }
   EXPECT_GE(checked, poses + 1);
@@ -273,9 +277,9 @@ TEST(AlphaModel, RejectsWhatItCannotCompute) {
   EXPECT_EQ(AlphaMethodName(ParseAlphaMethod("closed")), "closed");
   const AlphaModel m({capsule}, {});
   std::mt19937 rng(1);
-  EXPECT_THROW(m.Evaluate(test::RandomRegion(rng, Eigen::Vector3d::Zero(), 0),
-                          Eigen::VectorXd::Zero(6)),
-               std::invalid_argument);
+  EXPECT_THROW(
+      m.Evaluate(test::RandomRegion(rng, Eigen::Vector3d::Zero(), 0), Eigen::VectorXd::Zero(6)),
+      std::invalid_argument);
 }
 
 TEST(AlphaModel, FailedSdpGivesAStatus) {
@@ -287,8 +291,8 @@ TEST(AlphaModel, FailedSdpGivesAStatus) {
     const AlphaModel m({{"l", "t", open, Eigen::Isometry3d::Identity()}}, ParseAlphaMethod(method));
     std::mt19937 rng(57);
     const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 0);
-    const AlphaResult r = m.Evaluate(region, test::PoseVector(Eigen::Vector3d::Zero(),
-                                                              Eigen::Quaterniond::Identity()));
+    const AlphaResult r = m.Evaluate(
+        region, test::PoseVector(Eigen::Vector3d::Zero(), Eigen::Quaterniond::Identity()));
     EXPECT_EQ(r.status, AlphaStatus::kSdpFailed) << method;
     EXPECT_TRUE(std::isnan(r.alpha));
     EXPECT_NE(r.message.find("SDP"), std::string::npos) << r.message;

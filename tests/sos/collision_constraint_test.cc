@@ -146,8 +146,8 @@ TEST(CollisionConstraint, FacesRowIsTheSignedDistanceOfTheFarthestPoint) {
   std::mt19937 rng(63);
   PlacedShape ps{"l", "t", Shape::Sphere(0.1), Eigen::Isometry3d::Identity()};
   ps.origin.translation() = Eigen::Vector3d(0.05, 0, 0);
-  const auto model = std::make_shared<const AlphaModel>(std::vector<PlacedShape>{ps},
-                                                        AlphaOptions{});
+  const auto model =
+      std::make_shared<const AlphaModel>(std::vector<PlacedShape>{ps}, AlphaOptions{});
   const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 3);
   CollisionConstraintOptions o;
   o.form = CollisionForm::kFaces;
@@ -217,8 +217,8 @@ TEST(CollisionConstraint, FailedSdpFallsBackToTheBoundingBox) {
       ParseAlphaMethod("sos-csdp"));
   std::mt19937 rng(66);
   const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 0);
-  const Eigen::VectorXd x = test::PoseVector(Eigen::Vector3d(0.01, 0, 0),
-                                             Eigen::Quaterniond::Identity());
+  const Eigen::VectorXd x =
+      test::PoseVector(Eigen::Vector3d(0.01, 0, 0), Eigen::Quaterniond::Identity());
   for (CollisionForm form : {CollisionForm::kAlpha, CollisionForm::kFaces}) {
     CollisionConstraintOptions o;
     o.form = form;

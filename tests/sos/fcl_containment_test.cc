@@ -40,13 +40,20 @@ std::shared_ptr<fcl::CollisionGeometryd> FclOctahedron(const Eigen::Matrix3Xd& v
 
 std::shared_ptr<fcl::CollisionGeometryd> ToFcl(const Shape& s) {
   switch (s.kind()) {
-    case ShapeKind::kBox: return std::make_shared<fcl::Boxd>(2.0 * s.size());
-    case ShapeKind::kSphere: return std::make_shared<fcl::Sphered>(s.radius());
-    case ShapeKind::kCylinder: return std::make_shared<fcl::Cylinderd>(s.radius(), s.length());
-    case ShapeKind::kCapsule: return std::make_shared<fcl::Capsuled>(s.radius(), s.length());
-    case ShapeKind::kEllipsoid: return std::make_shared<fcl::Ellipsoidd>(s.size());
-    case ShapeKind::kPolytope: return FclOctahedron(s.vertices());
-    default: return nullptr;
+    case ShapeKind::kBox:
+      return std::make_shared<fcl::Boxd>(2.0 * s.size());
+    case ShapeKind::kSphere:
+      return std::make_shared<fcl::Sphered>(s.radius());
+    case ShapeKind::kCylinder:
+      return std::make_shared<fcl::Cylinderd>(s.radius(), s.length());
+    case ShapeKind::kCapsule:
+      return std::make_shared<fcl::Capsuled>(s.radius(), s.length());
+    case ShapeKind::kEllipsoid:
+      return std::make_shared<fcl::Ellipsoidd>(s.size());
+    case ShapeKind::kPolytope:
+      return FclOctahedron(s.vertices());
+    default:
+      return nullptr;
   }
 }
 
@@ -107,8 +114,8 @@ TEST(FclContainment, ClosedFormAlphaAgreesWithFcl) {
 
 TEST(FclContainment, SosAlphaAgreesWithFcl) {
   AlphaOptions o = ParseAlphaMethod("sos-csdp");
-  CheckAgainstFcl({Shape::Box({0.1, 0.05, 0.2}), Shape::Ellipsoid({0.15, 0.08, 0.05})}, o, 40,
-                  0.3, 1e-5, 6);
+  CheckAgainstFcl({Shape::Box({0.1, 0.05, 0.2}), Shape::Ellipsoid({0.15, 0.08, 0.05})}, o, 40, 0.3,
+                  1e-5, 6);
 }
 
 }  // namespace

@@ -75,7 +75,8 @@ TEST(Polynomial, SubstitutionOfAffineMap) {
     EXPECT_LE(q.Degree(), p.Degree());
     for (int k = 0; k < 5; ++k) {
       const Eigen::Vector3d x = RandomPoint(rng);
-      EXPECT_NEAR(q.Evaluate(x), p.Evaluate(M * x + t), 1e-8 * (1.0 + std::abs(p.Evaluate(M * x + t))));
+      EXPECT_NEAR(q.Evaluate(x), p.Evaluate(M * x + t),
+                  1e-8 * (1.0 + std::abs(p.Evaluate(M * x + t))));
     }
   }
 }

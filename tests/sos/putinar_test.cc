@@ -52,12 +52,10 @@ std::vector<ExactCase> ExactCases() {
   v << 0.1, -0.1, 0.0, 0.02, 0.03, -0.05, 0.0,  //
       0.0, 0.02, 0.12, -0.1, 0.01, 0.04, 0.0,   //
       0.01, 0.0, 0.02, 0.03, 0.15, -0.08, 0.01;
-  return {{Shape::Box({0.1, 0.05, 0.2}), 0},
-          {Shape::Polytope(v), 0},
-          {Shape::Ellipsoid({0.1, 0.2, 0.05}), 2},
-          {Shape::Sphere(0.08), 2},
-          {Shape::Cylinder(0.04, 0.3), 2},
-          {Shape::Superellipsoid({0.1, 0.15, 0.08}, 4), 4}};
+  return {
+      {Shape::Box({0.1, 0.05, 0.2}), 0},       {Shape::Polytope(v), 0},
+      {Shape::Ellipsoid({0.1, 0.2, 0.05}), 2}, {Shape::Sphere(0.08), 2},
+      {Shape::Cylinder(0.04, 0.3), 2},         {Shape::Superellipsoid({0.1, 0.15, 0.08}, 4), 4}};
 }
 
 class PutinarBackends : public ::testing::TestWithParam<std::string> {};
@@ -114,9 +112,8 @@ TEST_P(PutinarBackends, UnboundedSetFailsWithAStatus) {
   std::vector<Polynomial> f = {Polynomial::Variable(0),
                                Polynomial::Constant(1) - Polynomial::Variable(1).Pow(2),
                                Polynomial::Constant(1) - Polynomial::Variable(2).Pow(2)};
-  const PutinarProgram prog(f, Eigen::AlignedBox3d(Eigen::Vector3d(0, -1, -1),
-                                                   Eigen::Vector3d(1, 1, 1)),
-                            o);
+  const PutinarProgram prog(
+      f, Eigen::AlignedBox3d(Eigen::Vector3d(0, -1, -1), Eigen::Vector3d(1, 1, 1)), o);
   const PutinarProgram::Bound b = prog.UpperBound(Polynomial::Linear({1, 0, 0}));
   EXPECT_FALSE(SdpSucceeded(b.status)) << SdpStatusName(b.status) << " value " << b.value;
 }
@@ -143,10 +140,10 @@ TEST(PutinarProgram, RejectsBadInput) {
   SosOptions o;
   EXPECT_THROW(PutinarProgram({}, box, o), std::invalid_argument);
   EXPECT_THROW(PutinarProgram({Polynomial()}, box, o), std::invalid_argument);
-  EXPECT_THROW(PutinarProgram({Polynomial::Constant(1) - Polynomial::Variable(0)},
-                              Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 1)),
-                              o),
-               std::invalid_argument);
+  EXPECT_THROW(
+      PutinarProgram({Polynomial::Constant(1) - Polynomial::Variable(0)},
+                     Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 1)), o),
+      std::invalid_argument);
   SosOptions bad = o;
   bad.backend = "mosek";
   std::string why;

@@ -9,8 +9,8 @@
 #include <string>
 #include <thread>
 
-#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <Eigen/Eigenvalues>
 
 namespace spatialchain {
 namespace {
@@ -42,8 +42,10 @@ double Inner(const SdpProblem& p, const std::vector<SdpEntry>& entries,
   double s = 0.0;
   for (std::size_t b = 0; b < p.blocks.size(); ++b) {
     const Eigen::MatrixXd M = Dense(p, entries, static_cast<int>(b));
-    if (p.blocks[b].kind == SdpBlock::Kind::kPsd) s += (M.array() * X[b].array()).sum();
-    else s += M.diagonal().dot(X[b].col(0));
+    if (p.blocks[b].kind == SdpBlock::Kind::kPsd)
+      s += (M.array() * X[b].array()).sum();
+    else
+      s += M.diagonal().dot(X[b].col(0));
   }
   return s;
 }

@@ -14,10 +14,14 @@ std::vector<Shape> ConvexShapes() {
   v << 0.1, -0.1, 0.0, 0.02, 0.03, -0.05,  //
       0.0, 0.02, 0.12, -0.1, 0.01, 0.04,   //
       0.01, 0.0, 0.02, 0.03, 0.15, -0.08;
-  return {Shape::Box({0.1, 0.05, 0.2}),        Shape::Sphere(0.07),
-          Shape::Cylinder(0.04, 0.3),          Shape::Capsule(0.05, 0.2),
-          Shape::Ellipsoid({0.1, 0.2, 0.05}),  Shape::Superellipsoid({0.1, 0.15, 0.08}, 4),
-          Shape::Superellipsoid({0.1, 0.15, 0.08}, 6), Shape::Polytope(v)};
+  return {Shape::Box({0.1, 0.05, 0.2}),
+          Shape::Sphere(0.07),
+          Shape::Cylinder(0.04, 0.3),
+          Shape::Capsule(0.05, 0.2),
+          Shape::Ellipsoid({0.1, 0.2, 0.05}),
+          Shape::Superellipsoid({0.1, 0.15, 0.08}, 4),
+          Shape::Superellipsoid({0.1, 0.15, 0.08}, 6),
+          Shape::Polytope(v)};
 }
 
 TEST(Support, MaximiserIsInTheShapeAndBoundsSampledPoints) {
@@ -30,8 +34,8 @@ TEST(Support, MaximiserIsInTheShapeAndBoundsSampledPoints) {
     std::vector<Eigen::Vector3d> pts;
     while (pts.size() < 3000) {
       const Eigen::Vector3d x =
-          bb.center() + 0.5 * (bb.max() - bb.min()).cwiseProduct(
-                                  Eigen::Vector3d(u01(rng), u01(rng), u01(rng)));
+          bb.center() +
+          0.5 * (bb.max() - bb.min()).cwiseProduct(Eigen::Vector3d(u01(rng), u01(rng), u01(rng)));
       if (s.Contains(x)) pts.push_back(x);
     }
     for (int t = 0; t < 20; ++t) {

@@ -61,8 +61,8 @@ inline ConvexRegion RandomRegion(std::mt19937& rng, const Eigen::Vector3d& cente
 }
 
 // Central differences of a scalar function of a pose along the 6 tangent directions.
-inline Eigen::Matrix<double, 6, 1> PoseGradientFd(const std::function<double(const Eigen::VectorXd&)>& f,
-                                                  const Eigen::VectorXd& x, double eps) {
+inline Eigen::Matrix<double, 6, 1> PoseGradientFd(
+    const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x, double eps) {
   const PoseSpace space;
   Eigen::Matrix<double, 6, 1> g;
   Eigen::VectorXd xp(7), xm(7);
@@ -83,17 +83,17 @@ inline Shape NonConvexQuartic() {
   const Polynomial X = Polynomial::Monomial({1, 0, 0}, 1 / a[0]);
   const Polynomial Y = Polynomial::Monomial({0, 1, 0}, 1 / a[1]);
   const Polynomial Z = Polynomial::Monomial({0, 0, 1}, 1 / a[2]);
-  const Polynomial f1 = Polynomial::Constant(1) - X.Pow(4) - Y.Pow(4) - Z.Pow(4) +
-                        1.5 * X.Pow(2) * Y.Pow(2);
+  const Polynomial f1 =
+      Polynomial::Constant(1) - X.Pow(4) - Y.Pow(4) - Z.Pow(4) + 1.5 * X.Pow(2) * Y.Pow(2);
   const Polynomial f2 = Polynomial::Constant(0.6) - Z;
   // X⁴ + Y⁴ − 1.5X²Y² ≥ (X⁴ + Y⁴)/4, so |X|, |Y| ≤ √2 on the set.
   return Shape::PolynomialSet({f1.ToTerms(), f2.ToTerms()},
                               Eigen::Vector3d(1.5 * a[0], 1.5 * a[1], a[2]));
 }
 
-// n points of a set that is star-shaped about the origin (every convex shape here), on its boundary (inner side), along
-// random rays (bisection). Their maximum of a linear function approaches the true maximum far
-// faster than uniform samples do.
+// n points of a set that is star-shaped about the origin (every convex shape here), on its boundary
+// (inner side), along random rays (bisection). Their maximum of a linear function approaches the
+// true maximum far faster than uniform samples do.
 inline std::vector<Eigen::Vector3d> BoundaryPoints(const Shape& shape, int n, std::mt19937& rng) {
   std::vector<Polynomial> f;
   for (const auto& t : shape.polynomial_inequalities()) f.push_back(Polynomial::FromTerms(t));

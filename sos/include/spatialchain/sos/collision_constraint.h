@@ -40,12 +40,12 @@ struct CollisionConstraintOptions {
 
 struct CollisionData : ConstraintData {
   CollisionData(int nc, int ndx, int nu);
-  AlphaResult last;              // alpha form: result of the last Calc
-  Eigen::MatrixXd rows_grad;     // nc x 6, gradients found by the last Calc (SOS)
+  AlphaResult last;           // alpha form: result of the last Calc
+  Eigen::MatrixXd rows_grad;  // nc x 6, gradients found by the last Calc (SOS)
   Eigen::Matrix<double, 7, 1> x_calc = Eigen::Matrix<double, 7, 1>::Zero();
   bool has_calc = false;
-  int sdp_failures = 0;          // Calc calls in which an SDP failed (fallback used)
-  bool used_fallback = false;    // in the last Calc
+  int sdp_failures = 0;        // Calc calls in which an SDP failed (fallback used)
+  bool used_fallback = false;  // in the last Calc
 };
 
 class AlphaCollisionConstraint final : public ConstraintModel {

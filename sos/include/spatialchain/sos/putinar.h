@@ -36,7 +36,7 @@ class PutinarProgram {
  public:
   struct Bound {
     SdpStatus status = SdpStatus::kNumericalFailure;
-    double value = 0.0;                               // t ≥ max_W ℓ
+    double value = 0.0;                                // t ≥ max_W ℓ
     Eigen::Vector3d argmax = Eigen::Vector3d::Zero();  // linear moments of the dual solution
     int sdp_iterations = -1;
     std::string message;
@@ -60,12 +60,12 @@ class PutinarProgram {
   const SosOptions& options() const { return options_; }
 
  private:
-  std::vector<Polynomial> scaled_;   // f_i(S x̃ + o) / max|coeff|
+  std::vector<Polynomial> scaled_;  // f_i(S x̃ + o) / max|coeff|
   Eigen::Vector3d scale_, offset_;  // x = S x̃ + o
   SosOptions options_;
   int degree_ = 0;
   std::vector<int> multiplier_degrees_;
-  SdpProblem sdp_;                  // objective = constant coefficients, rows = monomials
+  SdpProblem sdp_;                    // objective = constant coefficients, rows = monomials
   std::vector<int> row_of_monomial_;  // MonomialIndex(α) → SDP row, −1 when no entry produces α
   std::shared_ptr<const SdpSolver> solver_;
 };

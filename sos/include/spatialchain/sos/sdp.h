@@ -33,9 +33,9 @@ struct SdpEntry {
 
 struct SdpProblem {
   std::vector<SdpBlock> blocks;
-  std::vector<SdpEntry> objective;                // C
+  std::vector<SdpEntry> objective;                 // C
   std::vector<std::vector<SdpEntry>> constraints;  // A_1 … A_m
-  Eigen::VectorXd rhs;                            // b (m)
+  Eigen::VectorXd rhs;                             // b (m)
 
   int num_constraints() const { return static_cast<int>(constraints.size()); }
   // Block indices, triangle, sizes, finiteness, duplicate entries; an LP block takes diagonal
@@ -50,7 +50,7 @@ enum class SdpStatus {
   kDualInfeasible,    // no y makes Z ⪰ 0 (the primal is unbounded)
   kIterationLimit,
   kNumericalFailure,
-  kInvalidProblem,    // the problem failed IsValid (no solver was called)
+  kInvalidProblem,  // the problem failed IsValid (no solver was called)
 };
 const char* SdpStatusName(SdpStatus s);
 inline bool SdpSucceeded(SdpStatus s) {
@@ -62,8 +62,8 @@ struct SdpResult {
   // The optimal value as the backend knows it best: CSDP the primal ⟨C, X⟩, DSDP (a dual
   // method, X recovered afterwards) the dual bᵀy. Equal within the tolerance when optimal.
   double objective = 0.0;
-  double primal_objective = 0.0;  // ⟨C, X⟩
-  double dual_objective = 0.0;    // bᵀy
+  double primal_objective = 0.0;        // ⟨C, X⟩
+  double dual_objective = 0.0;          // bᵀy
   std::vector<Eigen::MatrixXd> primal;  // X per block (LP blocks: size x 1 column)
   Eigen::VectorXd dual;                 // y (m)
   int iterations = -1;                  // when the backend reports it
