@@ -30,7 +30,7 @@ endif()
 
 find_package(NLopt QUIET)
 if(NLopt_FOUND AND EXISTS ${_src}/nlopt_solver.cc)
-  target_sources(sc_solvers PRIVATE ${_src}/nlopt_solver.cc)
+  target_sources(sc_solvers PRIVATE ${_src}/nlopt_solver.cc ${_src}/nlopt_problem.cc)
   target_compile_definitions(sc_solvers PRIVATE SC_WITH_NLOPT)
   target_link_libraries(sc_solvers PRIVATE NLopt::nlopt)
 endif()

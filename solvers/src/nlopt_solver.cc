@@ -10,7 +10,6 @@
 // Options: nlopt.xtol_rel, nlopt.ftol_abs, nlopt.scaling (gauss-newton | none).
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <memory>
 #include <new>
 #include <sstream>
@@ -22,6 +21,7 @@
 #include <nlopt.hpp>
 
 #include "backends.h"
+#include "nlopt_problem.h"
 
 namespace spatialchain::internal {
 namespace {
@@ -68,51 +68,6 @@ NloptSettings ParseSettings(const SolverOptions& options) {
   }
   s.scale = scaling == "gauss-newton";
   return s;
-}
-
-// Evaluation cache shared by the objective and constraint callbacks (SLSQP asks for both at
-// the same point). NLopt sees scaled variables y = D u (see DoSolve).
-struct Context {
-  const StagewiseProblem* problem = nullptr;
-  ProblemData data;
-  Eigen::VectorXd y, u, scale;  // last evaluated y, its u = y / scale
-  bool valid = false, derivatives = false;
-  int evaluations = 0;
-
-  void Update(const double* x, bool with_derivatives) {
-    const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(y.size());
-    if (!valid || std::memcmp(x, y.data(), bytes) != 0) {
-      std::memcpy(y.data(), x, bytes);
-      u = y.cwiseQuotient(scale);
-      valid = true;
-      derivatives = false;
-    } else if (derivatives || !with_derivatives) {
-      return;
-    }
-    spatialchain::Evaluate(*problem, u, &data, with_derivatives, with_derivatives);
-    derivatives = with_derivatives;
-    ++evaluations;
-  }
-};
-
-double Objective(unsigned n, const double* x, double* grad, void* ctx_ptr) {
-  auto* ctx = static_cast<Context*>(ctx_ptr);
-  ctx->Update(x, grad != nullptr);
-  if (grad) Eigen::Map<Eigen::VectorXd>(grad, n) = ctx->data.gradient.cwiseQuotient(ctx->scale);
-  return ctx->data.cost;
-}
-
-void Constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
-                 void* ctx_ptr) {
-  auto* ctx = static_cast<Context*>(ctx_ptr);
-  ctx->Update(x, grad != nullptr);
-  Eigen::Map<Eigen::VectorXd>(result, m) = ctx->data.constraints;
-  if (grad) {
-    // NLopt wants grad[i * n + j] = ∂c_i/∂y_j (row-major).
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> jac(grad, m,
-                                                                                           n);
-    jac = ctx->data.constraint_jacobian * ctx->scale.cwiseInverse().asDiagonal();
-  }
 }
 
 // First-order optimality at (u, multipliers estimated from the active rows).
@@ -215,36 +170,28 @@ class NloptSolver final : public Solver {
     const Eigen::VectorXd u0 =
         warm ? Eigen::VectorXd(warm->us.cwiseMax(lo).cwiseMin(hi)) : initial_us;
 
-    Context ctx;
-    ctx.problem = &problem;
-    ctx.data = CreateProblemData(problem);
-    ctx.y = ctx.u = Eigen::VectorXd::Zero(nu);
-    // SLSQP starts its BFGS model at the identity. Scaling the variables by the square root of
-    // the Gauss-Newton diagonal at the start (floored at 1e-3 of its largest entry) makes that
-    // model the right size in every direction; without it SLSQP stalls on problems whose
-    // curvature spans several decades (effort-only directions next to pose targets).
-    spatialchain::Evaluate(problem, u0, &ctx.data, true, true);
-    {
-      const Eigen::VectorXd diag = ctx.data.hessian_gn.diagonal().cwiseMax(0.0);
-      const double top = diag.size() > 0 ? diag.maxCoeff() : 0.0;
-      ctx.scale = top > 0.0 && std::isfinite(top) && settings.scale
-                      ? Eigen::VectorXd(diag.cwiseMax(1e-3 * top).cwiseSqrt())
-                      : Eigen::VectorXd::Ones(nu);
-    }
-    const Eigen::VectorXd y_lo = lo.cwiseProduct(ctx.scale), y_hi = hi.cwiseProduct(ctx.scale);
+    // SLSQP starts its BFGS model at the identity: in the scaled variables (see
+    // nlopt_problem.h) that model is the right size in every direction; without it SLSQP
+    // stalls on problems whose curvature spans several decades (effort-only directions next to
+    // pose targets).
+    ScaledCondensedProblem scaled(
+        problem, settings.scale ? ScaledCondensedProblem::GaussNewtonScaling(problem, u0)
+                                : Eigen::VectorXd::Ones(nu));
+    const Eigen::VectorXd& scale = scaled.scale();
+    const Eigen::VectorXd y_lo = lo.cwiseProduct(scale), y_hi = hi.cwiseProduct(scale);
 
     nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(nu));
     // NLopt takes ±HUGE_VAL as "no bound", which is what ±infinity is.
     opt.set_lower_bounds(std::vector<double>(y_lo.data(), y_lo.data() + nu));
     opt.set_upper_bounds(std::vector<double>(y_hi.data(), y_hi.data() + nu));
-    opt.set_min_objective(Objective, &ctx);
+    opt.set_min_objective(ScaledCondensedProblem::Objective, &scaled);
     if (nc > 0) {
       // NLopt's SLSQP returns the lowest-cost point among those it deems feasible within this
       // tolerance, and only tests cost change / step there. With our tolerance it returns
       // slightly infeasible points short of the optimum (a lower cost bought with violation);
       // a thousandth of it makes "best feasible" mean "on the constraints" (SLSQP drives the
       // violation to ~1e-12 near the solution).
-      opt.add_inequality_mconstraint(Constraints, &ctx,
+      opt.add_inequality_mconstraint(ScaledCondensedProblem::Constraints, &scaled,
                                      std::vector<double>(nc, 1e-3 * options.constraint_tolerance));
     }
     opt.set_ftol_rel(options.cost_change_tolerance);
@@ -254,7 +201,7 @@ class NloptSolver final : public Solver {
     opt.set_maxeval(options.max_iterations);
     if (options.time_limit_s > 0.0) opt.set_maxtime(options.time_limit_s);
 
-    const Eigen::VectorXd y0 = u0.cwiseProduct(ctx.scale).cwiseMax(y_lo).cwiseMin(y_hi);
+    const Eigen::VectorXd y0 = u0.cwiseProduct(scale).cwiseMax(y_lo).cwiseMin(y_hi);
     std::vector<double> x(y0.data(), y0.data() + nu);
     nlopt::result code = nlopt::FAILURE;
     std::string error;
@@ -276,13 +223,14 @@ class NloptSolver final : public Solver {
     }
     // Measures at the returned point (SLSQP returns the best point it found).
     const Eigen::VectorXd u = Eigen::Map<const Eigen::VectorXd>(x.data(), nu)
-                                  .cwiseQuotient(ctx.scale)
+                                  .cwiseQuotient(scale)
                                   .cwiseMax(lo)
                                   .cwiseMin(hi);
-    spatialchain::Evaluate(problem, u, &ctx.data, true, true);
-    const double violation = nc > 0 ? std::max(0.0, ctx.data.constraints.maxCoeff()) : 0.0;
+    ProblemData data = CreateProblemData(problem);
+    spatialchain::Evaluate(problem, u, &data, true, true);
+    const double violation = nc > 0 ? std::max(0.0, data.constraints.maxCoeff()) : 0.0;
     const KktEstimate kkt =
-        EstimateKkt(problem, ctx.data, u, std::max(1e-7, 10.0 * options.constraint_tolerance));
+        EstimateKkt(problem, data, u, std::max(1e-7, 10.0 * options.constraint_tolerance));
     const bool feasible = violation <= options.constraint_tolerance;
 
     std::ostringstream msg;
@@ -346,7 +294,7 @@ class NloptSolver final : public Solver {
     result->iterations = opt.get_numevals();
     result->stationarity = kkt.stationarity;
     result->details["nlopt_result"] = static_cast<double>(code);
-    result->details["model_evaluations"] = ctx.evaluations;
+    result->details["model_evaluations"] = scaled.evaluations();
     WarmStart& ws = result->warm_start;
     ws.us = u;
     ws.constraint_multipliers = kkt.constraint_multipliers;

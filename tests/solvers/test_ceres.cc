@@ -130,9 +130,13 @@ TEST(CeresBackend, ActiveBoundsArePinned) {
   // Bound multipliers: + on upper, − on lower, zero inside.
   for (int i = 0; i < r.us.size(); ++i) {
     const double mu = r.warm_start.bound_multipliers[i];
-    if (r.us[i] == hi[i]) EXPECT_GT(mu, 0.0) << i;
-    if (r.us[i] == lo[i]) EXPECT_LT(mu, 0.0) << i;
-    if (r.us[i] > lo[i] && r.us[i] < hi[i]) EXPECT_EQ(mu, 0.0) << i;
+    if (r.us[i] == hi[i]) {
+      EXPECT_GT(mu, 0.0) << i;
+    } else if (r.us[i] == lo[i]) {
+      EXPECT_LT(mu, 0.0) << i;
+    } else {
+      EXPECT_EQ(mu, 0.0) << i;
+    }
   }
 }
 

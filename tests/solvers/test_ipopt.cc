@@ -85,6 +85,8 @@ TEST_P(IpoptExamples, ReachesTheReferenceSolution) {
   const auto& [ex, id, hessian] = GetParam();
   SolverOptions o;
   o.backend[id + ".hessian"] = hessian;
+  // Quasi-Newton needs more iterations than the default 200 on mixed_spaces (~180 in Release).
+  if (hessian == "limited-memory") o.max_iterations = 1000;
   const SolveResult r = SolveWith(id, ex, o);
   if (!ex.expect_feasible) {
     EXPECT_EQ(r.status, SolveStatus::kInfeasible) << r.FullReport();
@@ -420,7 +422,9 @@ TEST_P(TranscriptionDerivatives, MultipleShootingIsConsistentWithTheProblem) {
   ASSERT_EQ(cons.size(), p.nc_total());
   EXPECT_GT(dyn.size(), 0);
   EXPECT_LE(dyn.lpNorm<Eigen::Infinity>(), 1e-10);
-  if (p.nc_total() > 0) EXPECT_LE((cons - data.constraints).lpNorm<Eigen::Infinity>(), 1e-10);
+  if (p.nc_total() > 0) {
+    EXPECT_LE((cons - data.constraints).lpNorm<Eigen::Infinity>(), 1e-10);
+  }
   Eigen::VectorXd joined;
   ASSERT_TRUE(nlp.JoinMultipliers(cons, dyn, &joined));
   EXPECT_EQ(joined, g);

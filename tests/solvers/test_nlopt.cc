@@ -3,10 +3,12 @@
 
 #include <cmath>
 #include <map>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "common/example_problems.h"
+#include "nlopt_problem.h"
 #include "spatialchain/solvers/solver.h"
 
 namespace spatialchain {
@@ -173,6 +175,56 @@ TEST(NloptBackend, ProblemWithoutControlsIsUnsupported) {
   EXPECT_EQ(r.status, SolveStatus::kUnsupported);
   EXPECT_NE(r.message.find("no controls"), std::string::npos) << r.message;
 }
+
+// The callbacks NLopt sees: gradients in the scaled variables against finite differences.
+class ScaledCallbacks : public ::testing::TestWithParam<ExampleProblem> {};
+
+TEST_P(ScaledCallbacks, GradientsMatchFiniteDifferences) {
+  const StagewiseProblem& p = *GetParam().problem;
+  const int n = p.nu_total(), m = p.nc_total();
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  const Eigen::VectorXd lo = p.StackedLowerBounds(), hi = p.StackedUpperBounds();
+  Eigen::VectorXd u(n);
+  for (int i = 0; i < n; ++i) u[i] = lo[i] + uni(rng) * (hi[i] - lo[i]);
+  const Eigen::VectorXd scale = internal::ScaledCondensedProblem::GaussNewtonScaling(p, u);
+  ASSERT_TRUE((scale.array() > 0.0).all());
+  EXPECT_GT(scale.maxCoeff() / scale.minCoeff(), 1.5);  // a non-trivial scaling is tested
+  internal::ScaledCondensedProblem sp(p, scale);
+  const Eigen::VectorXd y = u.cwiseProduct(scale);
+  Eigen::VectorXd grad(n), c(m), cp(m), cm(m);
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(m, n);
+  const double f = internal::ScaledCondensedProblem::Objective(n, y.data(), grad.data(), &sp);
+  internal::ScaledCondensedProblem::Constraints(m, c.data(), n, y.data(), jac.data(), &sp);
+  ProblemData data = CreateProblemData(p);
+  EXPECT_NEAR(f, Evaluate(p, u, &data, false), 1e-12 * (1.0 + std::abs(f)));
+  const double h = 1e-6;
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd yp = y, ym = y;
+    yp[j] += h;
+    ym[j] -= h;
+    const double fp = internal::ScaledCondensedProblem::Objective(n, yp.data(), nullptr, &sp);
+    internal::ScaledCondensedProblem::Constraints(m, cp.data(), n, yp.data(), nullptr, &sp);
+    const double fm = internal::ScaledCondensedProblem::Objective(n, ym.data(), nullptr, &sp);
+    internal::ScaledCondensedProblem::Constraints(m, cm.data(), n, ym.data(), nullptr, &sp);
+    EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-5 * (1.0 + std::abs(grad[j]))) << j;
+    for (int i = 0; i < m; ++i) {
+      EXPECT_NEAR(jac(i, j), (cp[i] - cm[i]) / (2 * h), 1e-5 * (1.0 + std::abs(jac(i, j))))
+          << i << "," << j;
+    }
+  }
+  // Re-asking at the same point does not re-evaluate.
+  const int evaluations = sp.evaluations();
+  internal::ScaledCondensedProblem::Objective(n, y.data(), grad.data(), &sp);
+  internal::ScaledCondensedProblem::Constraints(m, c.data(), n, y.data(), jac.data(), &sp);
+  EXPECT_EQ(sp.evaluations(), evaluations + 1);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllProblems, ScaledCallbacks,
+                         ::testing::ValuesIn(examples::GenericExampleProblems()),
+                         [](const ::testing::TestParamInfo<ExampleProblem>& info) {
+                           return Name(info.param.name);
+                         });
 
 }  // namespace
 }  // namespace spatialchain
