@@ -18,7 +18,6 @@ namespace {
 struct DemoArgs {
   CompareArgs compare;
   std::string out = "out/demo";
-  std::string scenario;  // empty: data/scenarios/demo_forest.yaml
 };
 
 void Run(const DemoArgs& a) {
@@ -34,7 +33,9 @@ void Run(const DemoArgs& a) {
   if (!md) throw std::runtime_error(path + ": cannot write");
   md << "# spatialchain demo report\n\n## Solver comparison\n\n```\n" << table << "```\n\n";
 
-  const std::string scenario = a.scenario.empty() ? DataPath("scenarios/demo_forest.yaml") : a.scenario;
+  // --scenario (shared with compare's closed-loop snapshots) picks the episode.
+  const std::string scenario =
+      a.compare.scenario.empty() ? DataPath("scenarios/demo_forest.yaml") : a.compare.scenario;
   std::cout << "\n== closed-loop episode (" << scenario << ") ==\n";
   const EpisodeResult r = RunEpisode(LoadScenario(scenario));
   const std::string summary = FormatEpisodeSummary(r);
@@ -50,7 +51,6 @@ void Setup(CLI::App& top) {
   CLI::App* cmd = top.add_subcommand("demo", "The main job: solver comparison and a closed-loop episode, with a report");
   AddCompareOptions(cmd, &args->compare);
   cmd->add_option("--out", args->out, "report folder")->capture_default_str();
-  cmd->add_option("--scenario", args->scenario, "closed-loop scenario (default: demo_forest)");
   cmd->callback([args] { Run(*args); });
 }
 

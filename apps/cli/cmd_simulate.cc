@@ -17,6 +17,8 @@ struct SimulateArgs {
   int seed = -1;
   std::string out;
   int max_steps = -1;
+  int pair = -1;
+  double density = 0.0;
 };
 
 void Run(const SimulateArgs& a) {
@@ -25,6 +27,7 @@ void Run(const SimulateArgs& a) {
   Scenario sc;
   try {
     sc = LoadScenario(a.scenario, seed);
+    if (a.pair >= 0 || a.density > 0.0) SetForestEpisode(&sc, a.density, a.pair);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -48,6 +51,10 @@ void Setup(CLI::App& top) {
   cmd->add_option("--backend", args->backend, "backend id (default: the scenario's)");
   cmd->add_option("--seed", args->seed, "replaces every generator and simulation seed");
   cmd->add_option("--out", args->out, "folder for summary.json and steps.csv");
+  cmd->add_option("--pair", args->pair,
+                  "forest scenarios: start-goal pair 0-2 of the forest protocol (base facing the goal)");
+  cmd->add_option("--density", args->density,
+                  "forest scenarios: cubes per m^2 (replaces world.forest.density)");
   cmd->add_option("--max-steps", args->max_steps, "stop after this many control periods");
   cmd->callback([args] { Run(*args); });
 }

@@ -4,6 +4,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "spatialchain/apps/closed_loop_problems.h"
 #include "spatialchain/apps/command.h"
 #include "spatialchain/apps/paths.h"
 #include "spatialchain/formulation/robot_loader.h"
@@ -12,7 +13,22 @@ namespace spatialchain::cli {
 
 void AddCompareOptions(CLI::App* cmd, CompareArgs* a) {
   cmd->add_option("--robot", a->robot, "URDF (default: data/robots/gen3_mobile.urdf)");
-  cmd->add_option("--problems", a->problems, "problem set: default")->capture_default_str();
+  cmd->add_option("--problems", a->problems,
+                  "problem set: default, or closed-loop (snapped from a closed-loop run)")
+      ->capture_default_str();
+  cmd->add_option("--scenario", a->scenario,
+                  "closed-loop: scenario to run (default: forest_d07.yaml, pair 0, seed 1)");
+  cmd->add_option("--seed", a->seed, "closed-loop: replaces the scenario's seeds");
+  cmd->add_option("--pair", a->pair, "closed-loop, forest scenarios: start-goal pair 0-2");
+  cmd->add_option("--every", a->every, "closed-loop: snap every N-th control tick")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--first", a->first, "closed-loop: first tick to snap")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--snaps", a->snaps, "closed-loop: number of problems")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   cmd->add_option("--backends", a->backends,
                   "comma-separated backend ids (default: alddp,ipopt,ipopt-ss,ceres,nlopt)");
   cmd->add_option("--repeats", a->repeats, "solves per (backend, problem); time = median")
@@ -24,12 +40,37 @@ void AddCompareOptions(CLI::App* cmd, CompareArgs* a) {
 }
 
 ComparisonReport RunCompareArgs(const CompareArgs& a) {
-  const RobotModel robot = LoadRobotModel(a.robot.empty() ? DefaultRobotPath() : a.robot);
   std::vector<NamedProblem> problems;
-  try {
-    problems = MakeProblemSet(robot, a.problems);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(std::string("--problems: ") + e.what());
+  if (a.problems == "closed-loop") {
+    if (!a.robot.empty()) throw UsageError("--robot: closed-loop problems use the scenario's robot");
+    try {
+      Scenario sc;
+      if (a.scenario.empty()) {
+        sc = DefaultClosedLoopScenario();
+        if (a.seed >= 0) sc = LoadScenario(sc.source, static_cast<unsigned>(a.seed));
+        SetForestEpisode(&sc, 0.0, a.pair >= 0 ? a.pair : 0);
+      } else {
+        std::optional<unsigned> seed;
+        if (a.seed >= 0) seed = static_cast<unsigned>(a.seed);
+        sc = LoadScenario(a.scenario, seed);
+        if (a.pair >= 0) SetForestEpisode(&sc, 0.0, a.pair);
+      }
+      SnapOptions so;
+      so.every = a.every;
+      so.first = a.first;
+      so.max_problems = a.snaps;
+      problems = SnapClosedLoopProblems(sc, so);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--problems closed-loop: ") + e.what());
+    }
+    if (problems.empty()) throw UsageError("--problems closed-loop: the run produced no problems");
+  } else {
+    const RobotModel robot = LoadRobotModel(a.robot.empty() ? DefaultRobotPath() : a.robot);
+    try {
+      problems = MakeProblemSet(robot, a.problems);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--problems: ") + e.what() + " or closed-loop");
+    }
   }
   ComparisonOptions options;
   options.repeats = a.repeats;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "spatialchain/formulation/kinematics.h"
@@ -30,6 +31,30 @@ double CollisionViolation(const StagewiseProblem& problem, const ProblemData& da
   return v;
 }
 
+// How far the straight corridor from `base` along unit `dir` is free (up to `length`): the
+// first perceived point within `low_half_width` of the centre line below `low_top` (the base)
+// or within `high_half_width` between `low_top` and `high_top` (the arm) ends it.
+double FreeLength(const PointCloud& cloud, const Eigen::Vector2d& base, const Eigen::Vector2d& dir,
+                  double length, double low_top, double low_half_width, double high_top,
+                  double high_half_width) {
+  double free = length;
+  for (int i = 0; i < cloud.cols(); ++i) {
+    const double z = cloud(2, i);
+    if (z > high_top) continue;
+    const Eigen::Vector2d rel = cloud.col(i).head<2>() - base;
+    const double along = rel.dot(dir);
+    if (along < 0.0 || along >= free) continue;
+    const double lateral = std::abs(rel.x() * dir.y() - rel.y() * dir.x());
+    if (lateral < (z <= low_top ? low_half_width : high_half_width)) free = along;
+  }
+  return free;
+}
+
+Eigen::Vector2d Rotate(const Eigen::Vector2d& v, double angle) {
+  const double c = std::cos(angle), s = std::sin(angle);
+  return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
+}
+
 }  // namespace
 
 struct ReactiveController::Impl {
@@ -40,6 +65,9 @@ struct ReactiveController::Impl {
   RegionBuilder builder;
   CollisionConstraintOptions collision;
   std::vector<std::shared_ptr<const AlphaModel>> alpha_models;  // per body (null: no shape)
+  // Per body: balls (body frame) whose hull holds its shapes, kept inside its region.
+  std::vector<Eigen::Matrix3Xd> keep_points;
+  std::vector<Eigen::VectorXd> keep_radii;
   // Perception: each obstacle's surface samples at t = 0, moved rigidly with the obstacle.
   const std::vector<WorldBox>* sampled_for = nullptr;
   std::vector<PointCloud> samples;
@@ -50,6 +78,13 @@ struct ReactiveController::Impl {
   std::vector<Region> regions;
   WarmStart warm;
   Eigen::VectorXd last_u;
+  std::optional<StagewiseProblem> problem;  // of the last tick
+  Eigen::VectorXd guess;
+  int detour_side = 1;         // side of the last detour (+1 left, −1 right): hysteresis
+  bool detour_active = false;  // a committed detour heading (world frame) is being followed
+  Eigen::Vector2d detour_dir = Eigen::Vector2d::UnitX();
+  double base_radius = 0.0;    // of the base shapes about the base axis, in the floor plane
+  double base_top = 0.0;       // highest point of the base shapes above the floor
 
   Impl(const ControllerSettings& c, const PerceptionSettings& p, RegionOptions region_options)
       : settings(c), perception(p), builder(region_options) {}
@@ -81,16 +116,50 @@ ReactiveController::ReactiveController(const RobotModel& robot, const Controller
   impl_->solver_options.stationarity_tolerance = 1e-5;
   impl_->collision.form = ParseCollisionForm(c.collision_form);
   impl_->collision.margin = c.alpha_margin;
+  impl_->collision.smoothing = c.collision_smoothing;
   std::string why;
   if (!impl_->collision.IsValid(&why)) throw std::invalid_argument("controller: " + why);
   const AlphaOptions alpha = ParseAlphaMethod(c.alpha_method);
   for (const Body& body : robot.bodies) {
+    // Generators where the shape has them exactly (box corners, capsule ends, …), else the
+    // corners of its bounding box.
+    std::vector<Eigen::Vector3d> pts;
+    std::vector<double> radii;
+    for (const PlacedShape& ps : body.shapes) {
+      Eigen::Matrix3Xd g;
+      double r = 0.0;
+      if (!ps.shape.Generators(&g, &r)) {
+        const Eigen::AlignedBox3d bb = ps.shape.BoundingBox();
+        g.resize(3, 8);
+        for (int c = 0; c < 8; ++c) g.col(c) = bb.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+        r = 0.0;
+      }
+      for (int i = 0; i < g.cols(); ++i) {
+        pts.push_back(ps.origin * Eigen::Vector3d(g.col(i)));
+        radii.push_back(r);
+      }
+    }
+    Eigen::Matrix3Xd kp(3, static_cast<int>(pts.size()));
+    for (std::size_t i = 0; i < pts.size(); ++i) kp.col(static_cast<int>(i)) = pts[i];
+    if (&body == &robot.bodies.front()) {
+      for (int i = 0; i < kp.cols(); ++i) {
+        impl_->base_radius = std::max(impl_->base_radius, kp.col(i).head<2>().norm() + radii[i]);
+        impl_->base_top = std::max(impl_->base_top, kp(2, i) + radii[i]);
+      }
+    }
+    impl_->keep_points.push_back(kp);
+    impl_->keep_radii.push_back(Eigen::Map<const Eigen::VectorXd>(radii.data(), static_cast<int>(radii.size())));
     impl_->alpha_models.push_back(
         body.shapes.empty() ? nullptr : std::make_shared<const AlphaModel>(body.shapes, alpha));
   }
 }
 
 ReactiveController::~ReactiveController() = default;
+
+const StagewiseProblem* ReactiveController::last_problem() const {
+  return impl_->problem ? &*impl_->problem : nullptr;
+}
+const Eigen::VectorXd& ReactiveController::last_guess() const { return impl_->guess; }
 
 ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
                                         const std::vector<WorldBox>& obstacles, double time,
@@ -106,6 +175,8 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
     cmd.reason = reason;
   };
   const auto t0 = Clock::now();
+  m.problem.reset();
+  m.guess.resize(0);
 
   // --- perception: surface samples of the obstacles inside the perception sphere.
   if (m.sampled_for != &obstacles || m.samples.size() != obstacles.size()) {
@@ -160,6 +231,10 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
                : b == 0                              ? BaseRegionBox()
                                                      : ArmRegionBox();
     if ((seed.p2 - seed.p1).norm() < kPointSeedLength) seed.box.x() = std::max(seed.box.x(), 0.05);
+    if (m.settings.keep_link_inside) {
+      seed.keep_points = bodies[b] * m.keep_points[b];
+      seed.keep_radii = m.keep_radii[b];
+    }
     m.seeds.push_back(seed);
     m.seed_body.push_back(static_cast<int>(b));
   }
@@ -171,6 +246,11 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
     return cmd;
   }
   const auto t2 = Clock::now();
+  cmd.region_clearance = std::numeric_limits<double>::infinity();
+  for (const Region& r : m.regions) {
+    cmd.clamped_planes += r.clamped_planes;
+    cmd.region_clearance = std::min(cmd.region_clearance, r.min_clearance);
+  }
   cmd.perception_us = Us(t0, t1);
   cmd.regions_us = Us(t1, t2);
 
@@ -189,9 +269,66 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
   }
   task.knot_targets.resize(n + 1);
   if (target.base_xy) {
+    Eigen::Vector2d carrot = *target.base_xy;
+    cmd.carrot = carrot;
+    if (m.settings.detour_check_length > 0.0) {
+      // Reactive detour: when the straight corridor to the carrot is blocked by perceived
+      // points, turn the carrot about the base to the nearest free direction (the side of the
+      // last detour first, so that the robot does not dither in front of an obstacle).
+      const Eigen::Vector2d base(measured.x, measured.y);
+      const Eigen::Vector2d d0 = carrot - base;
+      const double dist = d0.norm();
+      double top = 0.0;
+      for (const auto& pose : bodies) top = std::max(top, pose.translation().z());
+      const double low_top = robot_.base_height + m.base_top + m.settings.detour_margin;
+      const double high_top = top + m.settings.detour_margin + 0.1;
+      const double low_w = m.base_radius + m.settings.detour_margin;
+      const double high_w = m.settings.detour_arm_half_width;
+      if (dist > 1e-6) {
+        const Eigen::Vector2d dir0 = d0 / dist;
+        const double length = std::max(dist, m.settings.detour_check_length);
+        const double step = 15.0 * M_PI / 180.0;
+        // Straight when free; else the direction with the longest free corridor, less a
+        // penalty for turning (0.3 m per rad) and for switching sides (0.2 m).
+        // A detour heading, once chosen, is kept (world frame) while its corridor stays free
+        // for `commit` metres: re-choosing every tick makes the carrot chatter between sides.
+        const double commit = 0.5 * length;
+        auto free_along = [&](const Eigen::Vector2d& dir) {
+          return FreeLength(m.cloud, base, dir, length, low_top, low_w, high_top, high_w);
+        };
+        if (free_along(dir0) >= length) {
+          m.detour_active = false;
+        } else if (!(m.detour_active && m.detour_dir.dot(dir0) > 0.0 &&
+                     free_along(m.detour_dir) >= commit)) {
+          double best_score = -std::numeric_limits<double>::infinity();
+          int best = 0;
+          for (int k = -m.settings.detour_max_steps; k <= m.settings.detour_max_steps; ++k) {
+            const double angle = k * step;
+            const double score = free_along(Rotate(dir0, angle)) - 0.3 * std::abs(angle) -
+                                 (k != 0 && (k > 0 ? 1 : -1) != m.detour_side ? 0.2 : 0.0);
+            if (score > best_score + 1e-9) {
+              best_score = score;
+              best = k;
+            }
+          }
+          m.detour_active = best != 0;
+          if (best != 0) {
+            m.detour_side = best > 0 ? 1 : -1;
+            m.detour_dir = Rotate(dir0, best * step);
+          }
+        }
+        if (m.detour_active) {
+          const double c = std::clamp(m.detour_dir.dot(dir0), -1.0, 1.0);
+          const double sgn = dir0.x() * m.detour_dir.y() - dir0.y() * m.detour_dir.x() >= 0 ? 1 : -1;
+          cmd.detour_deg = sgn * std::acos(c) * 180.0 / M_PI;
+          carrot = base + dist * m.detour_dir;
+        }
+      }
+    }
+    cmd.carrot = carrot;
     PoseTarget t;
     t.pose = Eigen::Isometry3d::Identity();
-    t.pose.translation() = Eigen::Vector3d(target.base_xy->x(), target.base_xy->y(), robot_.base_height);
+    t.pose.translation() = Eigen::Vector3d(carrot.x(), carrot.y(), robot_.base_height);
     t.components = PoseComponents::kPosition;
     t.weights = Eigen::Vector3d(m.settings.base_weight, m.settings.base_weight, 0.0);
     task.knot_targets[3] = t;
@@ -204,6 +341,7 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
         Eigen::Vector3d::Constant(m.settings.tool_orientation_weight);
     task.tool_target = t;
   }
+  std::vector<ConvexRegion> link_regions;
   for (std::size_t s = 0; s < m.seeds.size(); ++s) {
     const Region& r = m.regions[s];
     const int b = m.seed_body[s];
@@ -216,8 +354,8 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
     }
     const int knot = RobotModel::BodyKnot(b);
     try {
-      ConvexRegion region = ConvexRegion::FromHalfspaces(r.A, r.b, r.center);
-      task.constraints.push_back({knot, MakeCollisionConstraint(m.alpha_models[b], std::move(region),
+      link_regions.push_back(ConvexRegion::FromHalfspaces(r.A, r.b, r.center));
+      task.constraints.push_back({knot, MakeCollisionConstraint(m.alpha_models[b], link_regions.back(),
                                                                 ChainConstraintNu(robot_, knot),
                                                                 m.collision)});
     } catch (const std::exception& e) {
@@ -226,9 +364,27 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
       return cmd;
     }
   }
-  std::optional<StagewiseProblem> problem;
+  std::optional<StagewiseProblem>& problem = m.problem;
   try {
     problem.emplace(BuildSpatialChainProblem(robot_, measured, task));
+    // A link may already cross its freshly built region (regions keep the skeleton inside, not
+    // always the whole shape). Relax those rows to their present values: standing still stays
+    // feasible, and the link may not cross any further.
+    ProblemData standing = CreateProblemData(*problem);
+    Evaluate(*problem, Eigen::VectorXd::Zero(n), &standing, false);
+    bool relaxed = false;
+    for (std::size_t s = 0; s < m.seeds.size(); ++s) {
+      SpatialChainTask::KnotConstraint& kc = task.constraints[s];
+      std::unique_ptr<ConstraintData> cd = kc.constraint->CreateData();
+      const int nu_k = kc.constraint->nu();
+      kc.constraint->Calc(cd.get(), standing.xs[kc.knot], Eigen::VectorXd::Zero(nu_k));
+      if (cd->c.maxCoeff() <= 0.0) continue;
+      kc.constraint = MakeCollisionConstraint(m.alpha_models[m.seed_body[s]], link_regions[s], nu_k,
+                                              m.collision, cd->c.cwiseMax(0.0));
+      ++cmd.relaxed_links;
+      relaxed = true;
+    }
+    if (relaxed) problem.emplace(BuildSpatialChainProblem(robot_, measured, task));
   } catch (const std::exception& e) {
     stop(std::string("problem rejected: ") + e.what());
     cmd.total_us = Us(t0, Clock::now());
@@ -238,7 +394,8 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
   cmd.setup_us = Us(t2, t3);
 
   // --- solve, warm-started from the previous tick.
-  Eigen::VectorXd guess = m.last_u.size() == n ? m.last_u : Eigen::VectorXd::Zero(n);
+  m.guess = m.last_u.size() == n ? m.last_u : Eigen::VectorXd::Zero(n);
+  const Eigen::VectorXd& guess = m.guess;
   SolveResult res;
   if (force_failure_) {
     res.status = SolveStatus::kNumericalFailure;

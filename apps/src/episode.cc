@@ -198,6 +198,7 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
     }
 
     const ControlCommand cmd = controller.Step(config, sc.obstacles, t, target);
+    if (options.on_step) options.on_step(step, controller, cmd);
     if (cmd.stopped) ++r.stops;
     if (cmd.status != SolveStatus::kSolved) ++r.solve_failures;
     step_ms.push_back(cmd.total_us * 1e-3);
@@ -242,6 +243,11 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
       rec.perception_us = cmd.perception_us;
       rec.clearance = clearance;
       rec.stage = stage;
+      rec.relaxed_links = cmd.relaxed_links;
+      rec.cloud_points = cmd.cloud_points;
+      rec.clamped_planes = cmd.clamped_planes;
+      rec.region_clearance = cmd.region_clearance;
+      rec.detour_deg = cmd.detour_deg;
       r.log.push_back(rec);
     }
     Eigen::Isometry3d next_tool;
@@ -292,16 +298,18 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
   for (int i = 0; i < nq; ++i) out << ",q" << i + 1;
   const int nu = r.log.empty() ? 0 : static_cast<int>(r.log[0].u.size());
   for (int i = 0; i < nu; ++i) out << ",u" << i;
-  out << ",stopped,scale,status,iterations,step_us,solve_us,regions_us,perception_us,clearance,stage\n";
+  out << ",stopped,scale,status,iterations,step_us,solve_us,regions_us,perception_us,clearance,stage,"
+         "relaxed_links,cloud_points,clamped_planes,region_clearance,detour_deg\n";
   for (const auto& s : r.log) {
     out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", s.t, s.config.x, s.config.y, s.config.yaw);
     for (int i = 0; i < s.config.q.size(); ++i) out << fmt::format(",{:.6f}", s.config.q[i]);
     for (int i = 0; i < s.u.size(); ++i) out << fmt::format(",{:.6f}", s.u[i]);
     std::string status = s.status;
     std::replace(status.begin(), status.end(), ',', ';');
-    out << fmt::format(",{},{:.3f},\"{}\",{},{:.1f},{:.1f},{:.1f},{:.1f},{:.5f},{}\n", s.stopped ? 1 : 0,
-                       s.scale, status, s.iterations, s.step_us, s.solve_us, s.regions_us,
-                       s.perception_us, s.clearance, s.stage);
+    out << fmt::format(",{},{:.3f},\"{}\",{},{:.1f},{:.1f},{:.1f},{:.1f},{:.5f},{},{},{},{},{:.5f},{:.0f}\n",
+                       s.stopped ? 1 : 0, s.scale, status, s.iterations, s.step_us, s.solve_us,
+                       s.regions_us, s.perception_us, s.clearance, s.stage, s.relaxed_links,
+                       s.cloud_points, s.clamped_planes, s.region_clearance, s.detour_deg);
   }
 }
 

@@ -31,7 +31,8 @@ std::vector<Job> MakeJobs(const ExperimentOptions& o) {
   for (const auto& backend : o.backends) {
     if (o.protocol == "forest") {
       const auto pairs = ForestStartGoalPairs();
-      for (double density : o.densities) {
+      for (std::size_t d = 0; d < o.densities.size(); ++d) {
+        const double density = o.densities[d];
         const std::string file =
             ScenarioFile(o, density < 0.55 ? "forest_d04.yaml" : "forest_d07.yaml");
         for (std::size_t p = 0; p < pairs.size(); ++p) {
@@ -42,17 +43,10 @@ std::vector<Job> MakeJobs(const ExperimentOptions& o) {
             j.row.density = density;
             j.row.pair = static_cast<int>(p);
             j.row.rep = rep;
-            j.row.seed = static_cast<unsigned>(1 + 1000 * p + rep);
+            // Every (density, pair, rep) has its own forest.
+            j.row.seed = static_cast<unsigned>(1 + 10000 * d + 1000 * p + rep);
             j.scenario = LoadScenario(file, j.row.seed);
-            if (!j.scenario.forest) throw std::invalid_argument(file + ": no world.forest generator");
-            j.scenario.forest->density = density;
-            j.scenario.task.start_base.head<2>() = pairs[p].first;
-            const Eigen::Vector2d d = pairs[p].second - pairs[p].first;
-            j.scenario.task.start_base.z() = std::atan2(d.y(), d.x());
-            j.scenario.task.goal = pairs[p].second;
-            j.scenario.task.reference = {Eigen::Vector3d(pairs[p].first.x(), pairs[p].first.y(), 0),
-                                         Eigen::Vector3d(pairs[p].second.x(), pairs[p].second.y(), 0)};
-            j.scenario.obstacles = GenerateForest(*j.scenario.forest, pairs[p].first, pairs[p].second);
+            SetForestEpisode(&j.scenario, density, static_cast<int>(p));
             jobs.push_back(std::move(j));
           }
         }
@@ -159,6 +153,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o,
       const EpisodeRow& e = jobs[i].row;
       if (e.backend != row.backend || e.density != row.density) continue;
       ++row.episodes;
+      row.period_ms = std::max(row.period_ms, 1e3 * jobs[i].scenario.controller.dt);
       if (!e.error.empty()) {
         ++row.errors;
         continue;
@@ -204,7 +199,7 @@ std::string ExperimentMarkdown(const ExperimentReport& report) {
                : "| Algorithm | Success Rate | Contacts | Path Length [m] | Real-time | Step p50 [ms] "
                  "| Step p99 [ms] |\n|---|---|---|---|---|---|---|\n";
   for (const auto& r : report.rows) {
-    const bool realtime = r.step_p99_ms < 50.0;
+    const bool realtime = r.step_p99_ms < r.period_ms;
     const std::string length = std::isnan(r.path_length) ? "n/a" : fmt::format("{:.2f}", r.path_length);
     if (forest) {
       md += fmt::format("| ours ({}) | {:.1f} | {:.2f} ({} eps) | {} | {} | {} | {:.2f} | {:.2f} |\n",

@@ -52,11 +52,16 @@
 //   controller:
 //     dt: T                             # > 0
 //     backend: alddp | ipopt | ipopt-ss | ceres | nlopt
-//     collision_form: alpha | faces
+//     collision_form: alpha | faces | vertices
 //     alpha_method: closed | sos-csdp | sos-dsdp
 //     alpha_margin: M                   # >= 0
+//     collision_smoothing: D            # faces form, closed alpha only: support over-estimate [m]
 //     region_method: ellipsoid | box
 //     region_margin: M                  # >= 0
+//     keep_link_inside: BOOL            # regions keep the whole link shape inside (default true)
+//     detour_check_length: D            # base carrot detour corridor [m], >= 0 (0: off)
+//     detour_margin, detour_arm_half_width: D   # >= 0 [m]
+//     detour_max_steps: N               # 15° steps the carrot may turn, 0..12
 //     max_iterations: N                 # >= 1
 //     base_weight, tool_position_weight, tool_orientation_weight, control_weight,
 //     posture_weight: W                 # >= 0
@@ -209,6 +214,13 @@ class Reader {
     }
     return n.Scalar();
   }
+  bool Bool(const YAML::Node& n, const std::string& path) const {
+    const std::string v = String(n, path);
+    if (v == "true") return true;
+    if (v == "false") return false;
+    Fail(n, path, "expected true or false, got '" + v + "'");
+  }
+
   std::string OneOf(const YAML::Node& n, const std::string& path,
                     std::initializer_list<const char*> names) const {
     const std::string v = String(n, path);
@@ -514,7 +526,9 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   if (!n) return;
   const std::string p = "controller";
   r.Keys(n, p,
-         {"dt", "backend", "collision_form", "alpha_method", "alpha_margin", "region_method",
+         {"dt", "backend", "collision_form", "alpha_method", "alpha_margin",
+          "collision_smoothing", "region_method", "keep_link_inside", "detour_check_length",
+          "detour_margin", "detour_arm_half_width", "detour_max_steps",
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
           "tool_orientation_weight", "control_weight", "posture_weight"});
   if (n["dt"]) s->dt = r.Positive(n["dt"], p + ".dt");
@@ -523,19 +537,34 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
         r.OneOf(n["backend"], p + ".backend", {"alddp", "ipopt", "ipopt-ss", "ceres", "nlopt"});
   }
   if (n["collision_form"]) {
-    s->collision_form = r.OneOf(n["collision_form"], p + ".collision_form", {"alpha", "faces"});
+    s->collision_form = r.OneOf(n["collision_form"], p + ".collision_form",
+                                {"alpha", "faces", "vertices"});
   }
   if (n["alpha_method"]) {
     s->alpha_method =
         r.OneOf(n["alpha_method"], p + ".alpha_method", {"closed", "sos-csdp", "sos-dsdp"});
   }
   if (n["alpha_margin"]) s->alpha_margin = r.NonNegative(n["alpha_margin"], p + ".alpha_margin");
+  if (n["collision_smoothing"]) {
+    s->collision_smoothing = r.NonNegative(n["collision_smoothing"], p + ".collision_smoothing");
+  }
   if (n["region_method"]) {
     s->region_method = r.OneOf(n["region_method"], p + ".region_method", {"ellipsoid", "box"});
   }
   if (n["region_margin"]) {
     s->region_margin = r.NonNegative(n["region_margin"], p + ".region_margin");
   }
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"detour_check_length", &s->detour_check_length},
+        {"detour_margin", &s->detour_margin},
+        {"detour_arm_half_width", &s->detour_arm_half_width}}) {
+    if (n[key]) *value = r.NonNegative(n[key], Child(p, key));
+  }
+  if (n["detour_max_steps"]) {
+    s->detour_max_steps =
+        static_cast<int>(r.Integer(n["detour_max_steps"], p + ".detour_max_steps", 0, 12));
+  }
+  if (n["keep_link_inside"]) s->keep_link_inside = r.Bool(n["keep_link_inside"], p + ".keep_link_inside");
   if (n["max_iterations"]) {
     s->max_iterations =
         static_cast<int>(r.Integer(n["max_iterations"], p + ".max_iterations", 1, 1000000));
@@ -646,6 +675,35 @@ void SetBaseStartGoal(Scenario* sc, const Eigen::Vector3d& start_base,
   sc->task.goal = goal;
   sc->task.reference = {Eigen::Vector3d(start_base.x(), start_base.y(), 0.0),
                         Eigen::Vector3d(goal.x(), goal.y(), 0.0)};
+}
+
+void SetForestEpisode(Scenario* sc, double density, int pair) {
+  if (sc == nullptr) throw std::invalid_argument("SetForestEpisode: expected a scenario, got null");
+  if (!sc->forest) throw std::invalid_argument(sc->source + ": no world.forest generator");
+  const auto pairs = ForestStartGoalPairs();
+  if (pair < -1 || pair >= static_cast<int>(pairs.size())) {
+    throw std::invalid_argument("forest start-goal pair must be in [0, " +
+                                std::to_string(pairs.size() - 1) + "], got " + std::to_string(pair));
+  }
+  if (density > 0.0) {
+    // Drop the cubes of the old density first (SetBaseStartGoal regenerates the tail).
+    const std::size_t old_count =
+        GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal).size();
+    if (old_count > sc->obstacles.size()) {
+      throw std::invalid_argument(sc->source + ": SetForestEpisode: obstacles were edited");
+    }
+    sc->obstacles.resize(sc->obstacles.size() - old_count);
+    sc->forest->density = density;
+    std::string why;
+    if (!sc->forest->IsValid(&why)) throw std::invalid_argument("forest: " + why);
+    const std::vector<WorldBox> cubes =
+        GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal);
+    sc->obstacles.insert(sc->obstacles.end(), cubes.begin(), cubes.end());
+  }
+  if (pair < 0) return;
+  const auto& [start, goal] = pairs[static_cast<std::size_t>(pair)];
+  const Eigen::Vector2d d = goal - start;
+  SetBaseStartGoal(sc, Eigen::Vector3d(start.x(), start.y(), std::atan2(d.y(), d.x())), goal);
 }
 
 Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override) {

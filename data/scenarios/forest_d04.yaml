@@ -30,7 +30,7 @@ perception:
 controller:
   dt: 0.05
   backend: alddp
-  collision_form: alpha
+  collision_form: vertices   # exact smooth split of the paper's alpha constraint (README)
   alpha_method: closed
   region_method: ellipsoid
   region_margin: 0.02

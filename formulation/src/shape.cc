@@ -247,6 +247,34 @@ void Shape::BuildPolynomials() {
   }
 }
 
+bool Shape::Generators(Eigen::Matrix3Xd* points, double* radius) const {
+  switch (kind_) {
+    case ShapeKind::kBox:
+      points->resize(3, 8);
+      for (int c = 0; c < 8; ++c) {
+        for (int i = 0; i < 3; ++i) (*points)(i, c) = (c >> i) & 1 ? size_[i] : -size_[i];
+      }
+      *radius = 0.0;
+      return true;
+    case ShapeKind::kPolytope:
+      *points = vertices_;
+      *radius = 0.0;
+      return true;
+    case ShapeKind::kSphere:
+      *points = Eigen::Matrix3Xd::Zero(3, 1);
+      *radius = radius_;
+      return true;
+    case ShapeKind::kCapsule:
+      points->resize(3, 2);
+      points->col(0) = Eigen::Vector3d(0, 0, -0.5 * length_);
+      points->col(1) = Eigen::Vector3d(0, 0, 0.5 * length_);
+      *radius = radius_;
+      return true;
+    default:
+      return false;
+  }
+}
+
 double Shape::Support(const Eigen::Vector3d& u, Eigen::Vector3d* argmax) const {
   Eigen::Vector3d x = Eigen::Vector3d::Zero();
   double h = 0.0;

@@ -1,9 +1,12 @@
 #include "spatialchain/regions/link_seed.h"
 
+#include <algorithm>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
-#include <Eigen/Geometry>
+#include <Eigen/Dense>
 
 namespace spatialchain {
 
@@ -16,11 +19,125 @@ bool LinkSeed::IsValid(std::string* why) const {
     msg << "expected box (a, b, c) with a >= 0, b > 0, c > 0, got (" << box.transpose() << ")";
   } else if ((p2 - p1).norm() < kPointSeedLength && box.x() <= 0.0) {
     msg << "expected a > 0 for a point seed (zero-length segment), got a = " << box.x();
+  } else if (keep_radii.size() != keep_points.cols()) {
+    msg << "expected one keep radius per keep point (" << keep_points.cols() << "), got "
+        << keep_radii.size();
+  } else if (!keep_points.allFinite() || !keep_radii.allFinite() ||
+             (keep_radii.array() < 0.0).any()) {
+    msg << "expected finite keep points and radii >= 0";
   } else {
     return true;
   }
   if (why) *why = msg.str();
   return false;
+}
+
+double LinkSeed::Support(const Eigen::Vector3d& n, Eigen::Vector3d* argmax) const {
+  double h = n.dot(p1);
+  Eigen::Vector3d best = p1;
+  if (n.dot(p2) > h) {
+    h = n.dot(p2);
+    best = p2;
+  }
+  for (int i = 0; i < keep_points.cols(); ++i) {
+    const double v = n.dot(keep_points.col(i)) + keep_radii[i];
+    if (v > h) {
+      h = v;
+      best = keep_points.col(i) + keep_radii[i] * n;
+    }
+  }
+  if (argmax) *argmax = best;
+  return h;
+}
+
+namespace {
+
+// Closest point to q of conv(points) by Wolfe's minimum-norm-point algorithm (exact up to
+// round-off; at most 4 points in the corral in 3-D).
+Eigen::Vector3d ClosestInHull(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& q) {
+  const int m = static_cast<int>(pts.size());
+  std::vector<Eigen::Vector3d> y(pts.size());
+  double scale = 0.0;
+  int start = 0;
+  for (int i = 0; i < m; ++i) {
+    y[i] = pts[i] - q;
+    scale = std::max(scale, y[i].squaredNorm());
+    if (y[i].squaredNorm() < y[start].squaredNorm()) start = i;
+  }
+  std::vector<int> corral{start};
+  std::vector<double> w{1.0};
+  Eigen::Vector3d x = y[start];
+  const double eps = 1e-12 * std::max(scale, 1e-30);
+  for (int major = 0; major < 100; ++major) {
+    int j = 0;
+    for (int i = 1; i < m; ++i) {
+      if (x.dot(y[i]) < x.dot(y[j])) j = i;
+    }
+    if (x.squaredNorm() - x.dot(y[j]) <= eps) break;  // optimal
+    if (std::find(corral.begin(), corral.end(), j) != corral.end()) break;  // round-off
+    corral.push_back(j);
+    w.push_back(0.0);
+    for (int minor = 0; minor < 10; ++minor) {
+      // Affine minimiser: [YᵀY 1; 1ᵀ 0] [a; μ] = [0; 1].
+      const int k = static_cast<int>(corral.size());
+      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(k + 1, k + 1);
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(k + 1);
+      for (int a = 0; a < k; ++a) {
+        for (int b = 0; b < k; ++b) K(a, b) = y[corral[a]].dot(y[corral[b]]);
+        K(a, k) = K(k, a) = 1.0;
+      }
+      rhs[k] = 1.0;
+      const Eigen::VectorXd sol = K.colPivHouseholderQr().solve(rhs);
+      bool interior = sol.allFinite();
+      for (int a = 0; a < k && interior; ++a) interior = sol[a] > 1e-14;
+      if (interior) {
+        for (int a = 0; a < k; ++a) w[a] = sol[a];
+        break;
+      }
+      // Step from w towards the affine minimiser until a weight reaches zero; drop it.
+      double theta = 1.0;
+      for (int a = 0; a < k; ++a) {
+        if (sol.allFinite() && sol[a] <= 1e-14 && w[a] - sol[a] > 0.0) {
+          theta = std::min(theta, w[a] / (w[a] - sol[a]));
+        }
+      }
+      if (!sol.allFinite()) theta = 0.0;
+      std::vector<int> keep_c;
+      std::vector<double> keep_w;
+      for (int a = 0; a < k; ++a) {
+        const double wa = sol.allFinite() ? w[a] + theta * (sol[a] - w[a]) : w[a];
+        if (wa > 1e-14) {
+          keep_c.push_back(corral[a]);
+          keep_w.push_back(wa);
+        }
+      }
+      if (keep_c.empty()) {  // degenerate: restart from the newest point
+        keep_c = {j};
+        keep_w = {1.0};
+      }
+      corral = keep_c;
+      w = keep_w;
+    }
+    double sum = 0.0;
+    for (double v : w) sum += v;
+    x.setZero();
+    for (std::size_t a = 0; a < corral.size(); ++a) x += (w[a] / sum) * y[corral[a]];
+  }
+  return x + q;
+}
+
+}  // namespace
+
+double LinkSeed::Separation(const Eigen::Vector3d& q, Eigen::Vector3d* n) const {
+  // hull(∪ balls ∪ segment) ⊆ conv(centres, ends) ⊕ ball(r_max): the direction from the
+  // closest point of conv(centres, ends) separates by at least dist − r_max.
+  std::vector<Eigen::Vector3d> pts{p1, p2};
+  for (int i = 0; i < keep_points.cols(); ++i) pts.push_back(keep_points.col(i));
+  const Eigen::Vector3d to_q = q - ClosestInHull(pts, q);
+  const double dist = to_q.norm();
+  if (!(dist > 1e-12)) return -std::numeric_limits<double>::infinity();
+  *n = to_q / dist;
+  return n->dot(q) - Support(*n);
 }
 
 Eigen::Matrix3d SegmentFrame(const Eigen::Vector3d& p1, const Eigen::Vector3d& p2) {

@@ -70,6 +70,20 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
           << " in row " << i;
       return Fail(why, msg.str());
     }
+    // Parallel duplicates (the same plane found from several points) would give coincident
+    // dual points: keep the tighter one.
+    bool duplicate = false;
+    for (std::size_t j = 0; j < normal.size(); ++j) {
+      if (normal[j].dot(n) > 1.0 - 1e-12) {
+        if (b[i] / norm < offset[j]) {
+          offset[j] = b[i] / norm;
+          src[j] = i;
+        }
+        duplicate = true;
+        break;
+      }
+    }
+    if (duplicate) continue;
     src.push_back(i);
     normal.push_back(n);
     offset.push_back(b[i] / norm);

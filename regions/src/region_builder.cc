@@ -23,6 +23,9 @@ struct Plane {
   Eigen::Vector3d n;  // unit outward normal
   double c;           // n·p at the obstacle point (unshifted)
   double b;           // shifted offset: the half-space is n·x ≤ b
+  // False for a plane that cuts the link's present shape (keep balls): the points behind it
+  // still get planes of their own, since the link already reaches beyond it.
+  bool covers = true;
 };
 
 // Closest point of the segment (segment frame: along the first axis, |u| ≤ half) to `local`.
@@ -147,11 +150,12 @@ double BoxSupport(const LocalBox& box, const Eigen::Vector3d& n) {
 }
 
 // Moves the tangent plane towards the seed by `shift`, but never across the seed: the seed stays
-// strictly inside (by min(tol, gap/2)) and the point strictly outside.
+// strictly inside (by min(tol, gap/2)) and the point strictly outside. With `keep`, the seed is
+// the segment and the keep balls (then *clamped says that this plane would cut the link).
 Plane ShiftedPlane(const Eigen::Vector3d& n, const Eigen::Vector3d& x, const LinkSeed& seed,
-                   double shift, double tol, bool* clamped) {
+                   double shift, double tol, bool keep, bool* clamped) {
   Plane plane{n, n.dot(x), 0.0};
-  const double seed_max = std::max(n.dot(seed.p1), n.dot(seed.p2));
+  const double seed_max = keep ? seed.Support(n) : std::max(n.dot(seed.p1), n.dot(seed.p2));
   const double floor = seed_max + std::min(tol, 0.5 * (plane.c - seed_max));
   plane.b = plane.c - shift;
   *clamped = plane.b < floor;
@@ -173,7 +177,7 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
     const Eigen::Vector3d& x = ws->world[entry.second];
     bool behind = false;
     for (const Plane& p : ws->planes) {
-      if (p.n.dot(x) >= p.c) {
+      if (p.covers && p.n.dot(x) >= p.c) {
         behind = true;
         break;
       }
@@ -190,10 +194,36 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
     // to the seed than the shift.
     bool clamped = false;
     Plane plane{n, 0.0, 0.0};
-    if (n.allFinite()) plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, &clamped);
-    if (!n.allFinite() || clamped || !(plane.c > plane.b)) {
+    bool done = false;
+    if (n.allFinite()) {
+      plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
+      bool cuts_link = false;
+      if (!clamped && seed.keep_points.cols() > 0) {
+        ShiftedPlane(n, x, seed, shift, options.seed_tolerance, true, &cuts_link);
+        // The tangent plane would cut the link's present shape: a plane between the shape and
+        // the point along their shortest way instead — `shift` from the point when the link
+        // clears that, else held just outside the link (clamped). Along the shortest way the
+        // link then cannot get any closer to the point during the step.
+        Eigen::Vector3d sep;
+        const double gap = cuts_link ? seed.Separation(x, &sep) : 0.0;
+        if (cuts_link && gap > shift + options.seed_tolerance) {
+          plane = Plane{sep, sep.dot(x), sep.dot(x) - shift};
+          done = true;
+        } else if (cuts_link && gap > 2.0 * options.seed_tolerance) {
+          const double c = sep.dot(x);
+          plane = Plane{sep, c, c - gap + std::min(options.seed_tolerance, 0.5 * gap)};
+          clamped = true;
+          done = true;
+        }
+      }
+      if (cuts_link && !done) clamped = true;  // the link touches the point: its direction below
+    }
+    if (!done && (!n.allFinite() || clamped || !(plane.c > plane.b))) {
       n = (box.axes * (l - ClosestOnSeed(l, half))).normalized();
-      plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, &clamped);
+      plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
+    }
+    if (seed.keep_points.cols() > 0 && !done) {
+      plane.covers = plane.b > seed.Support(plane.n) + options.seed_tolerance;
     }
     ws->planes.push_back(plane);
     if (clamped) ++region->clamped_planes;

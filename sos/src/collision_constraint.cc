@@ -10,11 +10,18 @@ namespace spatialchain {
 CollisionForm ParseCollisionForm(const std::string& name) {
   if (name == "alpha") return CollisionForm::kAlpha;
   if (name == "faces") return CollisionForm::kFaces;
-  throw std::invalid_argument("collision form: expected alpha or faces, got \"" + name + "\"");
+  if (name == "vertices") return CollisionForm::kVertices;
+  throw std::invalid_argument("collision form: expected alpha, faces or vertices, got \"" + name +
+                              "\"");
 }
 
 const char* CollisionFormName(CollisionForm form) {
-  return form == CollisionForm::kAlpha ? "alpha" : "faces";
+  switch (form) {
+    case CollisionForm::kAlpha: return "alpha";
+    case CollisionForm::kFaces: return "faces";
+    case CollisionForm::kVertices: return "vertices";
+  }
+  return "?";
 }
 
 bool CollisionConstraintOptions::IsValid(std::string* why) const {
@@ -33,6 +40,30 @@ CollisionData::CollisionData(int nc, int ndx, int nu)
     : ConstraintData(nc, ndx, nu), rows_grad(Eigen::MatrixXd::Zero(nc, 6)) {}
 
 namespace {
+
+// Empty → zeros; else checks the size and the sign.
+Eigen::VectorXd CheckRelaxation(Eigen::VectorXd r, int nc, const char* who) {
+  if (r.size() == 0) return Eigen::VectorXd::Zero(nc);
+  if (r.size() != nc) {
+    throw std::invalid_argument(std::string(who) + ": relaxation: expected " + std::to_string(nc) +
+                                " values (one per row), got " + std::to_string(r.size()));
+  }
+  if (!r.allFinite() || (r.array() < 0.0).any()) {
+    throw std::invalid_argument(std::string(who) + ": relaxation: expected finite values >= 0");
+  }
+  return r;
+}
+
+// Rows of the faces / vertices forms for a model and a region of nf faces.
+int CountFaceRows(const std::shared_ptr<const AlphaModel>& model, int nf, bool split) {
+  int rows = 0;
+  Eigen::Matrix3Xd points;
+  double radius = 0.0;
+  for (const PlacedShape& s : model->shapes()) {
+    rows += nf * (split && s.shape.Generators(&points, &radius) ? static_cast<int>(points.cols()) : 1);
+  }
+  return rows;
+}
 
 void ValidateRegion(const ConvexRegion& region, const char* who) {
   std::string why;
@@ -57,11 +88,13 @@ bool SameX(const CollisionData& d, const ConstVectorRef& x) {
 
 // ------------------------------------------------------------------------------- alpha form
 AlphaCollisionConstraint::AlphaCollisionConstraint(std::shared_ptr<const AlphaModel> model,
-                                                   ConvexRegion region, int nu, double margin)
+                                                   ConvexRegion region, int nu, double margin,
+                                                   Eigen::VectorXd relaxation)
     : ConstraintModel(PoseSpaceInstance(), 1, nu),
       model_(RequireModel(std::move(model), "AlphaCollisionConstraint")),
       region_(std::move(region)),
-      margin_(margin) {
+      margin_(margin),
+      relaxation_(CheckRelaxation(std::move(relaxation), 1, "AlphaCollisionConstraint")) {
   ValidateRegion(region_, "AlphaCollisionConstraint");
   CollisionConstraintOptions o;
   o.margin = margin;
@@ -86,7 +119,7 @@ void AlphaCollisionConstraint::Calc(ConstraintData* data_base, const ConstVector
     data->used_fallback = true;
     ++data->sdp_failures;
   }
-  data->c[0] = data->last.alpha - (1.0 - margin_);
+  data->c[0] = data->last.alpha - (1.0 - margin_) - relaxation_[0];
   data->x_calc = x;
   data->has_calc = true;
 }
@@ -109,14 +142,27 @@ void AlphaCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVe
 // ------------------------------------------------------------------------------- faces form
 FacesCollisionConstraint::FacesCollisionConstraint(std::shared_ptr<const AlphaModel> model,
                                                    ConvexRegion region, int nu,
-                                                   const CollisionConstraintOptions& options)
+                                                   const CollisionConstraintOptions& options,
+                                                   Eigen::VectorXd relaxation)
     : ConstraintModel(PoseSpaceInstance(),
-                      RequireModel(model, "FacesCollisionConstraint")->num_shapes() *
-                          static_cast<int>(region.A.rows()),
+                      CountFaceRows(RequireModel(model, "FacesCollisionConstraint"),
+                                    static_cast<int>(region.A.rows()),
+                                    options.form == CollisionForm::kVertices),
                       nu),
       model_(std::move(model)),
       region_(std::move(region)),
-      options_(options) {
+      options_(options),
+      split_(options.form == CollisionForm::kVertices),
+      relaxation_(CheckRelaxation(std::move(relaxation), nc(), "FacesCollisionConstraint")) {
+  for (const PlacedShape& placed : model_->shapes()) {
+    ShapeRows rows;
+    Eigen::Matrix3Xd points;
+    if (split_ && placed.shape.Generators(&points, &rows.radius)) {
+      rows.split = true;
+      rows.points = placed.origin * points;  // into the body frame
+    }
+    layout_.push_back(std::move(rows));
+  }
   ValidateRegion(region_, "FacesCollisionConstraint");
   std::string why;
   if (!options_.IsValid(&why)) throw std::invalid_argument("FacesCollisionConstraint: " + why);
@@ -139,12 +185,27 @@ bool FacesCollisionConstraint::Rows(const Eigen::Matrix3d& R, const Eigen::Vecto
   const int nf = region_.num_faces();
   const Eigen::Vector3d d = p - region_.center;
   const double keep = 1.0 - options_.margin;
+  int row = 0;
   for (int s = 0; s < model_->num_shapes(); ++s) {
+    const ShapeRows& layout = layout_[static_cast<std::size_t>(s)];
     for (int j = 0; j < nf; ++j) {
-      const int row = s * nf + j;
       const Eigen::Vector3d f = region_.A.row(j).transpose();
       const double scale = options_.normalize_faces ? 1.0 / f.norm() : 1.0;
       const Eigen::Vector3d u = R.transpose() * f;
+      const double base = f.dot(d) - keep * region_.g(j);
+      if (layout.split) {
+        // Exact and smooth: no SDP, no smoothing needed.
+        const double ball = layout.radius * u.norm();
+        for (int i = 0; i < layout.points.cols(); ++i, ++row) {
+          c[row] = (base + u.dot(layout.points.col(i)) + ball) * scale - relaxation_[row];
+          if (grad) {
+            // x = g_i + r u/‖u‖; the ball part has no rotational gradient (x_ball ∥ u).
+            grad->block<1, 3>(row, 0) = scale * f.transpose();
+            grad->block<1, 3>(row, 3) = scale * layout.points.col(i).cross(u).transpose();
+          }
+        }
+        continue;
+      }
       double h = 0.0;
       Eigen::Vector3d x;
       if (closed) {
@@ -157,11 +218,12 @@ bool FacesCollisionConstraint::Rows(const Eigen::Matrix3d& R, const Eigen::Vecto
         h = r.value;
         x = r.argmax_body;
       }
-      c[row] = (f.dot(d) + h - keep * region_.g(j)) * scale;
+      c[row] = (base + h) * scale - relaxation_[row];
       if (grad) {
         grad->block<1, 3>(row, 0) = scale * f.transpose();
         grad->block<1, 3>(row, 3) = scale * x.cross(u).transpose();
       }
+      ++row;
     }
   }
   return true;
@@ -204,7 +266,7 @@ void FacesCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVe
 
 std::shared_ptr<ConstraintModel> MakeCollisionConstraint(
     std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
-    const CollisionConstraintOptions& options) {
+    const CollisionConstraintOptions& options, Eigen::VectorXd relaxation) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("MakeCollisionConstraint: " + why);
   if (options.form == CollisionForm::kAlpha) {
@@ -213,10 +275,10 @@ std::shared_ptr<ConstraintModel> MakeCollisionConstraint(
           "MakeCollisionConstraint: smoothing applies to the faces form only");
     }
     return std::make_shared<AlphaCollisionConstraint>(std::move(model), std::move(region), nu,
-                                                      options.margin);
+                                                      options.margin, std::move(relaxation));
   }
   return std::make_shared<FacesCollisionConstraint>(std::move(model), std::move(region), nu,
-                                                    options);
+                                                    options, std::move(relaxation));
 }
 
 }  // namespace spatialchain

@@ -142,6 +142,76 @@ TEST(CollisionConstraint, FacesAndAlphaAgreeOnFeasibility) {
   EXPECT_GT(infeasible, 20);
 }
 
+// Form "vertices": for every face, the maximum of a shape's (face, point) rows is its faces row;
+// rows of shapes without generators are the faces rows; Jacobians match finite differences.
+TEST(CollisionConstraint, VertexRowsSplitTheFaceRowsExactly) {
+  std::mt19937 rng(64);
+  std::vector<PlacedShape> shapes = LinkShapes(rng);  // box (8), capsule (2), polytope (6)
+  PlacedShape ell{"link", "test", Shape::Ellipsoid({0.05, 0.08, 0.1}), Eigen::Isometry3d::Identity()};
+  ell.origin.translation() = Eigen::Vector3d(0.02, -0.03, 0.04);
+  shapes.push_back(ell);  // no generators: one row per face
+  const auto model = std::make_shared<const AlphaModel>(shapes, AlphaOptions{});
+  const int per_face[] = {8, 2, 6, 1};
+  int rows = 0, total = 0;
+  for (int t = 0; t < 20; ++t) {
+    const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d(0.1, 0.2, 0.8), 5);
+    const Eigen::VectorXd x = RandomPose(rng, region.center, 0.2);
+    CollisionConstraintOptions o;
+    o.form = CollisionForm::kFaces;
+    o.margin = 0.05;
+    const auto faces = MakeCollisionConstraint(model, region, 3, o);
+    o.form = CollisionForm::kVertices;
+    const auto vertices = MakeCollisionConstraint(model, region, 3, o);
+    EXPECT_EQ(vertices->name(), "collision_vertices");
+    const int nf = region.num_faces();
+    ASSERT_EQ(vertices->nc(), (8 + 2 + 6 + 1) * nf);
+    auto df = faces->CreateData(), dv = vertices->CreateData();
+    const Eigen::VectorXd u = Eigen::VectorXd::Zero(3);
+    faces->Calc(df.get(), x, u);
+    vertices->Calc(dv.get(), x, u);
+    int row = 0;
+    for (int s = 0; s < 4; ++s) {
+      for (int j = 0; j < nf; ++j) {
+        const double max_row = dv->c.segment(row, per_face[s]).maxCoeff();
+        EXPECT_NEAR(max_row, df->c[s * nf + j], 1e-12) << "shape " << s << " face " << j;
+        row += per_face[s];
+      }
+    }
+    rows += CheckJacobian(*vertices, x, 1e-6, 1e-5);
+    total += vertices->nc();
+  }
+  // The vertex rows are smooth: every row passes (none is skipped for a kink).
+  EXPECT_EQ(rows, total);
+}
+
+TEST(CollisionConstraint, RelaxationShiftsEveryRow) {
+  std::mt19937 rng(65);
+  const auto model = std::make_shared<const AlphaModel>(LinkShapes(rng), AlphaOptions{});
+  const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 3);
+  const Eigen::VectorXd x = RandomPose(rng, region.center, 0.3);
+  for (CollisionForm form : {CollisionForm::kAlpha, CollisionForm::kFaces, CollisionForm::kVertices}) {
+    CollisionConstraintOptions o;
+    o.form = form;
+    const auto plain = MakeCollisionConstraint(model, region, 0, o);
+    std::uniform_real_distribution<double> uni(0.0, 0.1);
+    Eigen::VectorXd relax(plain->nc());
+    for (int i = 0; i < relax.size(); ++i) relax[i] = uni(rng);
+    const auto relaxed = MakeCollisionConstraint(model, region, 0, o, relax);
+    auto dp = plain->CreateData(), dr = relaxed->CreateData();
+    const Eigen::VectorXd u(0);
+    plain->Calc(dp.get(), x, u);
+    relaxed->Calc(dr.get(), x, u);
+    EXPECT_LT((dr->c - (dp->c - relax)).cwiseAbs().maxCoeff(), 1e-14) << CollisionFormName(form);
+    plain->CalcDiff(dp.get(), x, u);
+    relaxed->CalcDiff(dr.get(), x, u);
+    EXPECT_LT((dr->c - (dp->c - relax)).cwiseAbs().maxCoeff(), 1e-14) << CollisionFormName(form);
+    EXPECT_EQ(dr->Cx, dp->Cx);
+    EXPECT_THROW(MakeCollisionConstraint(model, region, 0, o, Eigen::VectorXd::Ones(plain->nc() + 1)),
+                 std::invalid_argument);
+    EXPECT_THROW(MakeCollisionConstraint(model, region, 0, o, -relax), std::invalid_argument);
+  }
+}
+
 TEST(CollisionConstraint, FacesRowIsTheSignedDistanceOfTheFarthestPoint) {
   std::mt19937 rng(63);
   PlacedShape ps{"l", "t", Shape::Sphere(0.1), Eigen::Isometry3d::Identity()};
@@ -271,6 +341,8 @@ TEST(CollisionConstraint, RejectsBadInput) {
   EXPECT_THROW(MakeCollisionConstraint(nullptr, region, 0, {}), std::invalid_argument);
   EXPECT_THROW(MakeCollisionConstraint(model, region, -1, {}), std::invalid_argument);
   EXPECT_EQ(ParseCollisionForm("faces"), CollisionForm::kFaces);
+  EXPECT_EQ(ParseCollisionForm("vertices"), CollisionForm::kVertices);
+  EXPECT_STREQ(CollisionFormName(CollisionForm::kVertices), "vertices");
   EXPECT_THROW(ParseCollisionForm("alpha-smooth"), std::invalid_argument);
 }
 

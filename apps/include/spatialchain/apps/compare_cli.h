@@ -19,6 +19,11 @@ struct CompareArgs {
   int max_iterations = 200;
   bool json = false;
   bool per_problem = false;
+  // --problems closed-loop: the run to snap problems from.
+  std::string scenario;  // empty: DefaultClosedLoopScenario()
+  int seed = -1;         // replaces the scenario's seeds (>= 0)
+  int pair = -1;         // forest start-goal pair (>= 0)
+  int every = 20, first = 0, snaps = 20;
 };
 
 void AddCompareOptions(CLI::App* cmd, CompareArgs* args);

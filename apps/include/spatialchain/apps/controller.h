@@ -36,6 +36,11 @@ struct ControlCommand {
   double perception_us = 0.0, regions_us = 0.0, setup_us = 0.0, solve_us = 0.0, total_us = 0.0;
   int cloud_points = 0;
   int unusable_regions = 0;
+  Eigen::Vector2d carrot = Eigen::Vector2d::Zero();  // base carrot used (after any detour)
+  double detour_deg = 0.0;  // how far the carrot was turned about the base (0: straight)
+  int relaxed_links = 0;  // links already crossing their new region (rows relaxed, see Step)
+  int clamped_planes = 0;  // region planes held back by a link (closer than the safety shift)
+  double region_clearance = 0.0;  // min over links of the regions' guaranteed clearance [m]
 };
 
 class ReactiveController {
@@ -54,6 +59,12 @@ class ReactiveController {
   // Test hook: force every solve to fail (exercises the safe fallback).
   void set_force_failure(bool on) { force_failure_ = on; }
   const RobotModel& robot() const { return robot_; }
+
+  // The spatial-chain problem of the last tick and the initial guess its solve started from
+  // (null / empty when the tick stopped before building it), e.g. to snap problems from a
+  // closed-loop run for the backend comparison.
+  const StagewiseProblem* last_problem() const;
+  const Eigen::VectorXd& last_guess() const;
 
  private:
   struct Impl;

@@ -1,6 +1,7 @@
 // One closed-loop episode: controller + kinematic simulation + ground truth + metrics.
 #pragma once
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,6 +18,8 @@ struct EpisodeOptions {
   bool record_steps = true;
   bool force_solver_failure = false;   // test hook: every solve fails
   int max_steps = -1;                  // < 0: until the time limit
+  // Called after every control tick with the step index (e.g. to snap the tick's problem).
+  std::function<void(int step, const ReactiveController&, const ControlCommand&)> on_step;
 };
 
 struct StepRecord {
@@ -30,6 +33,11 @@ struct StepRecord {
   double step_us = 0.0, solve_us = 0.0, regions_us = 0.0, perception_us = 0.0;
   double clearance = 0.0;  // ground-truth minimum over the step's sub-steps
   int stage = 0;           // index of the current task target / goal
+  int relaxed_links = 0;   // links that already crossed their new region (ControlCommand)
+  int cloud_points = 0;
+  int clamped_planes = 0;
+  double region_clearance = 0.0;
+  double detour_deg = 0.0;
 };
 
 struct EpisodeResult {

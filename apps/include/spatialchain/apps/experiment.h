@@ -38,6 +38,7 @@ struct ExperimentRow {
   int contacts = 0;
   double path_length = 0.0;  // mean over successful episodes (NaN when none)
   double step_p50_ms = 0.0, step_p99_ms = 0.0;  // over all steps of all episodes
+  double period_ms = 0.0;  // control period; real-time = step p99 below it
   int errors = 0;
 };
 

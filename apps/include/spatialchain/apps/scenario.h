@@ -78,11 +78,24 @@ struct PerceptionSettings {
 struct ControllerSettings {
   double dt = 0.05;
   std::string backend = "alddp";
-  std::string collision_form = "alpha";  // alpha | faces
+  std::string collision_form = "vertices";  // alpha | faces | vertices
   std::string alpha_method = "closed";   // closed | sos-csdp | sos-dsdp
   double alpha_margin = 0.0;
+  // Faces form: smooth over-estimate of the link shapes' support functions [m] (removes the
+  // kinks of boxes, capsules and cylinders that stall smooth solvers; see sos/support.h).
+  double collision_smoothing = 0.0;
   std::string region_method = "ellipsoid";
   double region_margin = 0.02;  // m between true surfaces and regions
+  // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
+  // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
+  bool keep_link_inside = true;
+  // Reactive detour of the base carrot (0 disables): the straight corridor this long towards
+  // the carrot must be free of perceived points, else the carrot turns about the base in 15°
+  // steps, at most detour_max_steps of them (none free: the straight carrot).
+  double detour_check_length = 1.5;
+  int detour_max_steps = 6;
+  double detour_margin = 0.1;           // added to the base radius and heights [m]
+  double detour_arm_half_width = 0.2;   // corridor half-width above the base [m]
   int max_iterations = 100;
   // Weights: carrot tracking of the base (xy) or of the tool (pose), control effort.
   double base_weight = 50.0;
@@ -137,5 +150,11 @@ std::vector<WorldBox> GenerateMultifaceted(const MultifacetedGenerator& g, Scena
 
 // The forest protocol's three start–goal pairs on the 20 × 10 m map's edges (paper Table I).
 std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ForestStartGoalPairs();
+
+// One episode of the forest protocol from a forest scenario: the density (when > 0) replaces the
+// generator's, the start–goal pair `pair` of ForestStartGoalPairs() replaces the task's (base
+// facing the goal; −1 keeps the task's), explicit obstacles stay. Throws std::invalid_argument when the scenario has
+// no forest generator or `pair` is out of range.
+void SetForestEpisode(Scenario* scenario, double density, int pair);
 
 }  // namespace spatialchain

@@ -56,6 +56,11 @@ class Shape {
   // kPolynomialSet). For polytopes the maximiser is the first maximising vertex.
   double Support(const Eigen::Vector3d& u, Eigen::Vector3d* argmax = nullptr) const;
 
+  // The shape as conv(points) ⊕ ball(radius) when it has that form exactly: box (8 corners,
+  // r = 0), polytope (its vertices, r = 0), sphere (centre, r), capsule (segment ends, r).
+  // Then h(u) = max_i u·points_i + radius ‖u‖, a maximum of smooth functions — the split the
+  // collision form "vertices" uses to avoid the kinks of h. False for the other kinds.
+  bool Generators(Eigen::Matrix3Xd* points, double* radius) const;
   // Axis-aligned box (body frame) containing the shape.
   Eigen::AlignedBox3d BoundingBox() const;
   // True when the body-frame point lies in the shape.

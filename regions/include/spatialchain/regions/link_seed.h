@@ -27,9 +27,25 @@ struct LinkSeed {
   Eigen::Vector3d p1 = Eigen::Vector3d::Zero();  // segment ends, world frame
   Eigen::Vector3d p2 = Eigen::Vector3d::Zero();
   Eigen::Vector3d box = ArmRegionBox();  // (a, b, c), see above
+  // Optional: the link's present shape as the union of balls (keep_points_i, keep_radii_i),
+  // world frame, whose convex hull contains it (e.g. box corners with radius 0, capsule ends
+  // with its radius). The ellipsoid method then keeps this whole hull inside the region, not
+  // only the segment: no shifted plane may cut it (such a plane is moved out to the hull and
+  // counted as clamped), so that standing still stays inside the region whenever the link
+  // clears the cloud.
+  Eigen::Matrix3Xd keep_points;
+  Eigen::VectorXd keep_radii;
 
-  // Finite ends; a ≥ 0, b > 0, c > 0, and a > 0 for a point seed (else the box is flat).
+  // Finite ends; a ≥ 0, b > 0, c > 0, and a > 0 for a point seed (else the box is flat);
+  // keep_radii ≥ 0, one per keep point.
   bool IsValid(std::string* why) const;
+  // max over the segment and the keep balls of n·x (n unit), and a maximiser.
+  double Support(const Eigen::Vector3d& n, Eigen::Vector3d* argmax = nullptr) const;
+  // For a point q: the unit direction n from the point of conv(segment ends, keep centres)
+  // closest to q (Wolfe's minimum-norm point), and n·q − Support(n), a lower bound on the
+  // distance from q to the link (the distance itself when the keep radii are equal); −∞ when
+  // q lies in that hull.
+  double Separation(const Eigen::Vector3d& q, Eigen::Vector3d* n) const;
 };
 
 // Seeds shorter than this are point seeds.

@@ -5,7 +5,16 @@
 //   c_{s,j} = [F_j (p − c) + h_s(Rᵀ F_jᵀ) − (1 − margin) g_j] / n_j,
 // n_j = ‖F_j‖ when normalize_faces (each row is then the signed distance, in metres, by which
 // the shape's farthest point crosses the scaled face), else 1 (SPEC's expression as written).
+// Form "vertices" (smooth, for smooth solvers): as "faces", but a shape that is
+// conv(points) ⊕ ball(r) (box, polytope, sphere, capsule: Shape::Generators) gets one row per
+// (face, point), c = [F_j (p − c + R g_i) + r‖F_j‖ − (1 − margin) g_j] / n_j, instead of the
+// row with h_s, whose kinks (box corners, capsule ends) stall Newton-type solvers; the maximum
+// over i of these rows is the "faces" row exactly. Other shapes keep their "faces" row.
 // All rows ≤ 0 ⇔ α ≤ 1 − margin; margin is a relative shrink of the region about its centre.
+//
+// Relaxation r ≥ 0 (one per row, optional): rows become c − r ≤ 0. A controller sets r to the
+// rows' values at the current pose when the link already crosses its freshly built region, so
+// that standing still stays feasible and the link may not cross any further.
 //
 // Both use an AlphaModel (closed form or SOS). Jacobians by the envelope theorem (alpha.h);
 // Cu = 0 (the knot is the link pose; nu is the stage's control size). Calc/CalcDiff of the
@@ -16,6 +25,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -25,8 +35,8 @@
 
 namespace spatialchain {
 
-enum class CollisionForm { kAlpha, kFaces };
-// "alpha" | "faces"; throws std::invalid_argument otherwise.
+enum class CollisionForm { kAlpha, kFaces, kVertices };
+// "alpha" | "faces" | "vertices"; throws std::invalid_argument otherwise.
 CollisionForm ParseCollisionForm(const std::string& name);
 const char* CollisionFormName(CollisionForm form);
 
@@ -52,7 +62,7 @@ class AlphaCollisionConstraint final : public ConstraintModel {
  public:
   // Validates the region (throws std::invalid_argument with the reason).
   AlphaCollisionConstraint(std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
-                           double margin = 0.0);
+                           double margin = 0.0, Eigen::VectorXd relaxation = {});
   std::string name() const override { return "collision_alpha"; }
   std::unique_ptr<ConstraintData> CreateData() const override;
   void Calc(ConstraintData* data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
@@ -62,18 +72,23 @@ class AlphaCollisionConstraint final : public ConstraintModel {
   const AlphaModel& model() const { return *model_; }
   const ConvexRegion& region() const { return region_; }
   double margin() const { return margin_; }
+  const Eigen::VectorXd& relaxation() const { return relaxation_; }
 
  private:
   std::shared_ptr<const AlphaModel> model_;
   ConvexRegion region_;
   double margin_;
+  Eigen::VectorXd relaxation_;  // nc, zeros when none
 };
 
 class FacesCollisionConstraint final : public ConstraintModel {
  public:
   FacesCollisionConstraint(std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
-                           const CollisionConstraintOptions& options);
-  std::string name() const override { return "collision_faces"; }
+                           const CollisionConstraintOptions& options,
+                           Eigen::VectorXd relaxation = {});
+  std::string name() const override {
+    return split_ ? "collision_vertices" : "collision_faces";
+  }
   std::unique_ptr<ConstraintData> CreateData() const override;
   void Calc(ConstraintData* data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
   void CalcDiff(ConstraintData* data, const ConstVectorRef& x,
@@ -82,20 +97,32 @@ class FacesCollisionConstraint final : public ConstraintModel {
   const AlphaModel& model() const { return *model_; }
   const ConvexRegion& region() const { return region_; }
   const CollisionConstraintOptions& options() const { return options_; }
+  const Eigen::VectorXd& relaxation() const { return relaxation_; }
 
  private:
   // Row values and (optionally) gradients; returns false when an SDP failed somewhere.
   bool Rows(const Eigen::Matrix3d& R, const Eigen::Vector3d& p, Eigen::Ref<Eigen::VectorXd> c,
             Eigen::MatrixXd* grad, bool boxes) const;
 
+  // Per shape: split into generator points (form "vertices") or one support row per face.
+  struct ShapeRows {
+    bool split = false;
+    Eigen::Matrix3Xd points;  // body frame
+    double radius = 0.0;
+  };
+
   std::shared_ptr<const AlphaModel> model_;
   ConvexRegion region_;
   CollisionConstraintOptions options_;
+  bool split_;
+  std::vector<ShapeRows> layout_;
+  Eigen::VectorXd relaxation_;  // nc, zeros when none
 };
 
-// The form chosen in `options`.
+// The form chosen in `options`; `relaxation` empty or one value ≥ 0 per row of that form.
 std::shared_ptr<ConstraintModel> MakeCollisionConstraint(std::shared_ptr<const AlphaModel> model,
                                                          ConvexRegion region, int nu,
-                                                         const CollisionConstraintOptions& options);
+                                                         const CollisionConstraintOptions& options,
+                                                         Eigen::VectorXd relaxation = {});
 
 }  // namespace spatialchain
