@@ -27,7 +27,7 @@ void Run(const SimulateArgs& a) {
   Scenario sc;
   try {
     sc = LoadScenario(a.scenario, seed);
-    if (a.pair >= 0 || a.density > 0.0) SetForestEpisode(&sc, a.density, a.pair);
+    if (a.pair != -1 || a.density > 0.0) SetForestEpisode(&sc, a.density, a.pair);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
@@ -54,7 +54,8 @@ void Setup(CLI::App& top) {
   cmd->add_option("--pair", args->pair,
                   "forest scenarios: start-goal pair 0-2 of the forest protocol (base facing the goal)");
   cmd->add_option("--density", args->density,
-                  "forest scenarios: cubes per m^2 (replaces world.forest.density)");
+                  "forest scenarios: cubes per m^2 (replaces world.forest.density)")
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-steps", args->max_steps, "stop after this many control periods");
   cmd->callback([args] { Run(*args); });
 }

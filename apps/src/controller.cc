@@ -4,8 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <cstdint>
 #include <stdexcept>
+#include <unordered_map>
 
+#include "spatialchain/apps/local_guide.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/spatial_chain.h"
 #include "spatialchain/regions/kdtree_cloud.h"
@@ -29,30 +32,6 @@ double CollisionViolation(const StagewiseProblem& problem, const ProblemData& da
     if (names[i].find("collision") != std::string::npos) v = std::max(v, data.constraints[i]);
   }
   return v;
-}
-
-// How far the straight corridor from `base` along unit `dir` is free (up to `length`): the
-// first perceived point within `low_half_width` of the centre line below `low_top` (the base)
-// or within `high_half_width` between `low_top` and `high_top` (the arm) ends it.
-double FreeLength(const PointCloud& cloud, const Eigen::Vector2d& base, const Eigen::Vector2d& dir,
-                  double length, double low_top, double low_half_width, double high_top,
-                  double high_half_width) {
-  double free = length;
-  for (int i = 0; i < cloud.cols(); ++i) {
-    const double z = cloud(2, i);
-    if (z > high_top) continue;
-    const Eigen::Vector2d rel = cloud.col(i).head<2>() - base;
-    const double along = rel.dot(dir);
-    if (along < 0.0 || along >= free) continue;
-    const double lateral = std::abs(rel.x() * dir.y() - rel.y() * dir.x());
-    if (lateral < (z <= low_top ? low_half_width : high_half_width)) free = along;
-  }
-  return free;
-}
-
-Eigen::Vector2d Rotate(const Eigen::Vector2d& v, double angle) {
-  const double c = std::cos(angle), s = std::sin(angle);
-  return Eigen::Vector2d(c * v.x() - s * v.y(), s * v.x() + c * v.y());
 }
 
 }  // namespace
@@ -80,9 +59,16 @@ struct ReactiveController::Impl {
   Eigen::VectorXd last_u;
   std::optional<StagewiseProblem> problem;  // of the last tick
   Eigen::VectorXd guess;
-  int detour_side = 1;         // side of the last detour (+1 left, −1 right): hysteresis
-  bool detour_active = false;  // a committed detour heading (world frame) is being followed
-  Eigen::Vector2d detour_dir = Eigen::Vector2d::UnitX();
+  LocalGuideWorkspace guide;
+  // The guide's memory of perceived obstacles (static scenes: what left the perception sphere
+  // is still there): per floor cell at the guide resolution, the last time a point was seen at
+  // base height (low) and at arm height (high). Without it the carrot oscillates at the edge of
+  // perception. Regions and constraints never use it.
+  struct SeenCell {
+    double low = -1e300, high = -1e300;
+  };
+  std::unordered_map<std::int64_t, SeenCell> seen;
+  PointCloud guide_cloud;
   double base_radius = 0.0;    // of the base shapes about the base axis, in the floor plane
   double base_top = 0.0;       // highest point of the base shapes above the floor
 
@@ -271,58 +257,47 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
   if (target.base_xy) {
     Eigen::Vector2d carrot = *target.base_xy;
     cmd.carrot = carrot;
-    if (m.settings.detour_check_length > 0.0) {
-      // Reactive detour: when the straight corridor to the carrot is blocked by perceived
-      // points, turn the carrot about the base to the nearest free direction (the side of the
-      // last detour first, so that the robot does not dither in front of an obstacle).
-      const Eigen::Vector2d base(measured.x, measured.y);
-      const Eigen::Vector2d d0 = carrot - base;
-      const double dist = d0.norm();
+    if (m.settings.guide_distance > 0.0 && target.base_guide_goal) {
+      // Local guidance (local_guide.h): the carrot follows a grid path through the perceived
+      // cloud towards the reference point guide_distance ahead.
       double top = 0.0;
       for (const auto& pose : bodies) top = std::max(top, pose.translation().z());
-      const double low_top = robot_.base_height + m.base_top + m.settings.detour_margin;
-      const double high_top = top + m.settings.detour_margin + 0.1;
-      const double low_w = m.base_radius + m.settings.detour_margin;
-      const double high_w = m.settings.detour_arm_half_width;
-      if (dist > 1e-6) {
-        const Eigen::Vector2d dir0 = d0 / dist;
-        const double length = std::max(dist, m.settings.detour_check_length);
-        const double step = 15.0 * M_PI / 180.0;
-        // Straight when free; else the direction with the longest free corridor, less a
-        // penalty for turning (0.3 m per rad) and for switching sides (0.2 m).
-        // A detour heading, once chosen, is kept (world frame) while its corridor stays free
-        // for `commit` metres: re-choosing every tick makes the carrot chatter between sides.
-        const double commit = 0.5 * length;
-        auto free_along = [&](const Eigen::Vector2d& dir) {
-          return FreeLength(m.cloud, base, dir, length, low_top, low_w, high_top, high_w);
-        };
-        if (free_along(dir0) >= length) {
-          m.detour_active = false;
-        } else if (!(m.detour_active && m.detour_dir.dot(dir0) > 0.0 &&
-                     free_along(m.detour_dir) >= commit)) {
-          double best_score = -std::numeric_limits<double>::infinity();
-          int best = 0;
-          for (int k = -m.settings.detour_max_steps; k <= m.settings.detour_max_steps; ++k) {
-            const double angle = k * step;
-            const double score = free_along(Rotate(dir0, angle)) - 0.3 * std::abs(angle) -
-                                 (k != 0 && (k > 0 ? 1 : -1) != m.detour_side ? 0.2 : 0.0);
-            if (score > best_score + 1e-9) {
-              best_score = score;
-              best = k;
-            }
-          }
-          m.detour_active = best != 0;
-          if (best != 0) {
-            m.detour_side = best > 0 ? 1 : -1;
-            m.detour_dir = Rotate(dir0, best * step);
-          }
-        }
-        if (m.detour_active) {
-          const double c = std::clamp(m.detour_dir.dot(dir0), -1.0, 1.0);
-          const double sgn = dir0.x() * m.detour_dir.y() - dir0.y() * m.detour_dir.x() >= 0 ? 1 : -1;
-          cmd.detour_deg = sgn * std::acos(c) * 180.0 / M_PI;
-          carrot = base + dist * m.detour_dir;
-        }
+      LocalGuideOptions g;
+      g.resolution = m.settings.guide_resolution;
+      g.radius = m.perception.radius;
+      g.low_top = robot_.base_height + m.base_top + m.settings.guide_margin;
+      g.low_half_width = m.base_radius + m.settings.guide_margin;
+      g.high_top = top + m.settings.guide_margin + 0.1;
+      g.high_half_width = m.settings.guide_arm_half_width;
+      const Eigen::Vector2d base(measured.x, measured.y);
+      const double lookahead = (carrot - base).norm();
+      const double res = g.resolution;
+      auto key = [](std::int64_t ix, std::int64_t iy) { return (ix << 32) ^ (iy & 0xffffffff); };
+      for (int i = 0; i < m.cloud.cols(); ++i) {
+        const double z = m.cloud(2, i);
+        if (z > g.high_top) continue;
+        const auto ix = static_cast<std::int64_t>(std::floor(m.cloud(0, i) / res));
+        const auto iy = static_cast<std::int64_t>(std::floor(m.cloud(1, i) / res));
+        Impl::SeenCell& cell = m.seen[key(ix, iy)];
+        (z <= g.low_top ? cell.low : cell.high) = time;
+      }
+      const double since = time - m.settings.guide_memory;
+      m.guide_cloud.resize(3, static_cast<Eigen::Index>(2 * m.seen.size()));
+      int count = 0;
+      for (const auto& [k, cell] : m.seen) {
+        const double x = (static_cast<double>(k >> 32) + 0.5) * res;
+        const double y = (static_cast<double>(static_cast<std::int32_t>(k & 0xffffffff)) + 0.5) * res;
+        if (std::abs(x - base.x()) > g.radius + 1.0 || std::abs(y - base.y()) > g.radius + 1.0) continue;
+        if (cell.low >= since) m.guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.low_top - 1e-3);
+        if (cell.high >= since) m.guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.high_top - 1e-3);
+      }
+      m.guide_cloud.conservativeResize(3, count);
+      const LocalGuideResult plan =
+          PlanLocalGuide(m.guide_cloud, base, *target.base_guide_goal, lookahead, g, &m.guide);
+      if (plan.ok && (plan.carrot - base).norm() > 1e-6 && lookahead > 1e-6) {
+        const Eigen::Vector2d a = (carrot - base).normalized(), b = (plan.carrot - base).normalized();
+        cmd.detour_deg = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) * 180.0 / M_PI;
+        carrot = plan.carrot;
       }
     }
     cmd.carrot = carrot;

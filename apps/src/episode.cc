@@ -145,7 +145,8 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
     throw std::invalid_argument(sc.source + ": a tool_targets task needs a reference and targets");
   }
   const std::vector<double> target_arcs = base_task ? std::vector<double>{} : TargetArcs(sc.task);
-  const double path_end = ArcLengths(reference).back();
+  const std::vector<double> ref_arcs = ArcLengths(reference);
+  const double path_end = ref_arcs.back();
   double progress = 0.0;
   int stage = 0;
   std::vector<double> step_ms, solve_ms;
@@ -189,6 +190,11 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
       const Eigen::Vector3d c = CarrotOnPolyline(reference, Eigen::Vector3d(config.x, config.y, 0.0),
                                                  sc.task.lookahead, path_end, &progress);
       target.base_xy = c.head<2>();
+      if (sc.controller.guide_distance > 0.0) {
+        target.base_guide_goal =
+            PointAt(reference, ref_arcs, std::min(progress + sc.controller.guide_distance, path_end))
+                .head<2>();
+      }
     } else {
       const Eigen::Vector3d c = CarrotOnPolyline(reference, tool.translation(), sc.task.lookahead,
                                                  target_arcs[stage], &progress);

@@ -59,9 +59,10 @@
 //     region_method: ellipsoid | box
 //     region_margin: M                  # >= 0
 //     keep_link_inside: BOOL            # regions keep the whole link shape inside (default true)
-//     detour_check_length: D            # base carrot detour corridor [m], >= 0 (0: off)
-//     detour_margin, detour_arm_half_width: D   # >= 0 [m]
-//     detour_max_steps: N               # 15° steps the carrot may turn, 0..12
+//     guide_distance: D                 # local guide goal ahead on the reference [m], >= 0 (0: off)
+//     guide_resolution: D               # local guide grid cell [m], > 0
+//     guide_margin, guide_arm_half_width: D   # >= 0 [m]
+//     guide_memory: T                   # the guide remembers perceived obstacles [s], >= 0
 //     max_iterations: N                 # >= 1
 //     base_weight, tool_position_weight, tool_orientation_weight, control_weight,
 //     posture_weight: W                 # >= 0
@@ -527,8 +528,8 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   const std::string p = "controller";
   r.Keys(n, p,
          {"dt", "backend", "collision_form", "alpha_method", "alpha_margin",
-          "collision_smoothing", "region_method", "keep_link_inside", "detour_check_length",
-          "detour_margin", "detour_arm_half_width", "detour_max_steps",
+          "collision_smoothing", "region_method", "keep_link_inside", "guide_distance",
+          "guide_resolution", "guide_margin", "guide_arm_half_width", "guide_memory",
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
           "tool_orientation_weight", "control_weight", "posture_weight"});
   if (n["dt"]) s->dt = r.Positive(n["dt"], p + ".dt");
@@ -555,14 +556,14 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
     s->region_margin = r.NonNegative(n["region_margin"], p + ".region_margin");
   }
   for (const auto& [key, value] :
-       {std::pair<const char*, double*>{"detour_check_length", &s->detour_check_length},
-        {"detour_margin", &s->detour_margin},
-        {"detour_arm_half_width", &s->detour_arm_half_width}}) {
+       {std::pair<const char*, double*>{"guide_distance", &s->guide_distance},
+        {"guide_margin", &s->guide_margin},
+        {"guide_arm_half_width", &s->guide_arm_half_width},
+        {"guide_memory", &s->guide_memory}}) {
     if (n[key]) *value = r.NonNegative(n[key], Child(p, key));
   }
-  if (n["detour_max_steps"]) {
-    s->detour_max_steps =
-        static_cast<int>(r.Integer(n["detour_max_steps"], p + ".detour_max_steps", 0, 12));
+  if (n["guide_resolution"]) {
+    s->guide_resolution = r.Positive(n["guide_resolution"], p + ".guide_resolution");
   }
   if (n["keep_link_inside"]) s->keep_link_inside = r.Bool(n["keep_link_inside"], p + ".keep_link_inside");
   if (n["max_iterations"]) {
@@ -686,6 +687,10 @@ void SetForestEpisode(Scenario* sc, double density, int pair) {
                                 std::to_string(pairs.size() - 1) + "], got " + std::to_string(pair));
   }
   if (density > 0.0) {
+    ForestGenerator check = *sc->forest;
+    check.density = density;
+    std::string why;
+    if (!check.IsValid(&why)) throw std::invalid_argument("forest: " + why);
     // Drop the cubes of the old density first (SetBaseStartGoal regenerates the tail).
     const std::size_t old_count =
         GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal).size();
@@ -694,8 +699,6 @@ void SetForestEpisode(Scenario* sc, double density, int pair) {
     }
     sc->obstacles.resize(sc->obstacles.size() - old_count);
     sc->forest->density = density;
-    std::string why;
-    if (!sc->forest->IsValid(&why)) throw std::invalid_argument("forest: " + why);
     const std::vector<WorldBox> cubes =
         GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal);
     sc->obstacles.insert(sc->obstacles.end(), cubes.begin(), cubes.end());

@@ -197,9 +197,10 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
     bool done = false;
     if (n.allFinite()) {
       plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
-      bool cuts_link = false;
-      if (!clamped && seed.keep_points.cols() > 0) {
-        ShiftedPlane(n, x, seed, shift, options.seed_tolerance, true, &cuts_link);
+      const bool keep = seed.keep_points.cols() > 0;
+      bool cuts_link = keep && clamped;  // a plane clamped to the segment cuts the hull too
+      if (keep) {
+        if (!clamped) ShiftedPlane(n, x, seed, shift, options.seed_tolerance, true, &cuts_link);
         // The tangent plane would cut the link's present shape: a plane between the shape and
         // the point along their shortest way instead — `shift` from the point when the link
         // clears that, else held just outside the link (clamped). Along the shortest way the

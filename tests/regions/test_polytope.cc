@@ -2,7 +2,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <random>
+#include <string>
+#include <vector>
 
 #include <Eigen/Geometry>
 
@@ -190,6 +193,81 @@ TEST(Polytope, ErrorsAreReported) {
   A(0, 0) = std::nan("");
   EXPECT_FALSE(IntersectHalfspaces(A, bb, Eigen::Vector3d::Zero(), &p, &why));
   EXPECT_NE(why.find("finite"), std::string::npos) << why;
+}
+
+}  // namespace
+}  // namespace spatialchain
+
+namespace spatialchain {
+namespace {
+
+TEST(Polytope, ParallelDuplicateRowsAreMergedKeepingTheTighterOne) {
+  std::mt19937 rng(7);
+  const Eigen::Matrix3d R =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d c(0.3, -0.2, 0.5), h(1.0, 1.0, 1.0);
+  Eigen::MatrixX3d cube;
+  Eigen::VectorXd cb;
+  BoxRows(c, R, h, &cube, &cb);
+  Polytope plain;
+  std::string why;
+  ASSERT_TRUE(IntersectHalfspaces(cube, cb, c, &plain, &why)) << why;
+  ASSERT_EQ(plain.A.rows(), 6);
+  ASSERT_NEAR(plain.volume, 8.0, 1e-9);
+
+  // Each face three times: the exact one, one 0.1 looser, one 1e-3 looser and scaled by 2.5
+  // (still parallel); in shuffled order so that the tight copy is not always first.
+  Eigen::MatrixX3d A(18, 3);
+  Eigen::VectorXd b(18);
+  std::vector<int> order(18);
+  for (int i = 0; i < 18; ++i) order[i] = i;
+  std::shuffle(order.begin(), order.end(), rng);
+  std::vector<int> tight_row(6, -1);
+  for (int i = 0; i < 18; ++i) {
+    const int face = i % 6, copy = i / 6;
+    const int row = order[i];
+    double scale = 1.0, offset = 0.0;
+    if (copy == 1) offset = 0.1;
+    if (copy == 2) scale = 2.5, offset = 1e-3;
+    A.row(row) = scale * cube.row(face);
+    b[row] = scale * (cb[face] + offset);
+    if (copy == 0) tight_row[face] = row;
+  }
+  Polytope p;
+  ASSERT_TRUE(IntersectHalfspaces(A, b, c, &p, &why)) << why;
+  EXPECT_EQ(p.A.rows(), 6);
+  EXPECT_NEAR(p.volume, plain.volume, 1e-9);
+  EXPECT_LT((p.center - plain.center).norm(), 1e-9);
+  EXPECT_EQ(p.vertices.cols(), 8);
+  for (Eigen::Index k = 0; k < plain.vertices.cols(); ++k) {
+    EXPECT_LT((p.vertices.colwise() - plain.vertices.col(k)).colwise().norm().minCoeff(), 1e-9);
+  }
+  // Each kept row is the tight copy of its face.
+  std::vector<int> kept = p.rows;
+  std::sort(kept.begin(), kept.end());
+  std::vector<int> expected = tight_row;
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(kept, expected);
+  for (Eigen::Index j = 0; j < p.A.rows(); ++j) {
+    const int in = p.rows[j];
+    EXPECT_LT((p.A.row(j) - A.row(in).normalized()).norm(), 1e-12);
+    EXPECT_NEAR(p.b[j], b[in] / A.row(in).norm(), 1e-12);
+  }
+  ExpectWellFormed(p);
+
+  // Only loose copies of one face (+x): the tightest of them bounds the polytope.
+  Eigen::MatrixX3d L(8, 3);
+  Eigen::VectorXd lb(8);
+  L << cube, cube.row(0), 3.0 * cube.row(0);
+  lb << cb, 0.0, 0.0;
+  lb[0] = cb[0] + 0.3;
+  lb[6] = cb[0] + 0.2;
+  lb[7] = 3.0 * (cb[0] + 0.25);
+  ASSERT_TRUE(IntersectHalfspaces(L, lb, c, &p, &why)) << why;
+  EXPECT_EQ(p.A.rows(), 6);
+  EXPECT_NEAR(p.volume, 2.2 * 2.0 * 2.0, 1e-9);
+  EXPECT_NE(std::find(p.rows.begin(), p.rows.end(), 6), p.rows.end());
+  ExpectWellFormed(p);
 }
 
 }  // namespace

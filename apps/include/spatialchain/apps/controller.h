@@ -21,6 +21,8 @@ struct TrackingTarget {
   std::optional<Eigen::Vector2d> base_xy;       // base carrot (forest)
   std::optional<Eigen::Isometry3d> tool_pose;   // end-effector carrot (multifaceted)
   Eigen::VectorXd posture;                      // joint posture to pull towards (may be empty)
+  // Reference point further ahead that the local guide plans towards (base tasks; optional).
+  std::optional<Eigen::Vector2d> base_guide_goal;
 };
 
 struct ControlCommand {
@@ -36,8 +38,8 @@ struct ControlCommand {
   double perception_us = 0.0, regions_us = 0.0, setup_us = 0.0, solve_us = 0.0, total_us = 0.0;
   int cloud_points = 0;
   int unusable_regions = 0;
-  Eigen::Vector2d carrot = Eigen::Vector2d::Zero();  // base carrot used (after any detour)
-  double detour_deg = 0.0;  // how far the carrot was turned about the base (0: straight)
+  Eigen::Vector2d carrot = Eigen::Vector2d::Zero();  // base carrot used (after the local guide)
+  double detour_deg = 0.0;  // angle between the guided and the plain carrot, seen from the base
   int relaxed_links = 0;  // links already crossing their new region (rows relaxed, see Step)
   int clamped_planes = 0;  // region planes held back by a link (closer than the safety shift)
   double region_clearance = 0.0;  // min over links of the regions' guaranteed clearance [m]

@@ -89,13 +89,13 @@ struct ControllerSettings {
   // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
   // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
   bool keep_link_inside = true;
-  // Reactive detour of the base carrot (0 disables): the straight corridor this long towards
-  // the carrot must be free of perceived points, else the carrot turns about the base in 15°
-  // steps, at most detour_max_steps of them (none free: the straight carrot).
-  double detour_check_length = 1.5;
-  int detour_max_steps = 6;
-  double detour_margin = 0.1;           // added to the base radius and heights [m]
-  double detour_arm_half_width = 0.2;   // corridor half-width above the base [m]
+  // Local guide of the base carrot (local_guide.h): grid path through the perceived cloud to
+  // the reference point this far ahead [m] (0: off, the plain carrot on the reference).
+  double guide_distance = 2.5;
+  double guide_resolution = 0.1;     // grid cell [m]
+  double guide_margin = 0.1;         // added to the base radius and the heights [m]
+  double guide_arm_half_width = 0.2;  // inflation of points above the base [m]
+  double guide_memory = 30.0;  // the guide remembers perceived obstacles this long [s]
   int max_iterations = 100;
   // Weights: carrot tracking of the base (xy) or of the tool (pose), control effort.
   double base_weight = 50.0;

@@ -1,0 +1,175 @@
+#include "spatialchain/apps/local_guide.h"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
+
+namespace spatialchain {
+
+bool LocalGuideOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = "local guide: " + m;
+    return false;
+  };
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) return fail("resolution must be > 0");
+  if (!(radius > resolution) || !std::isfinite(radius)) return fail("radius must exceed the resolution");
+  if (radius / resolution > 500.0) return fail("radius / resolution must be <= 500");
+  if (!(low_half_width >= 0.0) || !(high_half_width >= 0.0)) return fail("half-widths must be >= 0");
+  if (!(blocked_cost >= 1.0)) return fail("blocked_cost must be >= 1");
+  return true;
+}
+
+LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& base,
+                                const Eigen::Vector2d& goal, double lookahead,
+                                const LocalGuideOptions& o, LocalGuideWorkspace* ws) {
+  LocalGuideResult out;
+  out.carrot = goal;
+  const double res = o.resolution;
+  const int half = static_cast<int>(std::ceil(o.radius / res));
+  const int n = 2 * half + 1;
+  const Eigen::Vector2d origin = base - Eigen::Vector2d::Constant(half * res);  // centre of cell 0
+  auto cell_of = [&](const Eigen::Vector2d& p, int* ix, int* iy) {
+    *ix = std::clamp(static_cast<int>(std::lround((p.x() - origin.x()) / res)), 0, n - 1);
+    *iy = std::clamp(static_cast<int>(std::lround((p.y() - origin.y()) / res)), 0, n - 1);
+  };
+  auto centre = [&](int ix, int iy) { return Eigen::Vector2d(origin.x() + ix * res, origin.y() + iy * res); };
+
+  // Bin the points into cells first (the cloud samples surfaces finer than the grid), keeping
+  // the widest inflation each cell needs, then inflate each occupied cell once.
+  const std::size_t cells = static_cast<std::size_t>(n) * n;
+  ws->blocked.assign(cells, 0);
+  ws->cost.assign(cells, 0.0);  // here: inflation radius per occupied cell
+  for (int i = 0; i < cloud.cols(); ++i) {
+    const double z = cloud(2, i);
+    if (z > o.high_top) continue;
+    const double w = z <= o.low_top ? o.low_half_width : o.high_half_width;
+    int cx = 0, cy = 0;
+    cell_of(cloud.col(i).head<2>(), &cx, &cy);
+    double& slot = ws->cost[static_cast<std::size_t>(cy) * n + cx];
+    slot = std::max(slot, w + 0.5 * std::sqrt(2.0) * res);  // the point anywhere in its cell
+  }
+  for (int cy = 0; cy < n; ++cy) {
+    for (int cx = 0; cx < n; ++cx) {
+      const double w = ws->cost[static_cast<std::size_t>(cy) * n + cx];
+      if (w <= 0.0) continue;
+      const int r = static_cast<int>(std::ceil(w / res));
+      const double w2 = (w / res) * (w / res);
+      for (int dy = std::max(-r, -cy); dy <= std::min(r, n - 1 - cy); ++dy) {
+        for (int dx = std::max(-r, -cx); dx <= std::min(r, n - 1 - cx); ++dx) {
+          if (dx * dx + dy * dy <= w2) ws->blocked[static_cast<std::size_t>(cy + dy) * n + cx + dx] = 1;
+        }
+      }
+    }
+  }
+
+  // Dijkstra from the goal cell (8-connected); cost of a move = its length × (1 or blocked_cost).
+  int gx = 0, gy = 0, bx = 0, by = 0;
+  cell_of(goal, &gx, &gy);
+  cell_of(base, &bx, &by);
+  const double inf = std::numeric_limits<double>::infinity();
+  ws->cost.assign(static_cast<std::size_t>(n) * n, inf);
+  ws->heap.clear();
+  const int goal_idx = gy * n + gx;
+  ws->cost[goal_idx] = 0.0;
+  ws->heap.emplace_back(0.0, goal_idx);
+  const auto greater = std::greater<std::pair<double, int>>();
+  const int ddx[8] = {1, -1, 0, 0, 1, 1, -1, -1}, ddy[8] = {0, 0, 1, -1, 1, -1, 1, -1};
+  while (!ws->heap.empty()) {
+    std::pop_heap(ws->heap.begin(), ws->heap.end(), greater);
+    const auto [c, idx] = ws->heap.back();
+    ws->heap.pop_back();
+    if (c > ws->cost[idx]) continue;
+    const int x = idx % n, y = idx / n;
+    for (int k = 0; k < 8; ++k) {
+      const int nx = x + ddx[k], ny = y + ddy[k];
+      if (nx < 0 || ny < 0 || nx >= n || ny >= n) continue;
+      const int nidx = ny * n + nx;
+      const double step = (k < 4 ? 1.0 : std::sqrt(2.0)) * res;
+      const double factor = ws->blocked[nidx] || ws->blocked[idx] ? o.blocked_cost : 1.0;
+      const double nc = c + step * factor;
+      if (nc < ws->cost[nidx]) {
+        ws->cost[nidx] = nc;
+        ws->heap.emplace_back(nc, nidx);
+        std::push_heap(ws->heap.begin(), ws->heap.end(), greater);
+      }
+    }
+  }
+  int idx = by * n + bx;
+  if (!std::isfinite(ws->cost[idx])) return out;
+  out.ok = true;
+  out.cost_to_go = ws->cost[idx];
+  out.start_blocked = ws->blocked[idx] != 0;
+  // Down the cost-to-go from a cell to the goal, appending cell centres.
+  auto descend = [&](int from, std::vector<Eigen::Vector2d>* path) {
+    int at = from;
+    while (at != goal_idx) {
+      const int x = at % n, y = at / n;
+      int best = -1;
+      double best_cost = ws->cost[at];
+      for (int k = 0; k < 8; ++k) {
+        const int nx = x + ddx[k], ny = y + ddy[k];
+        if (nx < 0 || ny < 0 || nx >= n || ny >= n) continue;
+        const int nidx = ny * n + nx;
+        if (ws->cost[nidx] < best_cost) {
+          best_cost = ws->cost[nidx];
+          best = nidx;
+        }
+      }
+      if (best < 0) break;
+      at = best;
+      path->push_back(centre(at % n, at / n));
+    }
+  };
+  // The new plan.
+  ws->path.clear();
+  ws->path.push_back(base);
+  descend(idx, &ws->path);
+  // Cost of following the previous plan from the base: to its nearest vertex, then along it,
+  // then the new cost-to-go from its end (it was planned towards an older goal).
+  auto weight = [&](const Eigen::Vector2d& p) {
+    int x = 0, y = 0;
+    cell_of(p, &x, &y);
+    return ws->blocked[static_cast<std::size_t>(y) * n + x] ? o.blocked_cost : 1.0;
+  };
+  if (ws->previous.size() >= 2) {
+    std::size_t near = 0;
+    for (std::size_t i = 1; i < ws->previous.size(); ++i) {
+      if ((ws->previous[i] - base).squaredNorm() < (ws->previous[near] - base).squaredNorm()) near = i;
+    }
+    double c = (ws->previous[near] - base).norm() * weight(ws->previous[near]);
+    for (std::size_t i = near + 1; i < ws->previous.size(); ++i) {
+      c += (ws->previous[i] - ws->previous[i - 1]).norm() * weight(ws->previous[i]);
+    }
+    int ex = 0, ey = 0;
+    cell_of(ws->previous.back(), &ex, &ey);
+    c += ws->cost[static_cast<std::size_t>(ey) * n + ex];
+    if (std::isfinite(c) && c <= o.switch_factor * out.cost_to_go + o.switch_slack) {
+      // Follow it on, extended from its end to the present goal.
+      ws->path.assign(1, base);
+      ws->path.insert(ws->path.end(), ws->previous.begin() + static_cast<std::ptrdiff_t>(near),
+                      ws->previous.end());
+      descend(ey * n + ex, &ws->path);
+      out.kept_previous = true;
+    }
+  }
+  ws->previous = ws->path;
+  // The carrot: `lookahead` metres along the plan.
+  double walked = 0.0;
+  Eigen::Vector2d last = base;
+  for (std::size_t i = 1; i < ws->path.size(); ++i) {
+    const double seg = (ws->path[i] - last).norm();
+    if (walked + seg >= lookahead && seg > 0.0) {
+      last += (lookahead - walked) / seg * (ws->path[i] - last);
+      walked = lookahead;
+      break;
+    }
+    walked += seg;
+    last = ws->path[i];
+  }
+  out.carrot = last;
+  return out;
+}
+
+}  // namespace spatialchain

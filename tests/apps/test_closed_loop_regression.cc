@@ -1,0 +1,93 @@
+// Closed-loop regressions: problems snapped from a run, the reactive carrot detour around a cube
+// on the reference, and a forest episode that used to stall in front of a cube.
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "spatialchain/apps/closed_loop_problems.h"
+#include "spatialchain/apps/episode.h"
+#include "spatialchain/apps/scenario.h"
+#include "spatialchain/solvers/solver.h"
+
+namespace spatialchain {
+namespace {
+
+const std::string kScenarios = std::string(SC_SOURCE_DIR) + "/data/scenarios/";
+
+TEST(ClosedLoopProblems, SnapsConstrainedProblemsThatAlddpSolves) {
+  const Scenario sc = LoadScenario(kScenarios + "demo_forest.yaml");
+  SnapOptions o;
+  o.every = 5;
+  o.max_problems = 4;
+  ASSERT_TRUE(o.IsValid(nullptr));
+  const std::vector<NamedProblem> problems = SnapClosedLoopProblems(sc, o);
+  ASSERT_GE(problems.size(), 1u);
+  ASSERT_LE(problems.size(), 4u);
+  const auto solver = MakeSolver("alddp");
+  ASSERT_NE(solver, nullptr);
+  for (const NamedProblem& p : problems) {
+    SCOPED_TRACE(p.name);
+    EXPECT_EQ(p.name.rfind("t=", 0), 0u) << p.name;
+    ASSERT_NE(p.problem, nullptr);
+    EXPECT_GT(p.problem->nc_total(), 0);  // the collision constraints came along
+    ASSERT_EQ(p.initial_guess.size(), p.problem->nu_total());
+    EXPECT_TRUE(p.initial_guess.allFinite());
+    std::string why;
+    ASSERT_TRUE(solver->Supports(*p.problem, &why)) << why;
+    const SolveResult r = solver->Solve(*p.problem, p.initial_guess, SolverOptions{});
+    EXPECT_TRUE(r.solved() || r.max_violation <= 1e-4)
+        << ToString(r.status) << " " << r.message << " violation " << r.max_violation;
+    EXPECT_LE(r.max_violation, 1e-4) << ToString(r.status);
+  }
+  // Names are distinct ticks.
+  for (std::size_t i = 1; i < problems.size(); ++i) {
+    EXPECT_NE(problems[i].name, problems[i - 1].name);
+  }
+}
+
+TEST(ClosedLoopProblems, BadOptionsThrow) {
+  const Scenario sc = LoadScenario(kScenarios + "demo_forest.yaml");
+  for (const auto& edit : std::vector<void (*)(SnapOptions*)>{
+           [](SnapOptions* o) { o->every = 0; }, [](SnapOptions* o) { o->every = -3; },
+           [](SnapOptions* o) { o->max_problems = 0; }, [](SnapOptions* o) { o->first = -1; }}) {
+    SnapOptions o;
+    edit(&o);
+    std::string why;
+    EXPECT_FALSE(o.IsValid(&why));
+    EXPECT_THROW(SnapClosedLoopProblems(sc, o), std::invalid_argument);
+  }
+}
+
+TEST(ClosedLoopRegression, DemoForestDetoursAroundTheFloorCube) {
+  const Scenario sc = LoadScenario(kScenarios + "demo_forest.yaml");
+  // The floor cube lies on the straight reference (y = 2) between start and goal.
+  bool on_reference = false;
+  for (const WorldBox& b : sc.obstacles) {
+    on_reference |= b.center.z() - b.half_extents.z() < 0.05 &&
+                    std::abs(b.center.y() - sc.task.start_base.y()) < b.half_extents.y() + 0.1 &&
+                    b.center.x() > sc.task.start_base.x() && b.center.x() < sc.task.goal.x();
+  }
+  ASSERT_TRUE(on_reference) << "the scenario changed: no floor cube on the reference";
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_body << " " << r.contact_obstacle;
+  EXPECT_TRUE(r.success) << r.termination;
+  EXPECT_GT(r.min_clearance, 0.0);
+  // The carrot detoured at least once (the cube blocks the straight corridor).
+  double max_detour = 0.0;
+  for (const StepRecord& s : r.log) max_detour = std::max(max_detour, std::abs(s.detour_deg));
+  EXPECT_GT(max_detour, 0.0);
+}
+
+TEST(ClosedLoopRegression, ForestPair1Seed1003DoesNotStall) {
+  Scenario sc = LoadScenario(kScenarios + "forest_d04.yaml", 1003u);
+  SetForestEpisode(&sc, 0.0, 1);
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_body << " " << r.contact_obstacle;
+  EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
+}
+
+}  // namespace
+}  // namespace spatialchain
