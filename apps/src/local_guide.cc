@@ -17,7 +17,7 @@ bool LocalGuideOptions::IsValid(std::string* why) const {
   if (!(radius > resolution) || !std::isfinite(radius)) return fail("radius must exceed the resolution");
   if (radius / resolution > 500.0) return fail("radius / resolution must be <= 500");
   if (!(low_half_width >= 0.0) || !(high_half_width >= 0.0)) return fail("half-widths must be >= 0");
-  if (!(blocked_cost >= 1.0)) return fail("blocked_cost must be >= 1");
+  if (!(blocked_cost >= 0.0)) return fail("blocked_cost must be >= 0");
   return true;
 }
 
@@ -29,7 +29,11 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
   const double res = o.resolution;
   const int half = static_cast<int>(std::ceil(o.radius / res));
   const int n = 2 * half + 1;
-  const Eigen::Vector2d origin = base - Eigen::Vector2d::Constant(half * res);  // centre of cell 0
+  // World-aligned cells (origin on a multiple of res): a grid that moved with the base would
+  // rasterise the same obstacles differently at every sub-cell base position, and the plan
+  // would flip between routes from one tick to the next.
+  const Eigen::Vector2d origin =
+      ((base / res).array().round() - static_cast<double>(half)).matrix() * res;  // cell 0 centre
   auto cell_of = [&](const Eigen::Vector2d& p, int* ix, int* iy) {
     *ix = std::clamp(static_cast<int>(std::lround((p.x() - origin.x()) / res)), 0, n - 1);
     *iy = std::clamp(static_cast<int>(std::lround((p.y() - origin.y()) / res)), 0, n - 1);
@@ -39,7 +43,7 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
   // Bin the points into cells first (the cloud samples surfaces finer than the grid), keeping
   // the widest inflation each cell needs, then inflate each occupied cell once.
   const std::size_t cells = static_cast<std::size_t>(n) * n;
-  ws->blocked.assign(cells, 0);
+  ws->blocked.assign(cells, 0.0f);
   ws->cost.assign(cells, 0.0);  // here: inflation radius per occupied cell
   for (int i = 0; i < cloud.cols(); ++i) {
     const double z = cloud(2, i);
@@ -58,13 +62,20 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
       const double w2 = (w / res) * (w / res);
       for (int dy = std::max(-r, -cy); dy <= std::min(r, n - 1 - cy); ++dy) {
         for (int dx = std::max(-r, -cx); dx <= std::min(r, n - 1 - cx); ++dx) {
-          if (dx * dx + dy * dy <= w2) ws->blocked[static_cast<std::size_t>(cy + dy) * n + cx + dx] = 1;
+          const double d2 = dx * dx + dy * dy;
+          if (d2 > w2) continue;
+          // Depth into the inflation, 0 at its rim to 1 at the point: a smooth penalty, so
+          // that a base standing inside the (conservative) inflation is not pushed back out
+          // the way it came by a cliff in the cost.
+          float& depth = ws->blocked[static_cast<std::size_t>(cy + dy) * n + cx + dx];
+          depth = std::max(depth, static_cast<float>(1.0 - std::sqrt(d2 / w2)));
         }
       }
     }
   }
 
-  // Dijkstra from the goal cell (8-connected); cost of a move = its length × (1 or blocked_cost).
+  // Dijkstra from the goal cell (8-connected); cost of a move = its length × (1 + blocked_cost ·
+  // depth²) of the cell it enters.
   int gx = 0, gy = 0, bx = 0, by = 0;
   cell_of(goal, &gx, &gy);
   cell_of(base, &bx, &by);
@@ -87,7 +98,7 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
       if (nx < 0 || ny < 0 || nx >= n || ny >= n) continue;
       const int nidx = ny * n + nx;
       const double step = (k < 4 ? 1.0 : std::sqrt(2.0)) * res;
-      const double factor = ws->blocked[nidx] || ws->blocked[idx] ? o.blocked_cost : 1.0;
+      const double factor = 1.0 + o.blocked_cost * ws->blocked[idx] * ws->blocked[idx];
       const double nc = c + step * factor;
       if (nc < ws->cost[nidx]) {
         ws->cost[nidx] = nc;
@@ -100,7 +111,7 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
   if (!std::isfinite(ws->cost[idx])) return out;
   out.ok = true;
   out.cost_to_go = ws->cost[idx];
-  out.start_blocked = ws->blocked[idx] != 0;
+  out.start_blocked = ws->blocked[idx] > 0.0f;
   // Down the cost-to-go from a cell to the goal, appending cell centres.
   auto descend = [&](int from, std::vector<Eigen::Vector2d>* path) {
     int at = from;
@@ -131,7 +142,8 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
   auto weight = [&](const Eigen::Vector2d& p) {
     int x = 0, y = 0;
     cell_of(p, &x, &y);
-    return ws->blocked[static_cast<std::size_t>(y) * n + x] ? o.blocked_cost : 1.0;
+    const double depth = ws->blocked[static_cast<std::size_t>(y) * n + x];
+    return 1.0 + o.blocked_cost * depth * depth;
   };
   if (ws->previous.size() >= 2) {
     std::size_t near = 0;
@@ -154,7 +166,8 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
       out.kept_previous = true;
     }
   }
-  ws->previous = ws->path;
+  // Kept without its first vertex (this tick's base), which the next tick would walk back to.
+  ws->previous.assign(ws->path.begin() + (ws->path.size() > 1 ? 1 : 0), ws->path.end());
   // The carrot: `lookahead` metres along the plan.
   double walked = 0.0;
   Eigen::Vector2d last = base;

@@ -21,8 +21,9 @@ struct LocalGuideOptions {
   // Inflation: a perceived point below low_top blocks the cells within low_half_width (the
   // base footprint), one between low_top and high_top those within high_half_width (the arm).
   double low_top = 0.5, low_half_width = 0.6, high_top = 1.6, high_half_width = 0.2;
-  // Cells inside the inflation are not forbidden, only this many times dearer: the base may
-  // legitimately be closer to an obstacle than the inflation, and then still needs a way out.
+  // Cells inside the inflation are not forbidden, only dearer: a move into a cell at depth
+  // t ∈ (0, 1] of the inflation (1 at the point) costs 1 + blocked_cost·t² per metre. The base
+  // may legitimately be closer to an obstacle than the inflation, and then still needs a way on.
   double blocked_cost = 50.0;
   // Hysteresis: the previous plan (kept in the workspace) is followed on while its cost from
   // the base is within this factor (+ switch_slack metres) of the new optimum; re-planning from
@@ -41,7 +42,7 @@ struct LocalGuideResult {
 
 // Reused buffers (no allocation per tick once sized).
 struct LocalGuideWorkspace {
-  std::vector<unsigned char> blocked;
+  std::vector<float> blocked;  // depth into the inflation per cell, 0 outside
   std::vector<double> cost;
   std::vector<std::pair<double, int>> heap;
   std::vector<Eigen::Vector2d> path, previous;  // plans (world frame), base → goal
