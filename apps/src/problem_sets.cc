@@ -5,6 +5,8 @@
 
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/spatial_chain.h"
+#include "spatialchain/sos/alpha.h"
+#include "spatialchain/sos/collision_constraint.h"
 
 namespace spatialchain {
 namespace {
@@ -76,6 +78,44 @@ void AddHalfSpaces(const RobotModel& robot, const ChainConfiguration& c, Spatial
                                       corner, 1, "base_corner")});
 }
 
+// A box region (world axes) around each of the last `links` shaped bodies, 2 cm beyond the
+// body's bounding box at the start but only 5 mm beyond it on the +x side: the tool target
+// 4 cm along +x makes the +x faces active.
+void AddBoxRegions(const RobotModel& robot, const ChainConfiguration& c, CollisionForm form,
+                   int links, SpatialChainTask* task) {
+  std::vector<Eigen::Isometry3d> bodies;
+  Eigen::Isometry3d tool;
+  ForwardKinematics(robot, c, &bodies, &tool);
+  CollisionConstraintOptions options;
+  options.form = form;
+  int added = 0;
+  for (int b = static_cast<int>(robot.bodies.size()) - 1; b >= 1 && added < links; --b) {
+    const Body& body = robot.bodies[b];
+    if (body.shapes.empty()) continue;
+    Eigen::AlignedBox3d box;
+    for (const PlacedShape& s : body.shapes) {
+      const Eigen::AlignedBox3d local = s.shape.BoundingBox();
+      for (int k = 0; k < 8; ++k) {
+        box.extend(bodies[b] * (s.origin * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(k))));
+      }
+    }
+    Eigen::MatrixX3d A(6, 3);
+    Eigen::VectorXd rhs(6);
+    for (int i = 0; i < 3; ++i) {
+      A.row(2 * i) = Eigen::Vector3d::Unit(i).transpose();
+      A.row(2 * i + 1) = -Eigen::Vector3d::Unit(i).transpose();
+      rhs[2 * i] = box.max()[i] + (i == 0 ? 0.005 : 0.02);
+      rhs[2 * i + 1] = -box.min()[i] + 0.02;
+    }
+    const int knot = RobotModel::BodyKnot(b);
+    auto model = std::make_shared<const AlphaModel>(body.shapes, AlphaOptions{});
+    task->constraints.push_back(
+        {knot, MakeCollisionConstraint(model, ConvexRegion::FromHalfspaces(A, rhs),
+                                       ChainConstraintNu(robot, knot), options)});
+    ++added;
+  }
+}
+
 NamedProblem Make(const RobotModel& robot, const std::string& name, const std::string& description,
                   const ChainConfiguration& c, const SpatialChainTask& task,
                   Eigen::VectorXd guess = Eigen::VectorXd()) {
@@ -86,9 +126,22 @@ NamedProblem Make(const RobotModel& robot, const std::string& name, const std::s
 
 }  // namespace
 
-std::vector<std::string> ProblemSetNames() { return {"default"}; }
+std::vector<std::string> ProblemSetNames() { return {"default", "collision"}; }
 
 std::vector<NamedProblem> MakeProblemSet(const RobotModel& robot, const std::string& set) {
+  if (set == "collision") {
+    const ChainConfiguration c = Start(robot);
+    std::vector<NamedProblem> out;
+    for (CollisionForm form : {CollisionForm::kAlpha, CollisionForm::kFaces, CollisionForm::kVertices}) {
+      SpatialChainTask task = Task(robot, c, {0.04, 0.0, 0.0});
+      AddBoxRegions(robot, c, form, 2, &task);
+      out.push_back(Make(robot, std::string("collision_") + CollisionFormName(form),
+                         std::string("box regions on the last two links, +x faces active, form ") +
+                             CollisionFormName(form),
+                         c, task));
+    }
+    return out;
+  }
   if (set != "default") {
     std::string known;
     for (const auto& s : ProblemSetNames()) known += (known.empty() ? "" : ", ") + s;

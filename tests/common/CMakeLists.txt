@@ -3,6 +3,14 @@ add_library(sc_test_examples example_problems.cc)
 target_include_directories(sc_test_examples PUBLIC ${PROJECT_SOURCE_DIR}/tests)
 target_link_libraries(sc_test_examples PUBLIC sc_ocp PRIVATE spatialchain_warnings)
 
+# The default robot's problem sets (apps/problem_sets.h) as examples: a library of its own, so
+# that sc_test_examples stays free of the robot formulation.
+if(TARGET sc_apps)
+  add_library(sc_test_chain_examples chain_examples.cc)
+  target_link_libraries(sc_test_chain_examples PUBLIC sc_test_examples PRIVATE sc_apps
+                        spatialchain_warnings)
+endif()
+
 # bench/ is configured after tests/: link the examples into sc_bench once it exists.
 function(sc_link_examples_into_bench)
   if(TARGET sc_bench)

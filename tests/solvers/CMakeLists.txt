@@ -1,7 +1,14 @@
 # Backend tests: one sc_add_test per file.
 sc_add_test(test_solver_interface SOURCES test_solver_interface.cc LIBS sc_solvers sc_test_examples)
 sc_add_test(test_alddp SOURCES test_alddp.cc LIBS sc_solvers sc_test_examples)
-sc_add_test(test_all_backends SOURCES test_all_backends.cc LIBS sc_solvers sc_test_examples)
+set(_sc_all_backends_libs sc_solvers sc_test_examples)
+if(TARGET sc_test_chain_examples)
+  list(APPEND _sc_all_backends_libs sc_test_chain_examples)
+endif()
+sc_add_test(test_all_backends SOURCES test_all_backends.cc LIBS ${_sc_all_backends_libs})
+if(TARGET sc_test_chain_examples AND TARGET test_all_backends)
+  target_compile_definitions(test_all_backends PRIVATE SC_WITH_CHAIN_EXAMPLES)
+endif()
 
 # test_alddp counts allocations: it sees the backend's private test hooks and wraps malloc so
 # that Eigen's allocations are counted too.

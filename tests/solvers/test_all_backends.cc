@@ -10,6 +10,9 @@
 #include <vector>
 
 #include "common/example_problems.h"
+#ifdef SC_WITH_CHAIN_EXAMPLES
+#include "common/chain_examples.h"
+#endif
 #include "common/solver_printers.h"
 #include "spatialchain/solvers/solver.h"
 
@@ -23,6 +26,9 @@ using examples::ExampleProblem;
 using ExampleList = std::vector<ExampleProblem> (*)();
 const ExampleList kExampleLists[] = {
     &examples::GenericExampleProblems,
+#ifdef SC_WITH_CHAIN_EXAMPLES
+    &examples::DefaultRobotExampleProblems,
+#endif
 };
 
 std::vector<ExampleProblem> AllExamples() {
