@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "spatialchain/apps/local_guide.h"
+#include "spatialchain/apps/tool_guide.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/spatial_chain.h"
 #include "spatialchain/regions/kdtree_cloud.h"
@@ -60,6 +61,7 @@ struct ReactiveController::Impl {
   std::optional<StagewiseProblem> problem;  // of the last tick
   Eigen::VectorXd guess;
   LocalGuideWorkspace guide;
+  ToolGuideWorkspace tool_guide;
   // The guide's memory of perceived obstacles (static scenes: what left the perception sphere
   // is still there): per floor cell at the guide resolution, the last time a point was seen at
   // base height (low) and at arm height (high). Without it the carrot oscillates at the edge of
@@ -204,7 +206,8 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
 
   // --- regions around every shaped link's skeleton at the measured pose.
   std::vector<Eigen::Isometry3d> bodies;
-  ForwardKinematics(robot_, measured, &bodies, nullptr);
+  Eigen::Isometry3d tool;
+  ForwardKinematics(robot_, measured, &bodies, &tool);
   m.seeds.clear();
   m.seed_body.clear();
   for (std::size_t b = 0; b < robot_.bodies.size(); ++b) {
@@ -311,6 +314,27 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
   if (target.tool_pose) {
     PoseTarget t;
     t.pose = *target.tool_pose;
+    const Eigen::Vector3d plain = t.pose.translation();
+    if (m.settings.tool_guide && target.tool_guide_goal) {
+      // Local guidance (tool_guide.h): the carrot follows a 3-D grid path through the
+      // perceived cloud towards the reference point ahead, at the plain carrot's distance.
+      ToolGuideOptions g;
+      g.resolution = m.settings.tool_guide_resolution;
+      g.inflation = m.settings.tool_guide_inflation;
+      g.margin = m.settings.tool_guide_margin;
+      const double lookahead = (plain - tool.translation()).norm();
+      const ToolGuideResult plan = PlanToolGuide(m.cloud, tool.translation(),
+                                                 *target.tool_guide_goal, lookahead, g,
+                                                 &m.tool_guide);
+      if (plan.ok && lookahead > 1e-6) {
+        const Eigen::Vector3d a = plain - tool.translation(), b = plan.carrot - tool.translation();
+        if (b.norm() > 1e-9) {
+          cmd.detour_deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+        }
+        t.pose.translation() = plan.carrot;
+      }
+    }
+    cmd.tool_carrot = t.pose.translation();
     t.weights.resize(6);
     t.weights << Eigen::Vector3d::Constant(m.settings.tool_position_weight),
         Eigen::Vector3d::Constant(m.settings.tool_orientation_weight);
@@ -415,6 +439,13 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
   if (res.status == SolveStatus::kSolved) {
     m.warm = res.warm_start;
     m.last_u = res.us;
+  } else if ((res.status == SolveStatus::kIterationLimit || res.status == SolveStatus::kTimeLimit) &&
+             res.warm_start.us.size() == n && res.warm_start.us.allFinite()) {
+    // Cut short: the next tick's solve resumes where this one stopped (its problem differs
+    // only by this tick's motion). Without it a robot held still by an unfinished solve
+    // would meet the same unfinished solve at every tick.
+    m.warm = res.warm_start;
+    m.last_u = res.warm_start.us;
   } else {
     m.warm = WarmStart{};
     m.last_u.resize(0);

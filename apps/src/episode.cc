@@ -201,6 +201,12 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
       Eigen::Isometry3d pose = sc.task.targets[stage].tool_pose;
       pose.translation() = c;
       target.tool_pose = pose;
+      if (sc.controller.tool_guide) {
+        target.tool_guide_goal = PointAt(
+            sc.task.reference, ArcLengths(sc.task.reference),
+            std::min(progress + std::max(sc.controller.guide_distance, sc.task.lookahead),
+                     target_arcs[stage]));
+      }
     }
 
     const ControlCommand cmd = controller.Step(config, sc.obstacles, t, target);

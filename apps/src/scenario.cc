@@ -63,6 +63,9 @@
 //     guide_resolution: D               # local guide grid cell [m], > 0
 //     guide_margin, guide_arm_half_width: D   # >= 0 [m]
 //     guide_memory: T                   # the guide remembers perceived obstacles [s], >= 0
+//     tool_guide: B                     # 3-D guide of the tool carrot (tool tasks), default true
+//     tool_guide_resolution: D          # its grid cell [m], > 0
+//     tool_guide_inflation, tool_guide_margin: D   # clearance kept, grid box margin, >= 0 [m]
 //     max_iterations: N                 # >= 1
 //     base_weight, tool_position_weight, tool_orientation_weight, control_weight,
 //     posture_weight: W                 # >= 0
@@ -530,6 +533,7 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
          {"dt", "backend", "collision_form", "alpha_method", "alpha_margin",
           "collision_smoothing", "region_method", "keep_link_inside", "guide_distance",
           "guide_resolution", "guide_margin", "guide_arm_half_width", "guide_memory",
+          "tool_guide", "tool_guide_resolution", "tool_guide_inflation", "tool_guide_margin",
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
           "tool_orientation_weight", "control_weight", "posture_weight"});
   if (n["dt"]) s->dt = r.Positive(n["dt"], p + ".dt");
@@ -559,12 +563,19 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
        {std::pair<const char*, double*>{"guide_distance", &s->guide_distance},
         {"guide_margin", &s->guide_margin},
         {"guide_arm_half_width", &s->guide_arm_half_width},
-        {"guide_memory", &s->guide_memory}}) {
+        {"guide_memory", &s->guide_memory},
+        {"tool_guide_inflation", &s->tool_guide_inflation},
+        {"tool_guide_margin", &s->tool_guide_margin}}) {
     if (n[key]) *value = r.NonNegative(n[key], Child(p, key));
   }
   if (n["guide_resolution"]) {
     s->guide_resolution = r.Positive(n["guide_resolution"], p + ".guide_resolution");
   }
+  if (n["tool_guide_resolution"]) {
+    s->tool_guide_resolution =
+        r.Positive(n["tool_guide_resolution"], p + ".tool_guide_resolution");
+  }
+  if (n["tool_guide"]) s->tool_guide = r.Bool(n["tool_guide"], p + ".tool_guide");
   if (n["keep_link_inside"]) s->keep_link_inside = r.Bool(n["keep_link_inside"], p + ".keep_link_inside");
   if (n["max_iterations"]) {
     s->max_iterations =

@@ -226,6 +226,7 @@ struct Workspace {
     lambda = Eigen::VectorXd::Zero(nc);
     rho = Eigen::VectorXd::Zero(nc);
     prev_violation = Eigen::VectorXd::Zero(nc);
+    best_us = Eigen::VectorXd::Zero(p.nu_total());
     col = Eigen::VectorXd::Zero(qp.n_max);
     nom = &a;
     trial = &b;
@@ -257,6 +258,11 @@ struct Workspace {
   PolishWorkspace polish;
   Eigen::VectorXd col;  // one column of a gain solve
   Eigen::VectorXd lambda, rho, prev_violation;
+  // The feasible iterate of least cost seen so far: what an iteration or time limit returns
+  // when the last iterate is worse (an AL iterate may be infeasible until convergence).
+  Eigen::VectorXd best_us;
+  double best_cost = 0.0;
+  bool have_best = false;
   double merit = 0.0;
   double dv1 = 0.0, dv2 = 0.0;  // expected change α dv1 + α² dv2
 };
@@ -457,6 +463,7 @@ class Alddp {
             std::swap(w_.nom, w_.trial);
             nominal_derivatives_ = false;
             if (alddp_test_hooks.iterate) alddp_test_hooks.iterate(w_.nom->us);
+            RememberIfBest();
             w_.merit = merit;
             last_alpha_ = alpha;
             accepted = true;
@@ -630,6 +637,7 @@ class Alddp {
       std::swap(w_.nom, w_.trial);
       nominal_derivatives_ = false;
       if (alddp_test_hooks.iterate) alddp_test_hooks.iterate(w_.nom->us);
+      RememberIfBest();
       // Rows the step pushed past their bound join the working set.
       for (int i = 0; i < nc; ++i) {
         if (!pw.active_row[i] && w_.nom->constraints[i] > o_.constraint_tolerance) {
@@ -651,6 +659,28 @@ class Alddp {
     Rollout(p_, pw.backup_us, w_.nom);
     CalcCostsAndConstraints(p_, w_.nom->us, w_.nom);
     return false;
+  }
+
+  void RememberIfBest() {
+    const ProblemData& d = *w_.nom;
+    if (!std::isfinite(d.cost) || MaxConstraintViolation(d) > o_.constraint_tolerance) return;
+    if (w_.have_best && d.cost >= w_.best_cost) return;
+    w_.best_us = d.us;
+    w_.best_cost = d.cost;
+    w_.have_best = true;
+  }
+
+  // At an iteration or time limit: back to the best feasible iterate when the last one is
+  // infeasible or dearer. True when it did.
+  bool RestoreBest() {
+    const ProblemData& d = *w_.nom;
+    if (!w_.have_best) return false;
+    if (MaxConstraintViolation(d) <= o_.constraint_tolerance && d.cost <= w_.best_cost) return false;
+    Rollout(p_, w_.best_us, w_.nom);
+    CalcCostsAndConstraints(p_, w_.nom->us, w_.nom);
+    nominal_derivatives_ = false;
+    polished_ = false;
+    return true;
   }
 
   bool TimeUp() const {
@@ -684,6 +714,8 @@ class Alddp {
     }
     Rollout(p_, us0, w_.nom);
     CalcCostsAndConstraints(p_, w_.nom->us, w_.nom);
+    w_.have_best = false;
+    RememberIfBest();
     w_.merit = Merit(*w_.nom);
     if (!std::isfinite(w_.merit)) {
       Finish(
@@ -798,10 +830,9 @@ class Alddp {
   template <class MakeMessage>
   void Finish(SolveStatus status, MakeMessage make_message, int outer, SolveResult* r) {
     if (alddp_test_hooks.loop) alddp_test_hooks.loop(false);
+    r->message = make_message();
     const ProblemData& d = *w_.nom;
     r->status = status;
-    r->message = make_message();
-    r->us = d.us;
     r->iterations = iterations_;
     r->stationarity = stationarity_;
     const int nc = p_.nc_total();
@@ -828,6 +859,12 @@ class Alddp {
     }
     const double rho_max = nc > 0 ? w_.rho.maxCoeff() : 0.0;
     ws.scalars["alddp.penalty"] = rho_max;
+    // The warm start continues from the last iterate (a solve cut short by a limit resumes
+    // where it stopped); the answer is the best feasible iterate when the last one is not.
+    const bool limit = status == SolveStatus::kIterationLimit || status == SolveStatus::kTimeLimit;
+    const bool restored = limit && RestoreBest();
+    if (restored) r->message += "; returned the best feasible iterate";
+    r->us = w_.nom->us;
     r->details["outer_iterations"] = outer;
     r->details["inner_iterations"] = iterations_;
     r->details["polish_iterations"] = polish_iterations_;
@@ -835,6 +872,7 @@ class Alddp {
     r->details["regularization"] = mu_;
     r->details["merit"] = w_.merit;
     r->details["last_step"] = last_alpha_;
+    r->details["best_feasible_iterate"] = restored ? 1.0 : 0.0;
     if (o_.verbosity >= 1) {
       std::fprintf(stderr, "alddp: %s after %d inner / %d outer iterations, merit %.10e, pg %.3e\n",
                    ToString(status), iterations_, outer, w_.merit, stationarity_);

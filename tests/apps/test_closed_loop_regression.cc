@@ -89,5 +89,24 @@ TEST(ClosedLoopRegression, ForestPair1Seed1003DoesNotStall) {
   EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
 }
 
+// Seed 2 of the multifaceted task used to stall for good on the top → middle layer move: the
+// straight reference crosses the 0.80 m board (the tool pressed on it), and once alddp ran into
+// its iteration limit every tick restarted the same unfinished solve from standing still. The
+// tool guide leads the carrot out of the layer and around the board; cut-short solves return
+// their best feasible iterate and the next tick resumes from the last one.
+TEST(ClosedLoopRegression, MultifacetedSeed2ReachesTheMiddleLayer) {
+  const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml", 2u);
+  ASSERT_TRUE(sc.controller.tool_guide);
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_body << " " << r.contact_obstacle;
+  EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s, stages "
+                         << r.stages_reached;
+  EXPECT_EQ(r.stages_reached, 3);
+  // The guide detoured the tool carrot (the straight segment runs through the board).
+  double max_detour = 0.0;
+  for (const StepRecord& s : r.log) max_detour = std::max(max_detour, std::abs(s.detour_deg));
+  EXPECT_GT(max_detour, 20.0);
+}
+
 }  // namespace
 }  // namespace spatialchain

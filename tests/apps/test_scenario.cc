@@ -137,6 +137,10 @@ TEST(Scenario, DefaultsAreTheStructDefaults) {
   EXPECT_EQ(sc.controller.max_iterations, c.max_iterations);
   EXPECT_EQ(sc.controller.base_weight, c.base_weight);
   EXPECT_EQ(sc.controller.control_weight, c.control_weight);
+  EXPECT_EQ(sc.controller.tool_guide, c.tool_guide);
+  EXPECT_EQ(sc.controller.tool_guide_resolution, c.tool_guide_resolution);
+  EXPECT_EQ(sc.controller.tool_guide_inflation, c.tool_guide_inflation);
+  EXPECT_EQ(sc.controller.tool_guide_margin, c.tool_guide_margin);
   const PerceptionSettings p;
   EXPECT_EQ(sc.perception.radius, p.radius);
   EXPECT_EQ(sc.perception.resolution, p.resolution);
@@ -183,6 +187,10 @@ controller:
   tool_orientation_weight: 3
   control_weight: 0.01
   posture_weight: 0.5
+  tool_guide: false
+  tool_guide_resolution: 0.04
+  tool_guide_inflation: 0.12
+  tool_guide_margin: 0.7
 simulation: {substeps: 8, command_noise: 0.02, delay_steps: 2, seed: 9}
 )",
                                     "every.yaml");
@@ -215,6 +223,10 @@ simulation: {substeps: 8, command_noise: 0.02, delay_steps: 2, seed: 9}
   EXPECT_DOUBLE_EQ(sc.controller.tool_orientation_weight, 3);
   EXPECT_DOUBLE_EQ(sc.controller.control_weight, 0.01);
   EXPECT_DOUBLE_EQ(sc.controller.posture_weight, 0.5);
+  EXPECT_FALSE(sc.controller.tool_guide);
+  EXPECT_DOUBLE_EQ(sc.controller.tool_guide_resolution, 0.04);
+  EXPECT_DOUBLE_EQ(sc.controller.tool_guide_inflation, 0.12);
+  EXPECT_DOUBLE_EQ(sc.controller.tool_guide_margin, 0.7);
   EXPECT_EQ(sc.simulation.substeps, 8);
   EXPECT_DOUBLE_EQ(sc.simulation.command_noise, 0.02);
   EXPECT_EQ(sc.simulation.delay_steps, 2);
@@ -324,6 +336,12 @@ TEST(Scenario, BadValuesNameTheField) {
       {goal + "controller: {max_iterations: 2.5}\n", {"controller.max_iterations", "integer"}},
       {goal + "controller: {control_weight: -1}\n", {"controller.control_weight", ">= 0"}},
       {goal + "controller: {region_margin: -0.01}\n", {"controller.region_margin", ">= 0"}},
+      {goal + "controller: {tool_guide: maybe}\n", {"controller.tool_guide"}},
+      {goal + "controller: {tool_guide_resolution: 0}\n",
+       {"controller.tool_guide_resolution", "> 0"}},
+      {goal + "controller: {tool_guide_inflation: -0.1}\n",
+       {"controller.tool_guide_inflation", ">= 0"}},
+      {goal + "controller: {tool_guide_margin: .nan}\n", {"controller.tool_guide_margin"}},
       {goal + "simulation: {substeps: 4}\n", {"simulation.substeps", "[5,"}},
       {goal + "simulation: {seed: -1}\n", {"simulation.seed", "integer"}},
       {goal + "simulation: {delay_steps: -2}\n", {"simulation.delay_steps"}},

@@ -251,6 +251,50 @@ TEST(Alddp, IterationLimitIsReported) {
   EXPECT_EQ(r.us.size(), 9);
 }
 
+// Cut short by the iteration limit, the answer is never worse than the best feasible point
+// seen (the initial guess included), while the warm start holds the last iterate to resume from.
+TEST(Alddp, IterationLimitReturnsTheBestFeasibleIterate) {
+  int restored = 0, feasible_starts = 0;
+  for (const ExampleProblem& ex : GenericExampleProblems()) {
+    const StagewiseProblem& p = *ex.problem;
+    if (p.nc_total() == 0) continue;
+    ProblemData d = CreateProblemData(p);
+    const double start_cost = Evaluate(p, ex.initial_guess, &d, false);
+    const bool start_feasible = MaxConstraintViolation(d) <= SolverOptions().constraint_tolerance;
+    feasible_starts += start_feasible ? 1 : 0;
+    for (int limit = 1; limit <= 12; ++limit) {
+      SolverOptions o;
+      o.max_iterations = limit;
+      std::vector<Eigen::VectorXd> iterates;
+      g_iterates = &iterates;
+      internal::alddp_test_hooks.iterate = &RecordIterate;
+      const SolveResult r = SolveExample(ex, o);
+      internal::alddp_test_hooks.iterate = nullptr;
+      g_iterates = nullptr;
+      if (r.status != SolveStatus::kIterationLimit) continue;
+      // An iterate of the solve (a failed polish goes back to the AL iterate before it).
+      double nearest = (r.warm_start.us - ex.initial_guess).lpNorm<Eigen::Infinity>();
+      for (const Eigen::VectorXd& it : iterates) {
+        nearest = std::min(nearest, (r.warm_start.us - it).lpNorm<Eigen::Infinity>());
+      }
+      EXPECT_LT(nearest, 1e-12) << ex.name << " limit " << limit << ": the warm start is no iterate";
+      const bool was_restored = r.details.at("best_feasible_iterate") == 1.0;
+      if (was_restored) {
+        ++restored;
+        EXPECT_LE(r.max_violation, o.constraint_tolerance) << ex.name << " limit " << limit;
+        EXPECT_NE(r.message.find("best feasible"), std::string::npos) << r.message;
+      }
+      if (start_feasible) {
+        EXPECT_LE(r.max_violation, o.constraint_tolerance) << ex.name << " limit " << limit;
+        EXPECT_LE(r.cost, start_cost + 1e-12 * (1.0 + std::abs(start_cost)))
+            << ex.name << " limit " << limit;
+      }
+    }
+  }
+  EXPECT_GT(feasible_starts, 0) << "no example starts feasible: the test checks nothing";
+  EXPECT_GT(restored, 0) << "no limited solve needed the best feasible iterate";
+}
+
 TEST(Alddp, MaxOuterIsReported) {
   SolverOptions o;
   o.backend["alddp.max_outer"] = "1";

@@ -23,6 +23,8 @@ struct TrackingTarget {
   Eigen::VectorXd posture;                      // joint posture to pull towards (may be empty)
   // Reference point further ahead that the local guide plans towards (base tasks; optional).
   std::optional<Eigen::Vector2d> base_guide_goal;
+  // Reference point further ahead that the tool guide plans towards (tool tasks; optional).
+  std::optional<Eigen::Vector3d> tool_guide_goal;
 };
 
 struct ControlCommand {
@@ -40,6 +42,8 @@ struct ControlCommand {
   int unusable_regions = 0;
   Eigen::Vector2d carrot = Eigen::Vector2d::Zero();  // base carrot used (after the local guide)
   double detour_deg = 0.0;  // angle between the guided and the plain carrot, seen from the base
+                            // (or from the tool, for the tool guide)
+  Eigen::Vector3d tool_carrot = Eigen::Vector3d::Zero();  // tool carrot used (after the guide)
   int relaxed_links = 0;  // links already crossing their new region (rows relaxed, see Step)
   int clamped_planes = 0;  // region planes held back by a link (closer than the safety shift)
   double region_clearance = 0.0;  // min over links of the regions' guaranteed clearance [m]

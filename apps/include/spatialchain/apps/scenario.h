@@ -96,6 +96,12 @@ struct ControllerSettings {
   double guide_margin = 0.1;         // added to the base radius and the heights [m]
   double guide_arm_half_width = 0.2;  // inflation of points above the base [m]
   double guide_memory = 30.0;  // the guide remembers perceived obstacles this long [s]
+  // Local guide of the tool carrot (tool_guide.h, tool tasks): 3-D grid path through the
+  // perceived cloud to the reference point guide_distance ahead (within the present stage).
+  bool tool_guide = true;
+  double tool_guide_resolution = 0.05;  // grid cell [m]
+  double tool_guide_inflation = 0.1;    // clearance the plan keeps from perceived points [m]
+  double tool_guide_margin = 0.5;       // grid box beyond tool and goal [m]
   int max_iterations = 100;
   // Weights: carrot tracking of the base (xy) or of the tool (pose), control effort.
   double base_weight = 50.0;

@@ -1,0 +1,204 @@
+#include "spatialchain/apps/tool_guide.h"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+
+namespace spatialchain {
+
+bool ToolGuideOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = "tool guide: " + m;
+    return false;
+  };
+  if (!(resolution > 0.0) || !std::isfinite(resolution)) return fail("resolution must be > 0");
+  if (!(margin >= 0.0) || !std::isfinite(margin)) return fail("margin must be >= 0");
+  if (!std::isfinite(floor)) return fail("floor must be finite");
+  if (!(inflation >= 0.0) || !std::isfinite(inflation)) return fail("inflation must be >= 0");
+  if (!(blocked_cost >= 0.0) || !std::isfinite(blocked_cost))
+    return fail("blocked_cost must be >= 0");
+  if (max_cells < 1000) return fail("max_cells must be >= 1000");
+  return true;
+}
+
+ToolGuideResult PlanToolGuide(const PointCloud& cloud, const Eigen::Vector3d& tool,
+                              const Eigen::Vector3d& goal, double lookahead,
+                              const ToolGuideOptions& o, ToolGuideWorkspace* ws) {
+  ToolGuideResult out;
+  out.carrot = goal;
+  out.straight = (goal - tool).norm();
+  if (!tool.allFinite() || !goal.allFinite()) return out;
+
+  // World-aligned box (corners on multiples of the cell size): a grid that moved with the tool
+  // would rasterise the boards differently at every sub-cell position and the plan would flip.
+  Eigen::Vector3d lo = tool.cwiseMin(goal).array() - o.margin;
+  Eigen::Vector3d hi = tool.cwiseMax(goal).array() + o.margin;
+  lo.z() = std::max(lo.z(), std::min(o.floor, std::min(tool.z(), goal.z())));
+  double res = o.resolution;
+  const double volume = (hi - lo).prod();
+  if (volume / (res * res * res) > o.max_cells) res = std::cbrt(volume / o.max_cells) * 1.01;
+  const Eigen::Vector3d origin = (lo / res).array().floor() * res;  // cell 0 centre
+  std::array<int, 3> n{};
+  for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::ceil((hi[a] - origin[a]) / res)) + 1;
+  const int cells = n[0] * n[1] * n[2];
+  out.cells = cells;
+  auto index = [&](int x, int y, int z) { return (z * n[1] + y) * n[0] + x; };
+  auto cell_of = [&](const Eigen::Vector3d& p) {
+    std::array<int, 3> c{};
+    for (int a = 0; a < 3; ++a) {
+      c[a] = std::clamp(static_cast<int>(std::lround((p[a] - origin[a]) / res)), 0, n[a] - 1);
+    }
+    return c;
+  };
+  auto centre = [&](int idx) {
+    const int x = idx % n[0], y = (idx / n[0]) % n[1], z = idx / (n[0] * n[1]);
+    return Eigen::Vector3d(origin.x() + x * res, origin.y() + y * res, origin.z() + z * res);
+  };
+
+  // Inflation: depth 1 − d/w at distance d < w from a perceived point (the deepest one wins).
+  ws->blocked.assign(static_cast<std::size_t>(cells), 0.0f);
+  const double w = o.inflation;
+  if (w > 0.0) {
+    const int r = static_cast<int>(std::ceil(w / res));
+    for (int i = 0; i < cloud.cols(); ++i) {
+      const Eigen::Vector3d p = cloud.col(i);
+      if ((p.array() < (origin.array() - w)).any() ||
+          (p.array() > (origin.array() + res * (Eigen::Array3d(n[0], n[1], n[2]) - 1.0) + w))
+              .any()) {
+        continue;
+      }
+      std::array<int, 3> c{};
+      for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(std::lround((p[a] - origin[a]) / res));
+      for (int z = std::max(0, c[2] - r); z <= std::min(n[2] - 1, c[2] + r); ++z) {
+        for (int y = std::max(0, c[1] - r); y <= std::min(n[1] - 1, c[1] + r); ++y) {
+          for (int x = std::max(0, c[0] - r); x <= std::min(n[0] - 1, c[0] + r); ++x) {
+            const double d = (origin + res * Eigen::Vector3d(x, y, z) - p).norm();
+            if (d >= w) continue;
+            float& depth = ws->blocked[static_cast<std::size_t>(index(x, y, z))];
+            depth = std::max(depth, static_cast<float>(1.0 - d / w));
+          }
+        }
+      }
+    }
+  }
+
+  // Dijkstra from the goal cell (26-connected) until the tool cell is settled: every cell on
+  // its optimal path is settled by then, and every unsettled one is dearer than the tool's.
+  const auto gc = cell_of(goal), tc = cell_of(tool);
+  const int goal_idx = index(gc[0], gc[1], gc[2]), tool_idx = index(tc[0], tc[1], tc[2]);
+  const double inf = std::numeric_limits<double>::infinity();
+  ws->cost.assign(static_cast<std::size_t>(cells), inf);
+  ws->heap.clear();
+  ws->cost[goal_idx] = 0.0;
+  ws->heap.emplace_back(0.0, goal_idx);
+  const auto greater = std::greater<std::pair<double, int>>();
+  auto factor = [&](int idx) {
+    const double t = ws->blocked[static_cast<std::size_t>(idx)];
+    return 1.0 + o.blocked_cost * t * t;
+  };
+  while (!ws->heap.empty()) {
+    std::pop_heap(ws->heap.begin(), ws->heap.end(), greater);
+    const auto [c, idx] = ws->heap.back();
+    ws->heap.pop_back();
+    if (c > ws->cost[idx]) continue;
+    if (idx == tool_idx) break;
+    const int x = idx % n[0], y = (idx / n[0]) % n[1], z = idx / (n[0] * n[1]);
+    const double f = factor(idx);
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy, nz = z + dz;
+          if ((dx | dy | dz) == 0 || nx < 0 || ny < 0 || nz < 0 || nx >= n[0] || ny >= n[1] ||
+              nz >= n[2]) {
+            continue;
+          }
+          const int nidx = index(nx, ny, nz);
+          const double nc =
+              c + std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) * res * f;
+          if (nc < ws->cost[nidx]) {
+            ws->cost[nidx] = nc;
+            ws->heap.emplace_back(nc, nidx);
+            std::push_heap(ws->heap.begin(), ws->heap.end(), greater);
+          }
+        }
+      }
+    }
+  }
+  if (!std::isfinite(ws->cost[tool_idx])) return out;
+  out.ok = true;
+  out.cost_to_go = ws->cost[tool_idx];
+  out.start_blocked = ws->blocked[static_cast<std::size_t>(tool_idx)] > 0.0f;
+
+  // Down the cost-to-go from the tool cell to the goal cell.
+  ws->path.assign(1, tool);
+  for (int at = tool_idx; at != goal_idx;) {
+    const int x = at % n[0], y = (at / n[0]) % n[1], z = at / (n[0] * n[1]);
+    int best = -1;
+    double best_cost = ws->cost[at];
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int nx = x + dx, ny = y + dy, nz = z + dz;
+          if (nx < 0 || ny < 0 || nz < 0 || nx >= n[0] || ny >= n[1] || nz >= n[2]) continue;
+          const int nidx = index(nx, ny, nz);
+          if (ws->cost[nidx] < best_cost) {
+            best_cost = ws->cost[nidx];
+            best = nidx;
+          }
+        }
+      }
+    }
+    if (best < 0) break;
+    at = best;
+    ws->path.push_back(at == goal_idx ? goal : centre(at));
+  }
+  if (ws->path.size() == 1) ws->path.push_back(goal);
+
+  // String pulling: a grid path of a diagonal zig-zags between equal-cost cell sequences. From
+  // each kept vertex skip to the furthest later one whose straight segment goes no deeper into
+  // the inflation than the grid path between them.
+  auto depth_at = [&](const Eigen::Vector3d& p) {
+    const auto c = cell_of(p);
+    return ws->blocked[static_cast<std::size_t>(index(c[0], c[1], c[2]))];
+  };
+  auto clear = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, float allowed) {
+    const int steps = static_cast<int>(std::ceil((b - a).norm() / (0.5 * res)));
+    for (int i = 1; i < steps; ++i) {
+      if (depth_at(a + (b - a) * (static_cast<double>(i) / steps)) > allowed) return false;
+    }
+    return true;
+  };
+  std::size_t kept = 1;  // ws->path[0 .. kept) is the pulled path
+  for (std::size_t from = 0; from + 1 < ws->path.size();) {
+    std::size_t to = from + 1;
+    float deepest = std::max(depth_at(ws->path[from]), depth_at(ws->path[to]));
+    for (std::size_t j = from + 2; j < ws->path.size(); ++j) {
+      deepest = std::max(deepest, depth_at(ws->path[j]));
+      if (!clear(ws->path[from], ws->path[j], deepest + 1e-6f)) break;
+      to = j;
+    }
+    ws->path[kept++] = ws->path[to];
+    from = to;
+  }
+  ws->path.resize(kept);
+
+  // The carrot: `lookahead` metres along the plan.
+  double walked = 0.0;
+  Eigen::Vector3d last = tool;
+  for (std::size_t i = 1; i < ws->path.size(); ++i) {
+    const double seg = (ws->path[i] - last).norm();
+    if (walked + seg >= lookahead && seg > 0.0) {
+      last += (lookahead - walked) / seg * (ws->path[i] - last);
+      walked = lookahead;
+      break;
+    }
+    walked += seg;
+    last = ws->path[i];
+  }
+  out.carrot = last;
+  return out;
+}
+
+}  // namespace spatialchain
