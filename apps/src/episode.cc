@@ -12,20 +12,12 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialchain/apps/ground_truth.h"
+#include "spatialchain/apps/statistics.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain {
 namespace {
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
-}
 
 std::vector<double> ArcLengths(const std::vector<Eigen::Vector3d>& path) {
   std::vector<double> s(path.size(), 0.0);
@@ -187,12 +179,14 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
     TrackingTarget target;
     target.posture = posture;
     if (base_task) {
-      const Eigen::Vector3d c = CarrotOnPolyline(reference, Eigen::Vector3d(config.x, config.y, 0.0),
-                                                 sc.task.lookahead, path_end, &progress);
+      const Eigen::Vector3d c =
+          CarrotOnPolyline(reference, Eigen::Vector3d(config.x, config.y, 0.0), sc.task.lookahead,
+                           path_end, &progress);
       target.base_xy = c.head<2>();
       if (sc.controller.guide_distance > 0.0) {
         target.base_guide_goal =
-            PointAt(reference, ref_arcs, std::min(progress + sc.controller.guide_distance, path_end))
+            PointAt(reference, ref_arcs,
+                    std::min(progress + sc.controller.guide_distance, path_end))
                 .head<2>();
       }
     } else {
@@ -202,10 +196,10 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
       pose.translation() = c;
       target.tool_pose = pose;
       if (sc.controller.tool_guide) {
-        target.tool_guide_goal = PointAt(
-            sc.task.reference, ArcLengths(sc.task.reference),
-            std::min(progress + std::max(sc.controller.guide_distance, sc.task.lookahead),
-                     target_arcs[stage]));
+        target.tool_guide_goal =
+            PointAt(sc.task.reference, ArcLengths(sc.task.reference),
+                    std::min(progress + std::max(sc.controller.guide_distance, sc.task.lookahead),
+                             target_arcs[stage]));
       }
     }
 
@@ -278,20 +272,31 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
   if (r.termination.empty()) r.termination = "time limit";
   if (r.contact) r.success = false;
   r.time = t;
-  r.step_p50_ms = Quantile(step_ms, 0.5);
-  r.step_p99_ms = Quantile(step_ms, 0.99);
-  r.solve_p50_ms = Quantile(solve_ms, 0.5);
+  // An episode without steps (a step limit of 0) reports zero times.
+  auto quantile = [](const std::vector<double>& v, double q) {
+    return v.empty() ? 0.0 : Quantile(v, q);
+  };
+  r.step_p50_ms = quantile(step_ms, 0.5);
+  r.step_p99_ms = quantile(step_ms, 0.99);
+  r.solve_p50_ms = quantile(solve_ms, 0.5);
   return r;
 }
 
 void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path) {
-  nlohmann::json j = {{"scenario", r.scenario},         {"backend", r.backend},
-                      {"success", r.success},           {"contact", r.contact},
-                      {"termination", r.termination},   {"time_s", r.time},
-                      {"path_length_m", r.path_length}, {"min_clearance_m", r.min_clearance},
-                      {"step_p50_ms", r.step_p50_ms},   {"step_p99_ms", r.step_p99_ms},
-                      {"solve_p50_ms", r.solve_p50_ms}, {"steps", r.steps},
-                      {"solve_failures", r.solve_failures}, {"stops", r.stops},
+  nlohmann::json j = {{"scenario", r.scenario},
+                      {"backend", r.backend},
+                      {"success", r.success},
+                      {"contact", r.contact},
+                      {"termination", r.termination},
+                      {"time_s", r.time},
+                      {"path_length_m", r.path_length},
+                      {"min_clearance_m", r.min_clearance},
+                      {"step_p50_ms", r.step_p50_ms},
+                      {"step_p99_ms", r.step_p99_ms},
+                      {"solve_p50_ms", r.solve_p50_ms},
+                      {"steps", r.steps},
+                      {"solve_failures", r.solve_failures},
+                      {"stops", r.stops},
                       {"stages_reached", r.stages_reached}};
   if (r.contact) {
     j["contact_body"] = r.contact_body;
@@ -310,7 +315,8 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
   for (int i = 0; i < nq; ++i) out << ",q" << i + 1;
   const int nu = r.log.empty() ? 0 : static_cast<int>(r.log[0].u.size());
   for (int i = 0; i < nu; ++i) out << ",u" << i;
-  out << ",stopped,scale,status,iterations,step_us,solve_us,regions_us,perception_us,clearance,stage,"
+  out << ",stopped,scale,status,iterations,step_us,solve_us,regions_us,perception_us,clearance,"
+         "stage,"
          "relaxed_links,cloud_points,clamped_planes,region_clearance,detour_deg\n";
   for (const auto& s : r.log) {
     out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", s.t, s.config.x, s.config.y, s.config.yaw);
@@ -318,10 +324,11 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
     for (int i = 0; i < s.u.size(); ++i) out << fmt::format(",{:.6f}", s.u[i]);
     std::string status = s.status;
     std::replace(status.begin(), status.end(), ',', ';');
-    out << fmt::format(",{},{:.3f},\"{}\",{},{:.1f},{:.1f},{:.1f},{:.1f},{:.5f},{},{},{},{},{:.5f},{:.0f}\n",
-                       s.stopped ? 1 : 0, s.scale, status, s.iterations, s.step_us, s.solve_us,
-                       s.regions_us, s.perception_us, s.clearance, s.stage, s.relaxed_links,
-                       s.cloud_points, s.clamped_planes, s.region_clearance, s.detour_deg);
+    out << fmt::format(
+        ",{},{:.3f},\"{}\",{},{:.1f},{:.1f},{:.1f},{:.1f},{:.5f},{},{},{},{},{:.5f},{:.0f}\n",
+        s.stopped ? 1 : 0, s.scale, status, s.iterations, s.step_us, s.solve_us, s.regions_us,
+        s.perception_us, s.clearance, s.stage, s.relaxed_links, s.cloud_points, s.clamped_planes,
+        s.region_clearance, s.detour_deg);
   }
 }
 
@@ -331,8 +338,8 @@ std::string FormatEpisodeSummary(const EpisodeResult& r) {
       "  min clearance {:.3f} m  step p50 {:.2f} ms  p99 {:.2f} ms  (solve p50 {:.2f} ms)\n"
       "  steps {}  solve failures {}  stops {}  stages reached {}\n",
       r.scenario, r.backend, r.termination, r.success ? "yes" : "no", r.contact ? "YES" : "no",
-      r.time, r.path_length, r.min_clearance, r.step_p50_ms, r.step_p99_ms, r.solve_p50_ms,
-      r.steps, r.solve_failures, r.stops, r.stages_reached);
+      r.time, r.path_length, r.min_clearance, r.step_p50_ms, r.step_p99_ms, r.solve_p50_ms, r.steps,
+      r.solve_failures, r.stops, r.stages_reached);
 }
 
 }  // namespace spatialchain

@@ -12,6 +12,7 @@
 #include <fmt/format.h>
 
 #include "spatialchain/apps/paths.h"
+#include "spatialchain/apps/statistics.h"
 #include "spatialchain/solvers/solver.h"
 
 namespace spatialchain {
@@ -65,15 +66,6 @@ std::vector<Job> MakeJobs(const ExperimentOptions& o) {
     }
   }
   return jobs;
-}
-
-double Quantile(std::vector<double> v, double q) {
-  if (v.empty()) return std::numeric_limits<double>::quiet_NaN();
-  std::sort(v.begin(), v.end());
-  const double pos = q * static_cast<double>(v.size() - 1);
-  const auto lo = static_cast<std::size_t>(std::floor(pos));
-  const auto hi = std::min(lo + 1, v.size() - 1);
-  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
 }
 
 }  // namespace

@@ -661,6 +661,24 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source,
   return sc;
 }
 
+namespace {
+// The forest cubes are the tail of `obstacles`: regenerating them with the present generator,
+// start and goal gives exactly that tail (same seed), so its size tells how many to drop before
+// appending the cubes of `next` for the new start and goal.
+void ReplaceForestCubes(Scenario* sc, const ForestGenerator& next, const Eigen::Vector2d& start,
+                        const Eigen::Vector2d& goal, const char* caller) {
+  const std::size_t old_count =
+      GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal).size();
+  if (old_count > sc->obstacles.size()) {
+    throw std::invalid_argument(sc->source + ": " + caller + ": obstacles were edited");
+  }
+  sc->obstacles.resize(sc->obstacles.size() - old_count);
+  *sc->forest = next;
+  const std::vector<WorldBox> cubes = GenerateForest(*sc->forest, start, goal);
+  sc->obstacles.insert(sc->obstacles.end(), cubes.begin(), cubes.end());
+}
+}  // namespace
+
 void SetBaseStartGoal(Scenario* sc, const Eigen::Vector3d& start_base,
                       const Eigen::Vector2d& goal) {
   if (sc == nullptr) throw std::invalid_argument("SetBaseStartGoal: expected a scenario, got null");
@@ -672,16 +690,7 @@ void SetBaseStartGoal(Scenario* sc, const Eigen::Vector3d& start_base,
     throw std::invalid_argument("SetBaseStartGoal: expected a finite start and goal");
   }
   if (sc->forest) {
-    // The forest cubes are the tail of `obstacles`; regenerating them for the old pair gives
-    // exactly that tail (same seed), so its size tells how many to drop.
-    const std::size_t old_count =
-        GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal).size();
-    if (old_count > sc->obstacles.size()) {
-      throw std::invalid_argument(sc->source + ": SetBaseStartGoal: obstacles were edited");
-    }
-    sc->obstacles.resize(sc->obstacles.size() - old_count);
-    const std::vector<WorldBox> cubes = GenerateForest(*sc->forest, start_base.head<2>(), goal);
-    sc->obstacles.insert(sc->obstacles.end(), cubes.begin(), cubes.end());
+    ReplaceForestCubes(sc, *sc->forest, start_base.head<2>(), goal, "SetBaseStartGoal");
   }
   sc->task.start_base = start_base;
   sc->task.goal = goal;
@@ -702,17 +711,8 @@ void SetForestEpisode(Scenario* sc, double density, int pair) {
     check.density = density;
     std::string why;
     if (!check.IsValid(&why)) throw std::invalid_argument("forest: " + why);
-    // Drop the cubes of the old density first (SetBaseStartGoal regenerates the tail).
-    const std::size_t old_count =
-        GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal).size();
-    if (old_count > sc->obstacles.size()) {
-      throw std::invalid_argument(sc->source + ": SetForestEpisode: obstacles were edited");
-    }
-    sc->obstacles.resize(sc->obstacles.size() - old_count);
-    sc->forest->density = density;
-    const std::vector<WorldBox> cubes =
-        GenerateForest(*sc->forest, sc->task.start_base.head<2>(), sc->task.goal);
-    sc->obstacles.insert(sc->obstacles.end(), cubes.begin(), cubes.end());
+    ReplaceForestCubes(sc, check, sc->task.start_base.head<2>(), sc->task.goal,
+                       "SetForestEpisode");
   }
   if (pair < 0) return;
   const auto& [start, goal] = pairs[static_cast<std::size_t>(pair)];
