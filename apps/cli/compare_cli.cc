@@ -1,5 +1,7 @@
 #include "spatialchain/apps/compare_cli.h"
 
+#include <algorithm>
+#include <optional>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -44,17 +46,12 @@ ComparisonReport RunCompareArgs(const CompareArgs& a) {
   if (a.problems == "closed-loop") {
     if (!a.robot.empty()) throw UsageError("--robot: closed-loop problems use the scenario's robot");
     try {
-      Scenario sc;
-      if (a.scenario.empty()) {
-        sc = DefaultClosedLoopScenario();
-        if (a.seed >= 0) sc = LoadScenario(sc.source, static_cast<unsigned>(a.seed));
-        SetForestEpisode(&sc, 0.0, a.pair >= 0 ? a.pair : 0);
-      } else {
-        std::optional<unsigned> seed;
-        if (a.seed >= 0) seed = static_cast<unsigned>(a.seed);
-        sc = LoadScenario(a.scenario, seed);
-        if (a.pair >= 0) SetForestEpisode(&sc, 0.0, a.pair);
-      }
+      std::optional<unsigned> seed;
+      if (a.seed >= 0) seed = static_cast<unsigned>(a.seed);
+      Scenario sc = a.scenario.empty()
+                        ? DefaultClosedLoopScenario(seed.value_or(1u), std::max(a.pair, 0))
+                        : LoadScenario(a.scenario, seed);
+      if (!a.scenario.empty() && a.pair >= 0) SetForestEpisode(&sc, 0.0, a.pair);
       SnapOptions so;
       so.every = a.every;
       so.first = a.first;

@@ -48,9 +48,9 @@ std::vector<NamedProblem> SnapClosedLoopProblems(const Scenario& scenario,
   return out;
 }
 
-Scenario DefaultClosedLoopScenario() {
-  Scenario sc = LoadScenario(DataPath("scenarios/forest_d07.yaml"), 1u);
-  SetForestEpisode(&sc, 0.0, 0);
+Scenario DefaultClosedLoopScenario(unsigned seed, int pair) {
+  Scenario sc = LoadScenario(DataPath("scenarios/forest_d07.yaml"), seed);
+  SetForestEpisode(&sc, 0.0, pair);
   return sc;
 }
 

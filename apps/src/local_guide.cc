@@ -75,10 +75,20 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
   }
 
   // Dijkstra from the goal cell (8-connected); cost of a move = its length × (1 + blocked_cost ·
-  // depth²) of the cell it enters.
+  // depth²) of the cell it enters. It stops once the base cell and the previous plan's end
+  // cell are settled: the descents below only step to cells cheaper than where they are, all
+  // of which are settled by then (every unsettled cell costs at least the last settled one),
+  // so the plan is the one a search over the whole grid gives.
   int gx = 0, gy = 0, bx = 0, by = 0;
   cell_of(goal, &gx, &gy);
   cell_of(base, &bx, &by);
+  int prev_end = -1;
+  if (ws->previous.size() >= 2) {
+    int ex = 0, ey = 0;
+    cell_of(ws->previous.back(), &ex, &ey);
+    prev_end = ey * n + ex;
+  }
+  int pending = prev_end >= 0 && prev_end != by * n + bx ? 2 : 1;
   const double inf = std::numeric_limits<double>::infinity();
   ws->cost.assign(static_cast<std::size_t>(n) * n, inf);
   ws->heap.clear();
@@ -92,6 +102,7 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
     const auto [c, idx] = ws->heap.back();
     ws->heap.pop_back();
     if (c > ws->cost[idx]) continue;
+    if ((idx == by * n + bx || idx == prev_end) && --pending == 0) break;
     const int x = idx % n, y = idx / n;
     for (int k = 0; k < 8; ++k) {
       const int nx = x + ddx[k], ny = y + ddy[k];

@@ -26,7 +26,7 @@ struct SnapOptions {
 std::vector<NamedProblem> SnapClosedLoopProblems(const Scenario& scenario, const SnapOptions& options);
 
 // The scenario `compare --problems closed-loop` uses by default: the 0.7 cubes/m² forest,
-// start-goal pair 0, seed 1.
-Scenario DefaultClosedLoopScenario();
+// start-goal pair 0, seed 1 (or the given seed and pair).
+Scenario DefaultClosedLoopScenario(unsigned seed = 1, int pair = 0);
 
 }  // namespace spatialchain

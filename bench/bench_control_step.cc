@@ -1,0 +1,38 @@
+// The whole control step (perception, regions, local guide, problem set-up with the collision
+// rows, solve, safety check) in closed loop: the first 300 ticks (15 s) of forest episodes,
+// pair 0, seed 1, with alddp. Each benchmark iteration runs the episode; the counters are the
+// medians and 99th percentiles of the step time over its ticks (the figures of issue 6: median
+// ≤ 1 ms on one core at 0.7 cubes/m²). Run single-threaded, with --benchmark_repetitions=N.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "spatialchain/apps/episode.h"
+#include "spatialchain/apps/scenario.h"
+
+namespace spatialchain {
+namespace {
+
+void BM_ForestControlStep(benchmark::State& state) {
+  const std::string file = state.range(0) == 4 ? "forest_d04.yaml" : "forest_d07.yaml";
+  Scenario sc = LoadScenario(std::string(SC_SOURCE_DIR) + "/data/scenarios/" + file, 1u);
+  SetForestEpisode(&sc, 0.0, 0);
+  EpisodeOptions o;
+  o.max_steps = 300;
+  o.record_steps = false;
+  EpisodeResult r;
+  for (auto _ : state) {
+    r = RunEpisode(sc, o);
+    benchmark::DoNotOptimize(r.steps);
+  }
+  state.counters["step_p50_ms"] = r.step_p50_ms;
+  state.counters["step_p99_ms"] = r.step_p99_ms;
+  state.counters["solve_p50_ms"] = r.solve_p50_ms;
+  state.counters["ticks"] = r.steps;
+  if (r.contact) state.SkipWithError("the episode touched an obstacle");
+}
+// Argument: density × 10.
+BENCHMARK(BM_ForestControlStep)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace spatialchain
