@@ -54,22 +54,37 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
     double& slot = ws->cost[static_cast<std::size_t>(cy) * n + cx];
     slot = std::max(slot, w + 0.5 * std::sqrt(2.0) * res);  // the point anywhere in its cell
   }
+  // Depth into the inflation, 0 at its rim to 1 at the point: a smooth penalty, so that a base
+  // standing inside the (conservative) inflation is not pushed back out the way it came by a
+  // cliff in the cost. Per inflation radius (two per tick) the cell offsets and their depths
+  // are computed once and kept in the workspace.
+  auto stencil = [&](double w) -> const std::vector<LocalGuideWorkspace::StencilCell>& {
+    for (const auto& [radius, cells] : ws->stencils) {
+      if (radius == w) return cells;
+    }
+    if (ws->stencils.size() > 8) ws->stencils.clear();  // options changed between calls
+    std::vector<LocalGuideWorkspace::StencilCell> cells;
+    const int r = static_cast<int>(std::ceil(w / res));
+    const double w2 = (w / res) * (w / res);
+    for (int dy = -r; dy <= r; ++dy) {
+      for (int dx = -r; dx <= r; ++dx) {
+        const double d2 = dx * dx + dy * dy;
+        if (d2 > w2) continue;
+        cells.push_back({dx, dy, static_cast<float>(1.0 - std::sqrt(d2 / w2))});
+      }
+    }
+    ws->stencils.emplace_back(w, std::move(cells));
+    return ws->stencils.back().second;
+  };
   for (int cy = 0; cy < n; ++cy) {
     for (int cx = 0; cx < n; ++cx) {
       const double w = ws->cost[static_cast<std::size_t>(cy) * n + cx];
       if (w <= 0.0) continue;
-      const int r = static_cast<int>(std::ceil(w / res));
-      const double w2 = (w / res) * (w / res);
-      for (int dy = std::max(-r, -cy); dy <= std::min(r, n - 1 - cy); ++dy) {
-        for (int dx = std::max(-r, -cx); dx <= std::min(r, n - 1 - cx); ++dx) {
-          const double d2 = dx * dx + dy * dy;
-          if (d2 > w2) continue;
-          // Depth into the inflation, 0 at its rim to 1 at the point: a smooth penalty, so
-          // that a base standing inside the (conservative) inflation is not pushed back out
-          // the way it came by a cliff in the cost.
-          float& depth = ws->blocked[static_cast<std::size_t>(cy + dy) * n + cx + dx];
-          depth = std::max(depth, static_cast<float>(1.0 - std::sqrt(d2 / w2)));
-        }
+      for (const LocalGuideWorkspace::StencilCell& c : stencil(w)) {
+        const int x = cx + c.dx, y = cy + c.dy;
+        if (x < 0 || y < 0 || x >= n || y >= n) continue;
+        float& depth = ws->blocked[static_cast<std::size_t>(y) * n + x];
+        depth = std::max(depth, c.depth);
       }
     }
   }

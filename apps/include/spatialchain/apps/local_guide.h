@@ -46,6 +46,12 @@ struct LocalGuideWorkspace {
   std::vector<double> cost;
   std::vector<std::pair<double, int>> heap;
   std::vector<Eigen::Vector2d> path, previous;  // plans (world frame), base → goal
+  struct StencilCell {
+    int dx, dy;
+    float depth;
+  };
+  // Inflation stencils per radius [m]: the cells within it and their depth.
+  std::vector<std::pair<double, std::vector<StencilCell>>> stencils;
 };
 
 // Plans from `base` to `goal` (clipped into the grid) and returns the carrot `lookahead` metres
