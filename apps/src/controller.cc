@@ -82,6 +82,7 @@ namespace {
 RegionOptions MakeRegionOptions(const ControllerSettings& c, const PerceptionSettings& p) {
   RegionOptions o;
   o.method = ParseRegionMethod(c.region_method);
+  o.band = ParseBandPolicy(c.region_band_policy);
   o.resolution = p.resolution;
   o.margin = c.region_margin;
   return o;

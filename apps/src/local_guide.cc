@@ -18,6 +18,12 @@ bool LocalGuideOptions::IsValid(std::string* why) const {
   if (radius / resolution > 500.0) return fail("radius / resolution must be <= 500");
   if (!(low_half_width >= 0.0) || !(high_half_width >= 0.0)) return fail("half-widths must be >= 0");
   if (!(blocked_cost >= 0.0)) return fail("blocked_cost must be >= 0");
+  if (!(switch_factor >= 1.0) || !(switch_slack >= 0.0)) {
+    return fail("switch_factor must be >= 1 and switch_slack >= 0");
+  }
+  if (dwell_calls < 0 || !(dwell_factor >= 1.0) || !(dwell_slack >= 0.0)) {
+    return fail("dwell_calls must be >= 0, dwell_factor >= 1 and dwell_slack >= 0");
+  }
   return true;
 }
 
@@ -183,15 +189,21 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
     int ex = 0, ey = 0;
     cell_of(ws->previous.back(), &ex, &ey);
     c += ws->cost[static_cast<std::size_t>(ey) * n + ex];
-    if (std::isfinite(c) && c <= o.switch_factor * out.cost_to_go + o.switch_slack) {
+    const bool dwelling = ws->calls_since_switch < o.dwell_calls;
+    const double factor = dwelling ? o.dwell_factor : o.switch_factor;
+    const double slack = dwelling ? o.dwell_slack : o.switch_slack;
+    if (std::isfinite(c) && c <= factor * out.cost_to_go + slack) {
       // Follow it on, extended from its end to the present goal.
       ws->path.assign(1, base);
       ws->path.insert(ws->path.end(), ws->previous.begin() + static_cast<std::ptrdiff_t>(near),
                       ws->previous.end());
       descend(ey * n + ex, &ws->path);
       out.kept_previous = true;
+    } else {
+      out.switched = true;
     }
   }
+  ws->calls_since_switch = out.switched ? 0 : std::min(ws->calls_since_switch + 1, 1 << 20);
   // Kept without its first vertex (this tick's base), which the next tick would walk back to.
   ws->previous.assign(ws->path.begin() + (ws->path.size() > 1 ? 1 : 0), ws->path.end());
   // The carrot: `lookahead` metres along the plan.

@@ -57,6 +57,7 @@
 //     alpha_margin: M                   # >= 0
 //     collision_smoothing: D            # faces form, closed alpha only: support over-estimate [m]
 //     region_method: ellipsoid | box
+//     region_band_policy: keep_shift | hold_at_link   # links closer to a point than the shift
 //     region_margin: M                  # >= 0
 //     keep_link_inside: BOOL            # regions keep the whole link shape inside (default true)
 //     guide_distance: D                 # local guide goal ahead on the reference [m], >= 0 (0: off)
@@ -531,7 +532,8 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   const std::string p = "controller";
   r.Keys(n, p,
          {"dt", "backend", "collision_form", "alpha_method", "alpha_margin",
-          "collision_smoothing", "region_method", "keep_link_inside", "guide_distance",
+          "collision_smoothing", "region_method", "region_band_policy", "keep_link_inside",
+          "guide_distance",
           "guide_resolution", "guide_margin", "guide_arm_half_width", "guide_memory",
           "tool_guide", "tool_guide_resolution", "tool_guide_inflation", "tool_guide_margin",
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
@@ -552,6 +554,10 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   if (n["alpha_margin"]) s->alpha_margin = r.NonNegative(n["alpha_margin"], p + ".alpha_margin");
   if (n["collision_smoothing"]) {
     s->collision_smoothing = r.NonNegative(n["collision_smoothing"], p + ".collision_smoothing");
+  }
+  if (n["region_band_policy"]) {
+    s->region_band_policy = r.OneOf(n["region_band_policy"], p + ".region_band_policy",
+                                    {"keep_shift", "hold_at_link"});
   }
   if (n["region_method"]) {
     s->region_method = r.OneOf(n["region_method"], p + ".region_method", {"ellipsoid", "box"});

@@ -24,6 +24,23 @@ RegionMethod ParseRegionMethod(const std::string& name) {
   throw std::invalid_argument("region method: expected one of ellipsoid, box, got '" + name + "'");
 }
 
+const char* ToString(BandPolicy policy) {
+  switch (policy) {
+    case BandPolicy::kKeepShift:
+      return "keep_shift";
+    case BandPolicy::kHoldAtLink:
+      return "hold_at_link";
+  }
+  return "?";
+}
+
+BandPolicy ParseBandPolicy(const std::string& name) {
+  if (name == "keep_shift") return BandPolicy::kKeepShift;
+  if (name == "hold_at_link") return BandPolicy::kHoldAtLink;
+  throw std::invalid_argument("band policy: expected one of keep_shift, hold_at_link, got '" +
+                              name + "'");
+}
+
 bool RegionOptions::IsValid(std::string* why) const {
   std::ostringstream msg;
   if (!(resolution >= 0.0) || !std::isfinite(resolution)) {

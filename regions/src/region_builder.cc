@@ -210,6 +210,13 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
         if (cuts_link && gap > shift + options.seed_tolerance) {
           plane = Plane{sep, sep.dot(x), sep.dot(x) - shift};
           done = true;
+        } else if (cuts_link && gap > 2.0 * options.seed_tolerance &&
+                   options.band == BandPolicy::kKeepShift) {
+          // Inside the band: the plane keeps its shift from the point and cuts the link (the
+          // caller holds the link where it is across it); only the segment stops it.
+          plane = ShiftedPlane(sep, x, seed, shift, options.seed_tolerance, false, &clamped);
+          plane.covers = false;
+          done = plane.c > plane.b;
         } else if (cuts_link && gap > 2.0 * options.seed_tolerance) {
           const double c = sep.dot(x);
           plane = Plane{sep, c, c - gap + std::min(options.seed_tolerance, 0.5 * gap)};

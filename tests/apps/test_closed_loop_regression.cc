@@ -89,6 +89,20 @@ TEST(ClosedLoopRegression, ForestPair1Seed1003DoesNotStall) {
   EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
 }
 
+// Pair 1, seed 11019 of the 0.7 forest: the base sat on the ridge between two routes of the
+// local guide and turned back and forth for good (dwell time now); with the dwell but planes
+// held at the link (BandPolicy::kHoldAtLink) the bracelet link crept through the shift band and
+// touched a cube between its samples.
+TEST(ClosedLoopRegression, ForestD07Pair1Seed11019NeitherOscillatesNorTouches) {
+  Scenario sc = LoadScenario(kScenarios + "forest_d07.yaml", 11019u);
+  SetForestEpisode(&sc, 0.0, 1);
+  ASSERT_EQ(sc.controller.region_band_policy, "keep_shift");
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_body << " " << r.contact_obstacle;
+  EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
+  EXPECT_GT(r.min_clearance, 0.01);
+}
+
 // Seed 2 of the multifaceted task used to stall for good on the top → middle layer move: the
 // straight reference crosses the 0.80 m board (the tool pressed on it), and once alddp ran into
 // its iteration limit every tick restarted the same unfinished solve from standing still. The

@@ -101,6 +101,38 @@ TEST(LocalGuide, KeepsThePreviousPlanWhileItIsNearlyAsGood) {
   EXPECT_LT(side * strict.carrot.y(), 0.0);
 }
 
+TEST(LocalGuide, AfterASwitchTheNextOneNeedsTheDwellMargin) {
+  const PointCloud wall = Wall(-0.8, 0.8, 0.2);
+  LocalGuideOptions o;  // default hysteresis
+  o.dwell_calls = 10;
+  o.dwell_factor = 3.0;
+  o.dwell_slack = 5.0;
+  LocalGuideWorkspace ws;
+  const Eigen::Vector2d goal(2.9, 0);
+  const LocalGuideResult first = PlanLocalGuide(wall, Eigen::Vector2d(0, 0), goal, 1.0, o, &ws);
+  ASSERT_TRUE(first.ok);
+  const double side = first.carrot.y() > 0 ? 1.0 : -1.0;
+  // Pushed well to the other side: the hysteresis lets the route switch.
+  const LocalGuideResult second =
+      PlanLocalGuide(wall, Eigen::Vector2d(0.1, -side * 0.7), goal, 1.0, o, &ws);
+  ASSERT_TRUE(second.switched);
+  EXPECT_LT(side * second.carrot.y(), 0.0);
+  // Back to the first side within the dwell: the second route is kept.
+  const LocalGuideResult third =
+      PlanLocalGuide(wall, Eigen::Vector2d(0.1, side * 0.7), goal, 1.0, o, &ws);
+  EXPECT_FALSE(third.switched);
+  EXPECT_TRUE(third.kept_previous);
+  EXPECT_LT(side * third.carrot.y(), 0.0);
+  // Once the dwell is over the plain hysteresis holds again.
+  for (int i = 0; i < o.dwell_calls; ++i) {
+    PlanLocalGuide(wall, Eigen::Vector2d(0.1, -side * 0.7), goal, 1.0, o, &ws);
+  }
+  const LocalGuideResult later =
+      PlanLocalGuide(wall, Eigen::Vector2d(0.1, side * 0.7), goal, 1.0, o, &ws);
+  EXPECT_TRUE(later.switched);
+  EXPECT_GT(side * later.carrot.y(), 0.0);
+}
+
 TEST(LocalGuide, BadOptionsNameTheField) {
   LocalGuideOptions o;
   std::string why;
@@ -116,6 +148,10 @@ TEST(LocalGuide, BadOptionsNameTheField) {
   o.blocked_cost = -1.0;
   EXPECT_FALSE(o.IsValid(&why));
   EXPECT_NE(why.find("blocked_cost"), std::string::npos) << why;
+  o = LocalGuideOptions();
+  o.dwell_factor = 0.5;
+  EXPECT_FALSE(o.IsValid(&why));
+  EXPECT_NE(why.find("dwell_factor"), std::string::npos) << why;
 }
 
 }  // namespace

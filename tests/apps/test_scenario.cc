@@ -138,6 +138,7 @@ TEST(Scenario, DefaultsAreTheStructDefaults) {
   EXPECT_EQ(sc.controller.base_weight, c.base_weight);
   EXPECT_EQ(sc.controller.control_weight, c.control_weight);
   EXPECT_EQ(sc.controller.tool_guide, c.tool_guide);
+  EXPECT_EQ(sc.controller.region_band_policy, c.region_band_policy);
   EXPECT_EQ(sc.controller.tool_guide_resolution, c.tool_guide_resolution);
   EXPECT_EQ(sc.controller.tool_guide_inflation, c.tool_guide_inflation);
   EXPECT_EQ(sc.controller.tool_guide_margin, c.tool_guide_margin);
@@ -187,6 +188,7 @@ controller:
   tool_orientation_weight: 3
   control_weight: 0.01
   posture_weight: 0.5
+  region_band_policy: hold_at_link
   tool_guide: false
   tool_guide_resolution: 0.04
   tool_guide_inflation: 0.12
@@ -224,6 +226,7 @@ simulation: {substeps: 8, command_noise: 0.02, delay_steps: 2, seed: 9}
   EXPECT_DOUBLE_EQ(sc.controller.control_weight, 0.01);
   EXPECT_DOUBLE_EQ(sc.controller.posture_weight, 0.5);
   EXPECT_FALSE(sc.controller.tool_guide);
+  EXPECT_EQ(sc.controller.region_band_policy, "hold_at_link");
   EXPECT_DOUBLE_EQ(sc.controller.tool_guide_resolution, 0.04);
   EXPECT_DOUBLE_EQ(sc.controller.tool_guide_inflation, 0.12);
   EXPECT_DOUBLE_EQ(sc.controller.tool_guide_margin, 0.7);
@@ -337,6 +340,8 @@ TEST(Scenario, BadValuesNameTheField) {
       {goal + "controller: {control_weight: -1}\n", {"controller.control_weight", ">= 0"}},
       {goal + "controller: {region_margin: -0.01}\n", {"controller.region_margin", ">= 0"}},
       {goal + "controller: {tool_guide: maybe}\n", {"controller.tool_guide"}},
+      {goal + "controller: {region_band_policy: clamp}\n",
+       {"controller.region_band_policy", "keep_shift, hold_at_link"}},
       {goal + "controller: {tool_guide_resolution: 0}\n",
        {"controller.tool_guide_resolution", "> 0"}},
       {goal + "controller: {tool_guide_inflation: -0.1}\n",

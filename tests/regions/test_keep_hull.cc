@@ -402,9 +402,11 @@ TEST(RegionsKeepHull, ClearCloudKeepsTheWholeBoxInside) {
   EXPECT_GT(bare_cut, 0);
 }
 
+// BandPolicy::kHoldAtLink: band points get planes held at the link (clamped).
 TEST(RegionsKeepHull, CloudWithinTheShiftBandStillStaysOutside) {
   std::mt19937 rng(202);
   RegionOptions options;
+  options.band = BandPolicy::kHoldAtLink;
   RegionBuilder builder(options);
   const double shift = options.PlaneShift();
   int clamped_regions = 0, usable = 0, corners_out = 0;
@@ -442,8 +444,56 @@ TEST(RegionsKeepHull, CloudWithinTheShiftBandStillStaysOutside) {
   EXPECT_GT(clamped_regions, 0);  // the band points did get clamped planes
 }
 
+// BandPolicy::kKeepShift (default): the same band clouds, but every region keeps the full
+// clearance from every cloud point (so the true surfaces between samples stay outside); the
+// planes of band points cut the box instead, and the segment stays inside.
+TEST(RegionsKeepHull, KeepShiftKeepsTheFullClearanceInTheBand) {
+  std::mt19937 rng(202);
+  RegionOptions options;
+  ASSERT_EQ(options.band, BandPolicy::kKeepShift);
+  RegionBuilder builder(options);
+  const double shift = options.PlaneShift();
+  int usable = 0, cut_regions = 0;
+  for (int trial = 0; trial < 60; ++trial) {
+    const BoxLink link = RandomBoxLink(&rng);
+    const PointCloud far = CloudAroundBox(&rng, link, 250, shift + 0.01, 1e9);
+    const PointCloud near = CloudAroundBox(&rng, link, 1 + trial % 5, 0.002, shift);
+    PointCloud cloud(3, far.cols() + near.cols());
+    cloud << far, near;
+    const Region r = builder.Build(KdTreeCloud(cloud), link.seed);
+    const std::string what = "trial " + std::to_string(trial);
+    ASSERT_TRUE(r.usable() || r.status == RegionStatus::kPlaneLimit ||
+                r.status == RegionStatus::kDegenerate)
+        << what << ": " << ToString(r.status);
+    if (!r.usable()) continue;
+    ++usable;
+    EXPECT_LE(Violation(r, link.seed.p1), 1e-9) << what;
+    EXPECT_LE(Violation(r, link.seed.p2), 1e-9) << what;
+    if (r.status == RegionStatus::kOk) {
+      EXPECT_EQ(r.clamped_planes, 0) << what;
+      // Euclidean distance of every point to the region (the hull of its vertices, Wolfe's
+      // minimum-norm point): the max-of-planes violation can be smaller once redundant planes
+      // are gone.
+      LinkSeed hull;
+      hull.p1 = hull.p2 = link.seed.p1;
+      hull.keep_points = r.vertices;
+      hull.keep_radii = Eigen::VectorXd::Zero(r.vertices.cols());
+      for (int k = 0; k < cloud.cols(); ++k) {
+        Eigen::Vector3d n;
+        EXPECT_GE(hull.Separation(cloud.col(k), &n), shift - 1e-7) << what << ": point " << k;
+      }
+    }
+    bool cut = false;
+    for (int k = 0; k < 8; ++k) cut |= Violation(r, link.seed.keep_points.col(k)) > 1e-9;
+    cut_regions += cut ? 1 : 0;
+  }
+  EXPECT_EQ(usable, 60);
+  EXPECT_GT(cut_regions, 0);  // the band points did cut boxes
+}
+
 // A thin box link along x (half extents 0.2 × 0.03 × 0.03) and one cloud point beside it.
-Region ThinBoxWithPoint(const Eigen::Vector3d& point, LinkSeed* seed_out) {
+Region ThinBoxWithPoint(const Eigen::Vector3d& point, LinkSeed* seed_out,
+                        BandPolicy band = BandPolicy::kHoldAtLink) {
   LinkSeed s;
   s.p1 = Eigen::Vector3d(0, 0, 0);
   s.p2 = Eigen::Vector3d(0.4, 0, 0);
@@ -456,7 +506,9 @@ Region ThinBoxWithPoint(const Eigen::Vector3d& point, LinkSeed* seed_out) {
   PointCloud cloud(3, 1);
   cloud.col(0) = point;
   *seed_out = s;
-  return BuildRegion(KdTreeCloud(cloud), s, RegionOptions{});  // shift 0.05/√2 ≈ 0.0354
+  RegionOptions options;  // shift 0.05/√2 ≈ 0.0354
+  options.band = band;
+  return BuildRegion(KdTreeCloud(cloud), s, options);
 }
 
 TEST(RegionsKeepHull, PointInTheShiftBandHoldsThePlaneJustOutsideTheBox) {
@@ -475,6 +527,35 @@ TEST(RegionsKeepHull, PointInTheShiftBandHoldsThePlaneJustOutsideTheBox) {
   ASSERT_EQ(f.status, RegionStatus::kOk) << f.message;
   EXPECT_NEAR(Violation(f, far), RegionOptions{}.PlaneShift(), 1e-9);
   for (int k = 0; k < 8; ++k) EXPECT_LE(Violation(f, s.keep_points.col(k)), 1e-9) << k;
+}
+
+TEST(RegionsKeepHull, KeepShiftPutsTheBandPlaneAtTheShiftFromThePoint) {
+  // 0.02 outside the box face, 0.05 from the segment: the plane keeps the shift from the point
+  // (cutting the box by 0.0154) and the segment stays inside.
+  const Eigen::Vector3d x(0.2, 0.05, 0.0);
+  LinkSeed s;
+  const Region r = ThinBoxWithPoint(x, &s, BandPolicy::kKeepShift);
+  ASSERT_EQ(r.status, RegionStatus::kOk) << r.message;
+  EXPECT_EQ(r.clamped_planes, 0);
+  EXPECT_NEAR(Violation(r, x), RegionOptions{}.PlaneShift(), 1e-9);
+  EXPECT_NEAR(r.min_clearance, RegionOptions{}.PlaneShift(), 1e-12);
+  double worst = 0.0;
+  for (int k = 0; k < 8; ++k) worst = std::max(worst, Violation(r, s.keep_points.col(k)));
+  EXPECT_NEAR(worst, RegionOptions{}.PlaneShift() - 0.02, 1e-6);
+  EXPECT_LE(Violation(r, s.p1), 1e-9);
+  EXPECT_LE(Violation(r, s.p2), 1e-9);
+}
+
+TEST(RegionsKeepHull, BandPolicyNamesParse) {
+  EXPECT_EQ(ParseBandPolicy("keep_shift"), BandPolicy::kKeepShift);
+  EXPECT_EQ(ParseBandPolicy("hold_at_link"), BandPolicy::kHoldAtLink);
+  EXPECT_STREQ(ToString(BandPolicy::kHoldAtLink), "hold_at_link");
+  try {
+    ParseBandPolicy("clamp");
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("keep_shift, hold_at_link"), std::string::npos);
+  }
 }
 
 // Fails at the time of writing: a point within PlaneShift() of the *segment* (here 0.002 outside

@@ -29,6 +29,12 @@ struct LocalGuideOptions {
   // the base is within this factor (+ switch_slack metres) of the new optimum; re-planning from
   // scratch every tick makes the carrot jump between routes of nearly equal length.
   double switch_factor = 1.15, switch_slack = 0.3;
+  // Dwell time: for this many calls after a switch of route, switching again needs the wider
+  // margin below. Without it a base on the ridge between two routes of nearly equal cost
+  // (each dearer once the base moves along it, as it meets that route's inflation) turns back
+  // and forth for good.
+  int dwell_calls = 40;
+  double dwell_factor = 1.5, dwell_slack = 1.0;
   bool IsValid(std::string* why) const;
 };
 
@@ -38,6 +44,7 @@ struct LocalGuideResult {
   double cost_to_go = 0.0;      // of the plan from the base cell [m, weighted]
   bool start_blocked = false;   // the base cell lies in the inflation
   bool kept_previous = false;   // the previous plan was followed on (hysteresis)
+  bool switched = false;        // a previous plan existed and was dropped for the new one
 };
 
 // Reused buffers (no allocation per tick once sized).
@@ -46,6 +53,7 @@ struct LocalGuideWorkspace {
   std::vector<double> cost;
   std::vector<std::pair<double, int>> heap;
   std::vector<Eigen::Vector2d> path, previous;  // plans (world frame), base → goal
+  int calls_since_switch = 1 << 20;
   struct StencilCell {
     int dx, dy;
     float depth;

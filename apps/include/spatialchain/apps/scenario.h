@@ -89,6 +89,10 @@ struct ControllerSettings {
   // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
   // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
   bool keep_link_inside = true;
+  // A link already within the planes' shift of a cloud point (regions/region_options.h
+  // BandPolicy): keep_shift (the region keeps its clearance, the link is held where it is
+  // across the plane) | hold_at_link (the plane is held at the link; ablation).
+  std::string region_band_policy = "keep_shift";
   // Local guide of the base carrot (local_guide.h): grid path through the perceived cloud to
   // the reference point this far ahead [m] (0: off, the plain carrot on the reference).
   double guide_distance = 2.5;
