@@ -79,6 +79,14 @@ struct ReactiveController::Impl {
 };
 
 namespace {
+ToolGuideOptions MakeToolGuideOptions(const ControllerSettings& c) {
+  ToolGuideOptions g;
+  g.resolution = c.tool_guide_resolution;
+  g.inflation = c.tool_guide_inflation;
+  g.margin = c.tool_guide_margin;
+  return g;
+}
+
 RegionOptions MakeRegionOptions(const ControllerSettings& c, const PerceptionSettings& p) {
   RegionOptions o;
   o.method = ParseRegionMethod(c.region_method);
@@ -108,6 +116,15 @@ ReactiveController::ReactiveController(const RobotModel& robot, const Controller
   impl_->collision.smoothing = c.collision_smoothing;
   std::string why;
   if (!impl_->collision.IsValid(&why)) throw std::invalid_argument("controller: " + why);
+  if (c.tool_guide && !MakeToolGuideOptions(c).IsValid(&why)) {
+    throw std::invalid_argument("controller: " + why);
+  }
+  if (c.guide_distance > 0.0) {
+    LocalGuideOptions g;
+    g.resolution = c.guide_resolution;
+    g.radius = p.radius;
+    if (!g.IsValid(&why)) throw std::invalid_argument("controller: " + why);
+  }
   const AlphaOptions alpha = ParseAlphaMethod(c.alpha_method);
   for (const Body& body : robot.bodies) {
     // Generators where the shape has them exactly (box corners, capsule ends, …), else the
@@ -319,10 +336,7 @@ ControlCommand ReactiveController::Step(const ChainConfiguration& measured,
     if (m.settings.tool_guide && target.tool_guide_goal) {
       // Local guidance (tool_guide.h): the carrot follows a 3-D grid path through the
       // perceived cloud towards the reference point ahead, at the plain carrot's distance.
-      ToolGuideOptions g;
-      g.resolution = m.settings.tool_guide_resolution;
-      g.inflation = m.settings.tool_guide_inflation;
-      g.margin = m.settings.tool_guide_margin;
+      const ToolGuideOptions g = MakeToolGuideOptions(m.settings);
       const double lookahead = (plain - tool.translation()).norm();
       const ToolGuideResult plan = PlanToolGuide(m.cloud, tool.translation(),
                                                  *target.tool_guide_goal, lookahead, g,

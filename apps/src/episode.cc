@@ -197,7 +197,7 @@ EpisodeResult RunEpisode(const Scenario& sc, const EpisodeOptions& options) {
       target.tool_pose = pose;
       if (sc.controller.tool_guide) {
         target.tool_guide_goal =
-            PointAt(sc.task.reference, ArcLengths(sc.task.reference),
+            PointAt(reference, ref_arcs,
                     std::min(progress + std::max(sc.controller.guide_distance, sc.task.lookahead),
                              target_arcs[stage]));
       }

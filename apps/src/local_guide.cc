@@ -65,8 +65,10 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
   // cliff in the cost. Per inflation radius (two per tick) the cell offsets and their depths
   // are computed once and kept in the workspace.
   auto stencil = [&](double w) -> const std::vector<LocalGuideWorkspace::StencilCell>& {
+    // Keyed by the radius in cells (the stencil's own unit).
+    const double key = w / res;
     for (const auto& [radius, cells] : ws->stencils) {
-      if (radius == w) return cells;
+      if (radius == key) return cells;
     }
     if (ws->stencils.size() > 8) ws->stencils.clear();  // options changed between calls
     std::vector<LocalGuideWorkspace::StencilCell> cells;
@@ -79,7 +81,7 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
         cells.push_back({dx, dy, static_cast<float>(1.0 - std::sqrt(d2 / w2))});
       }
     }
-    ws->stencils.emplace_back(w, std::move(cells));
+    ws->stencils.emplace_back(key, std::move(cells));
     return ws->stencils.back().second;
   };
   for (int cy = 0; cy < n; ++cy) {
@@ -140,7 +142,10 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
     }
   }
   int idx = by * n + bx;
-  if (!std::isfinite(ws->cost[idx])) return out;
+  if (!std::isfinite(ws->cost[idx])) {
+    ws->calls_since_switch = std::min(ws->calls_since_switch + 1, 1 << 20);
+    return out;
+  }
   out.ok = true;
   out.cost_to_go = ws->cost[idx];
   out.start_blocked = ws->blocked[idx] > 0.0f;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <functional>
 #include <limits>
 
@@ -13,13 +14,15 @@ bool ToolGuideOptions::IsValid(std::string* why) const {
     if (why) *why = "tool guide: " + m;
     return false;
   };
-  if (!(resolution > 0.0) || !std::isfinite(resolution)) return fail("resolution must be > 0");
-  if (!(margin >= 0.0) || !std::isfinite(margin)) return fail("margin must be >= 0");
+  if (!(resolution >= 1e-3) || !std::isfinite(resolution)) {
+    return fail("resolution must be >= 0.001 m");
+  }
+  if (!(margin >= 0.0) || !(margin <= 50.0)) return fail("margin must be in [0, 50] m");
   if (!std::isfinite(floor)) return fail("floor must be finite");
-  if (!(inflation >= 0.0) || !std::isfinite(inflation)) return fail("inflation must be >= 0");
+  if (!(inflation >= 0.0) || !(inflation <= 5.0)) return fail("inflation must be in [0, 5] m");
   if (!(blocked_cost >= 0.0) || !std::isfinite(blocked_cost))
     return fail("blocked_cost must be >= 0");
-  if (max_cells < 1000) return fail("max_cells must be >= 1000");
+  if (max_cells < 1000 || max_cells > 100000000) return fail("max_cells must be in [1000, 1e8]");
   return true;
 }
 
@@ -29,19 +32,32 @@ ToolGuideResult PlanToolGuide(const PointCloud& cloud, const Eigen::Vector3d& to
   ToolGuideResult out;
   out.carrot = goal;
   out.straight = (goal - tool).norm();
-  if (!tool.allFinite() || !goal.allFinite()) return out;
+  std::string why;
+  if (!tool.allFinite() || !goal.allFinite() || !o.IsValid(&why)) return out;
 
   // World-aligned box (corners on multiples of the cell size): a grid that moved with the tool
   // would rasterise the boards differently at every sub-cell position and the plan would flip.
   Eigen::Vector3d lo = tool.cwiseMin(goal).array() - o.margin;
   Eigen::Vector3d hi = tool.cwiseMax(goal).array() + o.margin;
   lo.z() = std::max(lo.z(), std::min(o.floor, std::min(tool.z(), goal.z())));
+  if (((hi - lo).array() > 1e3).any()) return out;  // tool and goal kilometres apart
+  // Cells per axis for a cell size (the box rounded out to whole world-aligned cells).
   double res = o.resolution;
-  const double volume = (hi - lo).prod();
-  if (volume / (res * res * res) > o.max_cells) res = std::cbrt(volume / o.max_cells) * 1.01;
-  const Eigen::Vector3d origin = (lo / res).array().floor() * res;  // cell 0 centre
+  Eigen::Vector3d origin;
   std::array<int, 3> n{};
-  for (int a = 0; a < 3; ++a) n[a] = static_cast<int>(std::ceil((hi[a] - origin[a]) / res)) + 1;
+  auto size_grid = [&] {
+    origin = (lo / res).array().floor() * res;  // cell 0 centre
+    std::int64_t total = 1;
+    for (int a = 0; a < 3; ++a) {
+      n[a] = static_cast<int>(std::ceil((hi[a] - origin[a]) / res)) + 1;
+      total *= n[a];
+    }
+    return total;
+  };
+  // Coarsened until it fits the cell budget.
+  for (std::int64_t total = size_grid(); total > o.max_cells; total = size_grid()) {
+    res *= std::max(1.05, std::cbrt(static_cast<double>(total) / o.max_cells));
+  }
   const int cells = n[0] * n[1] * n[2];
   out.cells = cells;
   auto index = [&](int x, int y, int z) { return (z * n[1] + y) * n[0] + x; };
@@ -64,7 +80,7 @@ ToolGuideResult PlanToolGuide(const PointCloud& cloud, const Eigen::Vector3d& to
     const int r = static_cast<int>(std::ceil(w / res));
     for (int i = 0; i < cloud.cols(); ++i) {
       const Eigen::Vector3d p = cloud.col(i);
-      if ((p.array() < (origin.array() - w)).any() ||
+      if (!p.allFinite() || (p.array() < (origin.array() - w)).any() ||
           (p.array() > (origin.array() + res * (Eigen::Array3d(n[0], n[1], n[2]) - 1.0) + w))
               .any()) {
         continue;
@@ -163,17 +179,21 @@ ToolGuideResult PlanToolGuide(const PointCloud& cloud, const Eigen::Vector3d& to
     const auto c = cell_of(p);
     return ws->blocked[static_cast<std::size_t>(index(c[0], c[1], c[2]))];
   };
+  // The segment's start cell is exempt: a tool inside the inflation (pressed on a board) must
+  // not license shortcuts at its own depth.
   auto clear = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, float allowed) {
     const int steps = static_cast<int>(std::ceil((b - a).norm() / (0.5 * res)));
     for (int i = 1; i < steps; ++i) {
-      if (depth_at(a + (b - a) * (static_cast<double>(i) / steps)) > allowed) return false;
+      const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / steps);
+      if ((p - a).norm() < res) continue;
+      if (depth_at(p) > allowed) return false;
     }
     return true;
   };
   std::size_t kept = 1;  // ws->path[0 .. kept) is the pulled path
   for (std::size_t from = 0; from + 1 < ws->path.size();) {
     std::size_t to = from + 1;
-    float deepest = std::max(depth_at(ws->path[from]), depth_at(ws->path[to]));
+    float deepest = depth_at(ws->path[to]);
     for (std::size_t j = from + 2; j < ws->path.size(); ++j) {
       deepest = std::max(deepest, depth_at(ws->path[j]));
       if (!clear(ws->path[from], ws->path[j], deepest + 1e-6f)) break;

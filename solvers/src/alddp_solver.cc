@@ -663,7 +663,10 @@ class Alddp {
 
   void RememberIfBest() {
     const ProblemData& d = *w_.nom;
-    if (!std::isfinite(d.cost) || MaxConstraintViolation(d) > o_.constraint_tolerance) return;
+    if (!std::isfinite(d.cost) || !d.constraints.allFinite() ||
+        MaxConstraintViolation(d) > o_.constraint_tolerance) {
+      return;
+    }
     if (w_.have_best && d.cost >= w_.best_cost) return;
     w_.best_us = d.us;
     w_.best_cost = d.cost;
@@ -675,7 +678,10 @@ class Alddp {
   bool RestoreBest() {
     const ProblemData& d = *w_.nom;
     if (!w_.have_best) return false;
-    if (MaxConstraintViolation(d) <= o_.constraint_tolerance && d.cost <= w_.best_cost) return false;
+    if (d.constraints.allFinite() && MaxConstraintViolation(d) <= o_.constraint_tolerance &&
+        d.cost <= w_.best_cost) {
+      return false;
+    }
     Rollout(p_, w_.best_us, w_.nom);
     CalcCostsAndConstraints(p_, w_.nom->us, w_.nom);
     nominal_derivatives_ = false;

@@ -5,6 +5,7 @@ sc_add_test(test_forest_episode SOURCES test_forest_episode.cc LIBS sc_apps)
 sc_add_test(test_closed_loop_regression SOURCES test_closed_loop_regression.cc LIBS sc_apps)
 sc_add_test(test_tool_guide SOURCES test_tool_guide.cc LIBS sc_apps)
 sc_add_test(test_local_guide SOURCES test_local_guide.cc LIBS sc_apps)
+sc_add_test(test_statistics SOURCES test_statistics.cc LIBS sc_apps)
 
 # CLI smoke tests (label "unit" like the GoogleTest ones).
 if(TARGET spatialchain)

@@ -7,7 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include "spatialchain/apps/controller.h"
+#include "spatialchain/apps/paths.h"
 #include "spatialchain/apps/tool_guide.h"
+#include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain {
 namespace {
@@ -118,6 +121,36 @@ TEST(ToolGuide, BadInputIsRejectedOrRefused) {
                                           ToolGuideOptions(), &ws);
   EXPECT_FALSE(r.ok);
   EXPECT_EQ(r.carrot, goal);
+}
+
+TEST(ToolGuide, NonFinitePointsAreSkipped) {
+  PointCloud board = Board(0.5);
+  board(0, 3) = NAN;
+  board(2, 7) = std::numeric_limits<double>::infinity();
+  ToolGuideWorkspace ws;
+  const ToolGuideResult r = PlanToolGuide(board, Eigen::Vector3d(0.7, 0.0, 0.7),
+                                          Eigen::Vector3d(0.7, 0.0, 0.3), 0.3, ToolGuideOptions(),
+                                          &ws);
+  ASSERT_TRUE(r.ok);
+  EXPECT_TRUE(r.carrot.allFinite());
+  EXPECT_GT(r.carrot.z(), 0.5);
+}
+
+TEST(ToolGuide, TheControllerRefusesBadGuideSettings) {
+  const RobotModel robot = LoadRobotModel(DefaultRobotPath());
+  ControllerSettings c;
+  c.tool_guide_resolution = 1e-5;
+  try {
+    ReactiveController controller(robot, c, PerceptionSettings());
+    ADD_FAILURE() << "no throw";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("tool guide: resolution"), std::string::npos) << e.what();
+  }
+  c = ControllerSettings();
+  c.tool_guide_inflation = 1e6;
+  EXPECT_THROW(ReactiveController(robot, c, PerceptionSettings()), std::invalid_argument);
+  c.tool_guide = false;  // off: not checked
+  EXPECT_NO_THROW(ReactiveController(robot, c, PerceptionSettings()));
 }
 
 }  // namespace

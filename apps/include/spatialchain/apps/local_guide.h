@@ -58,7 +58,7 @@ struct LocalGuideWorkspace {
     int dx, dy;
     float depth;
   };
-  // Inflation stencils per radius [m]: the cells within it and their depth.
+  // Inflation stencils per radius in cells: the cells within it and their depth.
   std::vector<std::pair<double, std::vector<StencilCell>>> stencils;
 };
 

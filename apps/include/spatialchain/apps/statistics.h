@@ -6,7 +6,7 @@
 namespace spatialchain {
 
 // The q-quantile (q ∈ [0, 1]) of v by linear interpolation between order statistics (q = 0.5:
-// the median); NaN for an empty v.
+// the median) of v's finite values; NaN when there are none or q is NaN.
 double Quantile(std::vector<double> v, double q);
 
 }  // namespace spatialchain
