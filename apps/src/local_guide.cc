@@ -6,6 +6,8 @@
 #include <limits>
 #include <string>
 
+#include "polyline.h"
+
 namespace spatialchain {
 
 bool LocalGuideOptions::IsValid(std::string* why) const {
@@ -211,20 +213,7 @@ LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& 
   ws->calls_since_switch = out.switched ? 0 : std::min(ws->calls_since_switch + 1, 1 << 20);
   // Kept without its first vertex (this tick's base), which the next tick would walk back to.
   ws->previous.assign(ws->path.begin() + (ws->path.size() > 1 ? 1 : 0), ws->path.end());
-  // The carrot: `lookahead` metres along the plan.
-  double walked = 0.0;
-  Eigen::Vector2d last = base;
-  for (std::size_t i = 1; i < ws->path.size(); ++i) {
-    const double seg = (ws->path[i] - last).norm();
-    if (walked + seg >= lookahead && seg > 0.0) {
-      last += (lookahead - walked) / seg * (ws->path[i] - last);
-      walked = lookahead;
-      break;
-    }
-    walked += seg;
-    last = ws->path[i];
-  }
-  out.carrot = last;
+  out.carrot = internal::PointAlong(ws->path, lookahead);  // `lookahead` metres along the plan
   return out;
 }
 

@@ -7,6 +7,8 @@
 #include <functional>
 #include <limits>
 
+#include "polyline.h"
+
 namespace spatialchain {
 
 bool ToolGuideOptions::IsValid(std::string* why) const {
@@ -204,20 +206,7 @@ ToolGuideResult PlanToolGuide(const PointCloud& cloud, const Eigen::Vector3d& to
   }
   ws->path.resize(kept);
 
-  // The carrot: `lookahead` metres along the plan.
-  double walked = 0.0;
-  Eigen::Vector3d last = tool;
-  for (std::size_t i = 1; i < ws->path.size(); ++i) {
-    const double seg = (ws->path[i] - last).norm();
-    if (walked + seg >= lookahead && seg > 0.0) {
-      last += (lookahead - walked) / seg * (ws->path[i] - last);
-      walked = lookahead;
-      break;
-    }
-    walked += seg;
-    last = ws->path[i];
-  }
-  out.carrot = last;
+  out.carrot = internal::PointAlong(ws->path, lookahead);  // `lookahead` metres along the plan
   return out;
 }
 

@@ -402,6 +402,16 @@ TEST(RegionsKeepHull, ClearCloudKeepsTheWholeBoxInside) {
   EXPECT_GT(bare_cut, 0);
 }
 
+// Mostly clear points (≥ shift + 0.01 from the box) plus `near` inside the shift band (but
+// outside the box).
+PointCloud BandCloud(std::mt19937* rng, const BoxLink& link, double shift, int near) {
+  const PointCloud far_points = CloudAroundBox(rng, link, 250, shift + 0.01, 1e9);
+  const PointCloud near_points = CloudAroundBox(rng, link, near, 0.002, shift);
+  PointCloud cloud(3, far_points.cols() + near_points.cols());
+  cloud << far_points, near_points;
+  return cloud;
+}
+
 // BandPolicy::kHoldAtLink: band points get planes held at the link (clamped).
 TEST(RegionsKeepHull, CloudWithinTheShiftBandStillStaysOutside) {
   std::mt19937 rng(202);
@@ -412,13 +422,8 @@ TEST(RegionsKeepHull, CloudWithinTheShiftBandStillStaysOutside) {
   int clamped_regions = 0, usable = 0, corners_out = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const BoxLink link = RandomBoxLink(&rng);
-    // Mostly clear points plus a few inside the shift band (but outside the box).
-    const PointCloud far = CloudAroundBox(&rng, link, 250, shift + 0.01, 1e9);
-    const PointCloud near = CloudAroundBox(&rng, link, 1 + trial % 5, 0.002, shift);
-    PointCloud cloud(3, far.cols() + near.cols());
-    cloud << far, near;
-    const KdTreeCloud tree(cloud);
-    const Region r = builder.Build(tree, link.seed);
+    const PointCloud cloud = BandCloud(&rng, link, shift, 1 + trial % 5);
+    const Region r = builder.Build(KdTreeCloud(cloud), link.seed);
     const std::string what = "trial " + std::to_string(trial);
     ASSERT_TRUE(r.usable() || r.status == RegionStatus::kPlaneLimit ||
                 r.status == RegionStatus::kDegenerate)
@@ -456,10 +461,7 @@ TEST(RegionsKeepHull, KeepShiftKeepsTheFullClearanceInTheBand) {
   int usable = 0, cut_regions = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const BoxLink link = RandomBoxLink(&rng);
-    const PointCloud far = CloudAroundBox(&rng, link, 250, shift + 0.01, 1e9);
-    const PointCloud near = CloudAroundBox(&rng, link, 1 + trial % 5, 0.002, shift);
-    PointCloud cloud(3, far.cols() + near.cols());
-    cloud << far, near;
+    const PointCloud cloud = BandCloud(&rng, link, shift, 1 + trial % 5);
     const Region r = builder.Build(KdTreeCloud(cloud), link.seed);
     const std::string what = "trial " + std::to_string(trial);
     ASSERT_TRUE(r.usable() || r.status == RegionStatus::kPlaneLimit ||
