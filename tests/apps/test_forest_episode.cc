@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error_of.h"
 #include "spatialchain/apps/scenario.h"
 
 namespace spatialchain {
@@ -13,14 +14,7 @@ namespace {
 
 const std::string kScenarios = std::string(SC_SOURCE_DIR) + "/data/scenarios/";
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing_util::ErrorOf;
 
 bool SameBoxes(const std::vector<WorldBox>& a, const std::vector<WorldBox>& b) {
   if (a.size() != b.size()) return false;

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error_of.h"
 #include "spatialchain/apps/paths.h"
 #include "spatialchain/apps/scenario.h"
 #include "spatialchain/formulation/kinematics.h"
@@ -19,14 +20,7 @@ namespace {
 
 const std::string kScenarios = std::string(SC_SOURCE_DIR) + "/data/scenarios/";
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing_util::ErrorOf;
 
 std::string ParseError(const std::string& yaml) {
   return ErrorOf([&] { ParseScenario(yaml, "case.yaml"); });

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/error_of.h"
 #include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain {
@@ -11,14 +12,7 @@ namespace {
 const std::string kData = std::string(SC_SOURCE_DIR) + "/data/robots/";
 const std::string kTestData = std::string(SC_SOURCE_DIR) + "/tests/data/";
 
-std::string ErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const std::invalid_argument& e) {
-    return e.what();
-  }
-  return "";
-}
+using testing_util::ErrorOf;
 
 TEST(RobotLoader, DefaultRobotHasNineStages) {
   const RobotModel robot = LoadRobotModel(kData + "gen3_mobile.urdf");

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <random>
 #include <string>
@@ -412,36 +413,49 @@ PointCloud BandCloud(std::mt19937* rng, const BoxLink& link, double shift, int n
   return cloud;
 }
 
-// BandPolicy::kHoldAtLink: band points get planes held at the link (clamped).
-TEST(RegionsKeepHull, CloudWithinTheShiftBandStillStaysOutside) {
+// 60 random box links in band clouds (seed 202): each region must be usable (or give up by its
+// plane limit / as degenerate) with the segment inside; `check` sees every usable one.
+void ForEachBandRegion(const RegionOptions& options, int* usable,
+                       const std::function<void(const BoxLink&, const PointCloud&, const Region&,
+                                                const std::string&)>& check) {
   std::mt19937 rng(202);
-  RegionOptions options;
-  options.band = BandPolicy::kHoldAtLink;
   RegionBuilder builder(options);
-  const double shift = options.PlaneShift();
-  int clamped_regions = 0, usable = 0, corners_out = 0;
+  *usable = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const BoxLink link = RandomBoxLink(&rng);
-    const PointCloud cloud = BandCloud(&rng, link, shift, 1 + trial % 5);
+    const PointCloud cloud = BandCloud(&rng, link, options.PlaneShift(), 1 + trial % 5);
     const Region r = builder.Build(KdTreeCloud(cloud), link.seed);
     const std::string what = "trial " + std::to_string(trial);
     ASSERT_TRUE(r.usable() || r.status == RegionStatus::kPlaneLimit ||
                 r.status == RegionStatus::kDegenerate)
         << what << ": " << ToString(r.status);
     if (!r.usable()) continue;
-    ++usable;
-    ExpectNoCloudPointInside(r, cloud, what);
+    ++*usable;
     EXPECT_LE(Violation(r, link.seed.p1), 1e-9) << what;
     EXPECT_LE(Violation(r, link.seed.p2), 1e-9) << what;
-    for (int k = 0; k < 8; ++k) {
-      if (Violation(r, link.seed.keep_points.col(k)) > 1e-9) ++corners_out;
-    }
-    if (r.status == RegionStatus::kClearanceClamped) {
-      ++clamped_regions;
-      EXPECT_GT(r.clamped_planes, 0) << what;
-      EXPECT_LT(r.min_clearance, shift) << what;
-    }
+    check(link, cloud, r, what);
   }
+}
+
+// BandPolicy::kHoldAtLink: band points get planes held at the link (clamped).
+TEST(RegionsKeepHull, CloudWithinTheShiftBandStillStaysOutside) {
+  RegionOptions options;
+  options.band = BandPolicy::kHoldAtLink;
+  const double shift = options.PlaneShift();
+  int clamped_regions = 0, usable = 0, corners_out = 0;
+  ForEachBandRegion(options, &usable,
+                    [&](const BoxLink& link, const PointCloud& cloud, const Region& r,
+                        const std::string& what) {
+                      ExpectNoCloudPointInside(r, cloud, what);
+                      for (int k = 0; k < 8; ++k) {
+                        if (Violation(r, link.seed.keep_points.col(k)) > 1e-9) ++corners_out;
+                      }
+                      if (r.status == RegionStatus::kClearanceClamped) {
+                        ++clamped_regions;
+                        EXPECT_GT(r.clamped_planes, 0) << what;
+                        EXPECT_LT(r.min_clearance, shift) << what;
+                      }
+                    });
   EXPECT_EQ(usable, 60);
   RecordProperty("corners_outside", corners_out);
   std::printf("band clouds: %d of %d regions clamped, %d box corners outside the region\n",
@@ -453,42 +467,34 @@ TEST(RegionsKeepHull, CloudWithinTheShiftBandStillStaysOutside) {
 // clearance from every cloud point (so the true surfaces between samples stay outside); the
 // planes of band points cut the box instead, and the segment stays inside.
 TEST(RegionsKeepHull, KeepShiftKeepsTheFullClearanceInTheBand) {
-  std::mt19937 rng(202);
   RegionOptions options;
   ASSERT_EQ(options.band, BandPolicy::kKeepShift);
-  RegionBuilder builder(options);
   const double shift = options.PlaneShift();
   int usable = 0, cut_regions = 0;
-  for (int trial = 0; trial < 60; ++trial) {
-    const BoxLink link = RandomBoxLink(&rng);
-    const PointCloud cloud = BandCloud(&rng, link, shift, 1 + trial % 5);
-    const Region r = builder.Build(KdTreeCloud(cloud), link.seed);
-    const std::string what = "trial " + std::to_string(trial);
-    ASSERT_TRUE(r.usable() || r.status == RegionStatus::kPlaneLimit ||
-                r.status == RegionStatus::kDegenerate)
-        << what << ": " << ToString(r.status);
-    if (!r.usable()) continue;
-    ++usable;
-    EXPECT_LE(Violation(r, link.seed.p1), 1e-9) << what;
-    EXPECT_LE(Violation(r, link.seed.p2), 1e-9) << what;
-    if (r.status == RegionStatus::kOk) {
-      EXPECT_EQ(r.clamped_planes, 0) << what;
-      // Euclidean distance of every point to the region (the hull of its vertices, Wolfe's
-      // minimum-norm point): the max-of-planes violation can be smaller once redundant planes
-      // are gone.
-      LinkSeed hull;
-      hull.p1 = hull.p2 = link.seed.p1;
-      hull.keep_points = r.vertices;
-      hull.keep_radii = Eigen::VectorXd::Zero(r.vertices.cols());
-      for (int k = 0; k < cloud.cols(); ++k) {
-        Eigen::Vector3d n;
-        EXPECT_GE(hull.Separation(cloud.col(k), &n), shift - 1e-7) << what << ": point " << k;
-      }
-    }
-    bool cut = false;
-    for (int k = 0; k < 8; ++k) cut |= Violation(r, link.seed.keep_points.col(k)) > 1e-9;
-    cut_regions += cut ? 1 : 0;
-  }
+  ForEachBandRegion(options, &usable,
+                    [&](const BoxLink& link, const PointCloud& cloud, const Region& r,
+                        const std::string& what) {
+                      if (r.status == RegionStatus::kOk) {
+                        EXPECT_EQ(r.clamped_planes, 0) << what;
+                        // Euclidean distance of every point to the region (the hull of its
+                        // vertices, Wolfe's minimum-norm point): the max-of-planes violation
+                        // can be smaller once redundant planes are gone.
+                        LinkSeed hull;
+                        hull.p1 = hull.p2 = link.seed.p1;
+                        hull.keep_points = r.vertices;
+                        hull.keep_radii = Eigen::VectorXd::Zero(r.vertices.cols());
+                        for (int k = 0; k < cloud.cols(); ++k) {
+                          Eigen::Vector3d n;
+                          EXPECT_GE(hull.Separation(cloud.col(k), &n), shift - 1e-7)
+                              << what << ": point " << k;
+                        }
+                      }
+                      bool cut = false;
+                      for (int k = 0; k < 8; ++k) {
+                        cut |= Violation(r, link.seed.keep_points.col(k)) > 1e-9;
+                      }
+                      cut_regions += cut ? 1 : 0;
+                    });
   EXPECT_EQ(usable, 60);
   EXPECT_GT(cut_regions, 0);  // the band points did cut boxes
 }
