@@ -1,28 +1,21 @@
-# sc_apps: the wiring (controller loop, simulator, scenarios, experiments) — see apps/src.
-file(GLOB SC_APPS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
-add_library(sc_apps ${SC_APPS_SOURCES})
-target_include_directories(sc_apps PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_compile_definitions(sc_apps PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_link_libraries(sc_apps PUBLIC sc_formulation nlohmann_json::nlohmann_json
-                      fmt::fmt PRIVATE yaml-cpp spatialchain_warnings)
-foreach(lib sc_solvers sc_sos sc_regions)
-  if(TARGET ${lib})
-    target_link_libraries(sc_apps PUBLIC ${lib})
-  endif()
-endforeach()
+# apps/: three libraries and the CLI. Data flows one way (ARCHITECTURE):
+#   sc_control  — the Controller interface, its implementations and the guides; sees only
+#                 Observations (never the world: it does not link sc_sim);
+#   sc_sim      — world, generators, scenarios, sensors, plant, ground truth, episodes,
+#                 experiments (links sc_control to run controllers);
+#   sc_compare  — backend comparison: problem sets, closed-loop problem snapshots;
+#   spatialchain (cli/) — the commands only.
+add_subdirectory(control)
+add_subdirectory(sim)
+add_subdirectory(compare)
+add_subdirectory(cli)
 
-pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
-target_link_libraries(sc_apps PRIVATE PkgConfig::FCL)
+# Everything above, for tests and benchmarks that use the whole closed loop.
+add_library(sc_apps INTERFACE)
+target_link_libraries(sc_apps INTERFACE sc_control sc_sim sc_compare)
 
-# The CLI: every apps/cli/cmd_*.cc registers one subcommand.
-file(GLOB SC_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
-# Commands of modules left out of this build tree (SC_SKIP_DIRS) are left out too.
-if(NOT TARGET sc_regions)
-  list(FILTER SC_CLI_SOURCES EXCLUDE REGEX "cmd_region\\.cc$")
+# control/ never depends on sim/ (checked at configure time; tests/control checks includes).
+get_target_property(SC_CONTROL_LINKS sc_control LINK_LIBRARIES)
+if("sc_sim" IN_LIST SC_CONTROL_LINKS)
+  message(FATAL_ERROR "sc_control must not link sc_sim")
 endif()
-if(NOT TARGET sc_sos)
-  list(FILTER SC_CLI_SOURCES EXCLUDE REGEX "cmd_alpha\\.cc$")
-endif()
-add_executable(spatialchain ${SC_CLI_SOURCES})
-target_link_libraries(spatialchain PRIVATE sc_apps CLI11::CLI11 spatialchain_warnings)
-target_compile_definitions(spatialchain PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

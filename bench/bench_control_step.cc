@@ -7,8 +7,8 @@
 
 #include <string>
 
-#include "spatialchain/apps/episode.h"
-#include "spatialchain/apps/scenario.h"
+#include "spatialchain/sim/episode.h"
+#include "spatialchain/sim/scenario.h"
 
 namespace spatialchain {
 namespace {

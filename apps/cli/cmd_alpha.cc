@@ -14,8 +14,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/json_io.h"
+#include "command.h"
+#include "json_io.h"
 #include "spatialchain/sos/alpha.h"
 #include "spatialchain/sos/region.h"
 

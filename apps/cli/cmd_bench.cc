@@ -7,8 +7,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/compare_cli.h"
+#include "command.h"
+#include "compare_cli.h"
 
 namespace spatialchain::cli {
 namespace {

@@ -4,11 +4,11 @@
 
 #include <CLI/CLI.hpp>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/comparison.h"
-#include "spatialchain/apps/compare_cli.h"
-#include "spatialchain/apps/json_io.h"
-#include "spatialchain/apps/paths.h"
+#include "command.h"
+#include "spatialchain/compare/comparison.h"
+#include "compare_cli.h"
+#include "json_io.h"
+#include "spatialchain/sim/paths.h"
 #include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain::cli {

@@ -7,10 +7,10 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/compare_cli.h"
-#include "spatialchain/apps/episode.h"
-#include "spatialchain/apps/paths.h"
+#include "command.h"
+#include "compare_cli.h"
+#include "spatialchain/sim/episode.h"
+#include "spatialchain/sim/paths.h"
 
 namespace spatialchain::cli {
 namespace {

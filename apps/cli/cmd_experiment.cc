@@ -9,8 +9,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/experiment.h"
+#include "command.h"
+#include "spatialchain/sim/experiment.h"
 
 namespace spatialchain::cli {
 namespace {
@@ -18,6 +18,7 @@ namespace {
 struct ExperimentArgs {
   ExperimentOptions options;
   std::string backends = "alddp";
+  std::string controllers = "spatial-chain";
   std::string out = "out/experiment";
   bool json = false;
 };
@@ -28,6 +29,9 @@ void Run(ExperimentArgs a) {
   a.options.backends.clear();
   std::stringstream ss(a.backends);
   for (std::string id; std::getline(ss, id, ',');) a.options.backends.push_back(id);
+  a.options.controllers.clear();
+  std::stringstream cs(a.controllers);
+  for (std::string id; std::getline(cs, id, ',');) a.options.controllers.push_back(id);
   std::string why;
   if (!a.options.IsValid(&why)) throw UsageError(why);
   const ExperimentReport report = RunExperiment(a.options, [&](int done, int total) {
@@ -45,6 +49,7 @@ void Run(ExperimentArgs a) {
     j["rows"] = nlohmann::json::array();
     for (const auto& r : report.rows) {
       j["rows"].push_back({{"protocol", r.protocol},
+                           {"controller", r.controller},
                            {"backend", r.backend},
                            {"density", Num(r.density)},
                            {"episodes", r.episodes},
@@ -68,6 +73,12 @@ void Setup(CLI::App& top) {
   cmd->add_option("--reps", args->options.reps, "repetitions (per start-goal pair and density)")
       ->capture_default_str();
   cmd->add_option("--backends", args->backends, "comma-separated backend ids")->capture_default_str();
+  cmd->add_option("--controllers", args->controllers, "comma-separated controller ids")
+      ->capture_default_str();
+  cmd->add_option("--seed-base", args->options.seed_base,
+                  "seed family: forest seed-base + 10000 d + 1000 pair + rep, multifaceted "
+                  "seed-base + rep (default 1: the published figures' seeds)")
+      ->capture_default_str();
   cmd->add_option("--jobs", args->options.jobs, "episodes in parallel")->capture_default_str();
   cmd->add_option("--out", args->out, "folder for episodes.csv and table.md")->capture_default_str();
   cmd->add_option("--scenarios", args->options.scenario_dir, "scenario folder (default data/scenarios)");

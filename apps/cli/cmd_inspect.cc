@@ -6,8 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/json_io.h"
+#include "command.h"
+#include "json_io.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/pose.h"
 #include "spatialchain/formulation/robot_loader.h"

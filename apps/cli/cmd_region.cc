@@ -13,8 +13,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/json_io.h"
+#include "command.h"
+#include "json_io.h"
 #include "spatialchain/regions/kdtree_cloud.h"
 #include "spatialchain/regions/link_seed.h"
 #include "spatialchain/regions/obstacle_box.h"

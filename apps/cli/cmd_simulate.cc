@@ -4,8 +4,8 @@
 
 #include <CLI/CLI.hpp>
 
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/episode.h"
+#include "command.h"
+#include "spatialchain/sim/episode.h"
 #include "spatialchain/solvers/solver.h"
 
 namespace spatialchain::cli {
@@ -13,6 +13,7 @@ namespace {
 
 struct SimulateArgs {
   std::string scenario;
+  std::string controller;
   std::string backend;
   int seed = -1;
   std::string out;
@@ -32,6 +33,7 @@ void Run(const SimulateArgs& a) {
     throw UsageError(e.what());
   }
   EpisodeOptions options;
+  if (!a.controller.empty()) options.controller = a.controller;
   if (!a.backend.empty()) options.backend = a.backend;
   options.max_steps = a.max_steps;
   const EpisodeResult r = RunEpisode(sc, options);
@@ -48,6 +50,8 @@ void Setup(CLI::App& top) {
   auto args = std::make_shared<SimulateArgs>();
   CLI::App* cmd = top.add_subcommand("simulate", "Run one closed-loop episode of a scenario");
   cmd->add_option("--scenario", args->scenario, "scenario YAML (see data/scenarios/)")->required();
+  cmd->add_option("--controller", args->controller,
+                  "controller id (default: the scenario's controller.id, spatial-chain)");
   cmd->add_option("--backend", args->backend, "backend id (default: the scenario's)");
   cmd->add_option("--seed", args->seed, "replaces every generator and simulation seed");
   cmd->add_option("--out", args->out, "folder for summary.json and steps.csv");

@@ -1,4 +1,4 @@
-#include "spatialchain/apps/compare_cli.h"
+#include "compare_cli.h"
 
 #include <algorithm>
 #include <optional>
@@ -6,9 +6,9 @@
 
 #include <CLI/CLI.hpp>
 
-#include "spatialchain/apps/closed_loop_problems.h"
-#include "spatialchain/apps/command.h"
-#include "spatialchain/apps/paths.h"
+#include "spatialchain/compare/closed_loop_problems.h"
+#include "command.h"
+#include "spatialchain/sim/paths.h"
 #include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain::cli {

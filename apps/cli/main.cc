@@ -6,7 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "spatialchain/apps/command.h"
+#include "command.h"
 
 namespace spatialchain::cli {
 

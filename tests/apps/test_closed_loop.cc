@@ -3,9 +3,10 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialchain/apps/episode.h"
-#include "spatialchain/apps/ground_truth.h"
-#include "spatialchain/apps/paths.h"
+#include "spatialchain/control/reference_tracker.h"
+#include "spatialchain/sim/episode.h"
+#include "spatialchain/sim/ground_truth.h"
+#include "spatialchain/sim/paths.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/pose.h"
 #include "spatialchain/formulation/robot_loader.h"
@@ -21,7 +22,7 @@ Scenario SmallScenario() {
   sc.name = "test";
   sc.source = "test";
   sc.robot_urdf = kRobot;
-  sc.task.kind = ScenarioTask::Kind::kBaseGoal;
+  sc.task.kind = Task::Kind::kBaseGoal;
   sc.task.start_base = Eigen::Vector3d(0.0, 0.0, 0.0);
   sc.task.goal = Eigen::Vector2d(1.5, 0.0);
   sc.task.time_limit = 6.0;

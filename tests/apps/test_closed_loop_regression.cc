@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialchain/apps/closed_loop_problems.h"
-#include "spatialchain/apps/episode.h"
-#include "spatialchain/apps/scenario.h"
+#include "spatialchain/compare/closed_loop_problems.h"
+#include "spatialchain/sim/episode.h"
+#include "spatialchain/sim/scenario.h"
 #include "spatialchain/solvers/solver.h"
 
 namespace spatialchain {
@@ -96,7 +96,7 @@ TEST(ClosedLoopRegression, ForestPair1Seed1003DoesNotStall) {
 TEST(ClosedLoopRegression, ForestD07Pair1Seed11019NeitherOscillatesNorTouches) {
   Scenario sc = LoadScenario(kScenarios + "forest_d07.yaml", 11019u);
   SetForestEpisode(&sc, 0.0, 1);
-  ASSERT_EQ(sc.controller.region_band_policy, "keep_shift");
+  ASSERT_EQ(sc.controller.region_band_policy, BandPolicy::kKeepShift);
   const EpisodeResult r = RunEpisode(sc);
   EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_body << " " << r.contact_obstacle;
   EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";

@@ -7,7 +7,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error_of.h"
-#include "spatialchain/apps/scenario.h"
+#include "spatialchain/sim/scenario.h"
 
 namespace spatialchain {
 namespace {
@@ -149,7 +149,7 @@ TEST(ScenarioControllerKeys, NewKeysAreReadAndValidated) {
   // Accepted values.
   for (const std::string form : {"vertices", "faces", "alpha"}) {
     const Scenario s = ParseScenario(goal + "controller: {collision_form: " + form + "}\n", "c.yaml");
-    EXPECT_EQ(s.controller.collision_form, form);
+    EXPECT_EQ(s.controller.collision_form, ParseCollisionForm(form));
   }
   Scenario s = ParseScenario(goal +
                                  "controller: {keep_link_inside: false, guide_distance: 0,"

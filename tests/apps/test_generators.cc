@@ -11,7 +11,7 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialchain/apps/scenario.h"
+#include "spatialchain/sim/scenario.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
 
@@ -215,7 +215,7 @@ TEST(Forest, StartGoalPairsLieOnTheMapEdges) {
 
 struct Layout {
   std::vector<WorldBox> boxes;
-  ScenarioTask task;
+  Task task;
 };
 
 Layout Generate(const MultifacetedGenerator& g) {
@@ -293,7 +293,7 @@ TEST(Multifaceted, TargetsSitInsideTheRightLayer) {
     const Layout l = Generate(g);
     const auto [x0, yc] = BookcaseFrame(l);
     const WorldBox& bar = *WithLabel(l.boxes, "bar")[0];
-    ASSERT_EQ(l.task.kind, ScenarioTask::Kind::kToolTargets);
+    ASSERT_EQ(l.task.kind, Task::Kind::kToolTargets);
     ASSERT_EQ(l.task.targets.size(), 3u);
     EXPECT_EQ(l.task.targets[0].name, "under_bar");
     EXPECT_EQ(l.task.targets[1].name, "top_layer");
@@ -347,7 +347,7 @@ TEST(Multifaceted, ReferenceIsRoughAndPassesTheStages) {
   }
   EXPECT_TRUE(cuts);
   // A start base moved sideways and turned moves the first point with it.
-  ScenarioTask moved;
+  Task moved;
   moved.start_base = Eigen::Vector3d(-1.0, 0.5, M_PI / 2);
   GenerateMultifaceted(g, &moved);
   EXPECT_NEAR(moved.reference[0].x(), -1.0 - 0.00135, 1e-6);
@@ -389,7 +389,7 @@ TEST(Multifaceted, InvalidOptionsAreRefused) {
   g.bookcase_x = 3.0;  // no room for the under_bar stage
   EXPECT_FALSE(g.IsValid(&why));
   EXPECT_NE(why.find("bookcase_x"), std::string::npos);
-  ScenarioTask task;
+  Task task;
   EXPECT_THROW(GenerateMultifaceted(g, &task), std::invalid_argument);
   EXPECT_THROW(GenerateMultifaceted(MultifacetedGenerator(), nullptr), std::invalid_argument);
 }

@@ -8,7 +8,7 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialchain/apps/local_guide.h"
+#include "spatialchain/control/local_guide.h"
 
 namespace spatialchain {
 namespace {

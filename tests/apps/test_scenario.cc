@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "common/error_of.h"
-#include "spatialchain/apps/paths.h"
-#include "spatialchain/apps/scenario.h"
+#include "spatialchain/sim/paths.h"
+#include "spatialchain/sim/scenario.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
 
@@ -61,7 +61,7 @@ TEST(Scenario, ShippedFilesLoad) {
   EXPECT_EQ(d07.obstacles.size(), 140u);
   ASSERT_TRUE(d07.forest.has_value());
   EXPECT_FALSE(d07.forest->columns);
-  EXPECT_EQ(d07.task.kind, ScenarioTask::Kind::kBaseGoal);
+  EXPECT_EQ(d07.task.kind, Task::Kind::kBaseGoal);
   EXPECT_TRUE(d07.task.start_base.head<2>().isApprox(ForestStartGoalPairs()[0].first));
   EXPECT_TRUE(d07.task.goal.isApprox(ForestStartGoalPairs()[0].second));
   EXPECT_DOUBLE_EQ(d07.perception.radius, 3.0);
@@ -77,7 +77,7 @@ TEST(Scenario, ShippedFilesLoad) {
   EXPECT_EQ(columns.obstacles.size(), 60u * 15u);
 
   const Scenario mf = LoadScenario(kScenarios + "multifaceted.yaml");
-  EXPECT_EQ(mf.task.kind, ScenarioTask::Kind::kToolTargets);
+  EXPECT_EQ(mf.task.kind, Task::Kind::kToolTargets);
   ASSERT_EQ(mf.task.targets.size(), 3u);
   EXPECT_EQ(mf.task.targets[1].name, "top_layer");
   EXPECT_EQ(mf.obstacles.size(), 8u);
@@ -125,7 +125,7 @@ TEST(Scenario, DefaultsAreTheStructDefaults) {
   EXPECT_EQ(sc.controller.dt, c.dt);
   EXPECT_EQ(sc.controller.backend, c.backend);
   EXPECT_EQ(sc.controller.collision_form, c.collision_form);
-  EXPECT_EQ(sc.controller.alpha_method, c.alpha_method);
+  EXPECT_EQ(AlphaMethodName(sc.controller.alpha), AlphaMethodName(c.alpha));
   EXPECT_EQ(sc.controller.region_method, c.region_method);
   EXPECT_EQ(sc.controller.region_margin, c.region_margin);
   EXPECT_EQ(sc.controller.max_iterations, c.max_iterations);
@@ -143,8 +143,8 @@ TEST(Scenario, DefaultsAreTheStructDefaults) {
   EXPECT_EQ(sc.simulation.substeps, s.substeps);
   EXPECT_EQ(sc.simulation.seed, s.seed);
   EXPECT_EQ(sc.simulation.command_noise, s.command_noise);
-  const ScenarioTask t;
-  EXPECT_EQ(sc.task.kind, ScenarioTask::Kind::kBaseGoal);
+  const Task t;
+  EXPECT_EQ(sc.task.kind, Task::Kind::kBaseGoal);
   EXPECT_EQ(sc.task.time_limit, t.time_limit);
   EXPECT_EQ(sc.task.lookahead, t.lookahead);
   EXPECT_EQ(sc.task.start_joints.size(), 0);
@@ -208,10 +208,10 @@ simulation: {substeps: 8, command_noise: 0.02, delay_steps: 2, seed: 9}
   EXPECT_DOUBLE_EQ(sc.perception.resolution, 0.04);
   EXPECT_DOUBLE_EQ(sc.controller.dt, 0.1);
   EXPECT_EQ(sc.controller.backend, "ipopt-ss");
-  EXPECT_EQ(sc.controller.collision_form, "faces");
-  EXPECT_EQ(sc.controller.alpha_method, "sos-csdp");
+  EXPECT_EQ(sc.controller.collision_form, CollisionForm::kFaces);
+  EXPECT_EQ(AlphaMethodName(sc.controller.alpha), "sos-csdp");
   EXPECT_DOUBLE_EQ(sc.controller.alpha_margin, 0.01);
-  EXPECT_EQ(sc.controller.region_method, "box");
+  EXPECT_EQ(sc.controller.region_method, RegionMethod::kBox);
   EXPECT_DOUBLE_EQ(sc.controller.region_margin, 0.03);
   EXPECT_EQ(sc.controller.max_iterations, 40);
   EXPECT_DOUBLE_EQ(sc.controller.base_weight, 10);
@@ -220,7 +220,7 @@ simulation: {substeps: 8, command_noise: 0.02, delay_steps: 2, seed: 9}
   EXPECT_DOUBLE_EQ(sc.controller.control_weight, 0.01);
   EXPECT_DOUBLE_EQ(sc.controller.posture_weight, 0.5);
   EXPECT_FALSE(sc.controller.tool_guide);
-  EXPECT_EQ(sc.controller.region_band_policy, "hold_at_link");
+  EXPECT_EQ(sc.controller.region_band_policy, BandPolicy::kHoldAtLink);
   EXPECT_DOUBLE_EQ(sc.controller.tool_guide_resolution, 0.04);
   EXPECT_DOUBLE_EQ(sc.controller.tool_guide_inflation, 0.12);
   EXPECT_DOUBLE_EQ(sc.controller.tool_guide_margin, 0.7);
@@ -240,7 +240,7 @@ task:
     - {position: [2, 0.5, 0.5], orientation_tolerance: 0.3}
 )",
                                     "targets.yaml");
-  EXPECT_EQ(sc.task.kind, ScenarioTask::Kind::kToolTargets);  // inferred from the targets
+  EXPECT_EQ(sc.task.kind, Task::Kind::kToolTargets);  // inferred from the targets
   ASSERT_EQ(sc.task.targets.size(), 3u);
   EXPECT_EQ(sc.task.targets[0].name, "a");
   EXPECT_EQ(sc.task.targets[1].name, "target_1");

@@ -5,7 +5,7 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialchain/apps/statistics.h"
+#include "spatialchain/sim/statistics.h"
 
 namespace spatialchain {
 namespace {

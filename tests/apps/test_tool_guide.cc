@@ -7,9 +7,9 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialchain/apps/controller.h"
-#include "spatialchain/apps/paths.h"
-#include "spatialchain/apps/tool_guide.h"
+#include "spatialchain/control/spatial_chain_controller.h"
+#include "spatialchain/sim/paths.h"
+#include "spatialchain/control/tool_guide.h"
 #include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain {
@@ -141,16 +141,16 @@ TEST(ToolGuide, TheControllerRefusesBadGuideSettings) {
   ControllerSettings c;
   c.tool_guide_resolution = 1e-5;
   try {
-    ReactiveController controller(robot, c, PerceptionSettings());
+    SpatialChainController controller(robot, c, PerceptionSettings());
     ADD_FAILURE() << "no throw";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("tool guide: resolution"), std::string::npos) << e.what();
   }
   c = ControllerSettings();
   c.tool_guide_inflation = 1e6;
-  EXPECT_THROW(ReactiveController(robot, c, PerceptionSettings()), std::invalid_argument);
+  EXPECT_THROW(SpatialChainController(robot, c, PerceptionSettings()), std::invalid_argument);
   c.tool_guide = false;  // off: not checked
-  EXPECT_NO_THROW(ReactiveController(robot, c, PerceptionSettings()));
+  EXPECT_NO_THROW(SpatialChainController(robot, c, PerceptionSettings()));
 }
 
 }  // namespace

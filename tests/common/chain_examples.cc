@@ -1,7 +1,7 @@
 #include "common/chain_examples.h"
 
-#include "spatialchain/apps/paths.h"
-#include "spatialchain/apps/problem_sets.h"
+#include "spatialchain/sim/paths.h"
+#include "spatialchain/compare/problem_sets.h"
 #include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain::examples {

@@ -1,0 +1,101 @@
+// One interface for every closed-loop method (ours and the paper's rivals): a controller is
+// Reset with the task and the start configuration, then Stepped once per control period with
+// what a robot has — an Observation — and returns a command. It never sees the world: the
+// simulator (apps/sim) owns the world and the ground truth; this library does not link it.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "spatialchain/control/settings.h"
+#include "spatialchain/control/task.h"
+#include "spatialchain/formulation/robot_model.h"
+#include "spatialchain/regions/point_cloud.h"
+#include "spatialchain/solvers/solver.h"
+
+namespace spatialchain {
+
+// What the robot knows at the start of a control tick.
+struct Observation {
+  double time = 0.0;
+  ChainConfiguration measured;          // joint encoders + base localisation
+  PointCloud cloud = PointCloud(3, 0);  // this tick's sensor output (world frame)
+  std::vector<Eigen::Vector3d> sensor_origins;  // where the cloud was seen from
+  int stage = 0;  // index of the task target being pursued (tool tasks); the simulator's count
+};
+
+// Where the time of one control step went [µs].
+struct StepTiming {
+  double perception_us = 0.0;  // cloud → k-d tree (and maps the controller keeps)
+  double regions_us = 0.0;
+  double setup_us = 0.0;  // problem + constraint set-up
+  double solve_us = 0.0;
+  double total_us = 0.0;
+};
+
+struct ControlCommand {
+  Eigen::VectorXd u;     // stacked controls (base body v_x, v_y, ω, then q̇) for one period
+  bool stopped = false;  // safe fallback taken (u = 0)
+  double scale = 1.0;    // fraction of the solver's command applied
+  std::string reason;    // why stopped / scaled
+  std::string solver_id;  // the backend that answered ("" for a controller without one)
+  SolveStatus status = SolveStatus::kNumericalFailure;
+  int iterations = 0;
+  double max_violation = 0.0;  // of the solved problem
+  double cost = 0.0;
+  bool overrun = false;  // the step took longer than the control period
+  StepTiming timing;
+  int cloud_points = 0;
+  // Diagnostics of the spatial-chain controller (zero for others).
+  int unusable_regions = 0;
+  Eigen::Vector2d carrot = Eigen::Vector2d::Zero();  // base carrot used (after the local guide)
+  Eigen::Vector3d tool_carrot = Eigen::Vector3d::Zero();  // tool carrot used (after the guide)
+  double detour_deg = 0.0;   // angle between the guided and the plain carrot
+  int relaxed_links = 0;     // links already crossing their new region (rows relaxed)
+  int clamped_planes = 0;    // region planes held back by a link (closer than the shift)
+  double region_clearance = 0.0;  // min over links of the regions' guaranteed clearance [m]
+};
+
+class Controller {
+ public:
+  virtual ~Controller();
+  virtual std::string id() const = 0;
+  const RobotModel& robot() const { return robot_; }
+  double dt() const { return dt_; }
+
+  // Starts a new task from `start` (validated against the robot; throws std::invalid_argument).
+  void Reset(const Task& task, const ChainConfiguration& start);
+  // One control tick. Checks the observation's sizes (std::invalid_argument, expected vs got);
+  // a numerical failure or an exception inside the method is a stop, never a throw.
+  ControlCommand Step(const Observation& observation);
+  const Task& task() const { return task_; }
+
+ protected:
+  Controller(const RobotModel& robot, double dt);
+  virtual void DoReset(const Task& task, const ChainConfiguration& start) = 0;
+  virtual ControlCommand DoStep(const Observation& observation) = 0;
+  // A stopped command of the right size with `reason`.
+  ControlCommand Stop(const std::string& reason) const;
+
+ private:
+  const RobotModel& robot_;
+  double dt_;
+  Task task_;
+  bool reset_ = false;
+};
+
+// The registry: built-in controllers and those registered at run time (e.g. by a test).
+using ControllerFactory = std::function<std::unique_ptr<Controller>(
+    const RobotModel&, const ControllerSettings&, const PerceptionSettings&)>;
+void RegisterController(const std::string& id, ControllerFactory factory);
+std::vector<std::string> ControllerIds();
+// Throws std::invalid_argument for an unknown id (listing the known ones) or bad settings.
+std::unique_ptr<Controller> MakeController(const std::string& id, const RobotModel& robot,
+                                           const ControllerSettings& settings,
+                                           const PerceptionSettings& perception);
+
+}  // namespace spatialchain

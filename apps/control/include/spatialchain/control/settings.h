@@ -1,0 +1,65 @@
+// Typed settings of the controllers (parsed from scenario text once, when the file is loaded:
+// nothing in a control step parses a string).
+#pragma once
+
+#include <string>
+
+#include "spatialchain/regions/region_options.h"
+#include "spatialchain/sos/alpha.h"
+#include "spatialchain/sos/collision_constraint.h"
+
+namespace spatialchain {
+
+// What a controller assumes of its perception: the radius it sees to and the resolution its
+// cloud samples surfaces at (the region planes are shifted by resolution/√2 + margin).
+struct PerceptionSettings {
+  double radius = 3.0;
+  double resolution = 0.05;
+  bool IsValid(std::string* why) const;
+};
+
+struct ControllerSettings {
+  std::string id = "spatial-chain";  // controller registry id (controller.h)
+  double dt = 0.05;
+  std::string backend = "alddp";     // solver registry id
+  CollisionForm collision_form = CollisionForm::kVertices;
+  AlphaOptions alpha;  // closed form or SOS (ParseAlphaMethod: closed | sos-csdp | sos-dsdp)
+  double alpha_margin = 0.0;
+  // Faces form: smooth over-estimate of the link shapes' support functions [m] (removes the
+  // kinks of boxes, capsules and cylinders that stall smooth solvers; see sos/support.h).
+  double collision_smoothing = 0.0;
+  RegionMethod region_method = RegionMethod::kEllipsoid;
+  double region_margin = 0.02;  // m between true surfaces and regions
+  // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
+  // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
+  bool keep_link_inside = true;
+  // A link already within the planes' shift of a cloud point (regions/region_options.h).
+  BandPolicy region_band_policy = BandPolicy::kKeepShift;
+  // Local guide of the base carrot (local_guide.h): grid path through the perceived cloud to
+  // the reference point this far ahead [m] (0: off, the plain carrot on the reference).
+  double guide_distance = 2.5;
+  double guide_resolution = 0.1;      // grid cell [m]
+  double guide_margin = 0.1;          // added to the base radius and the heights [m]
+  double guide_arm_half_width = 0.2;  // inflation of points above the base [m]
+  double guide_memory = 30.0;         // the guide remembers perceived obstacles this long [s]
+  // Local guide of the tool carrot (tool_guide.h, tool tasks).
+  bool tool_guide = true;
+  double tool_guide_resolution = 0.05;  // grid cell [m]
+  double tool_guide_inflation = 0.1;    // clearance the plan keeps from perceived points [m]
+  double tool_guide_margin = 0.5;       // grid box beyond tool and goal [m]
+  int max_iterations = 100;
+  // Real time: every solve gets what is left of the period minus this reserve [s] as its time
+  // limit (0 reserve: the whole rest of the period); enforce_period false leaves solves unlimited.
+  bool enforce_period = true;
+  double period_reserve = 0.005;
+  // Weights: carrot tracking of the base (xy) or of the tool (pose), control effort.
+  double base_weight = 50.0;
+  double tool_position_weight = 200.0;
+  double tool_orientation_weight = 10.0;
+  double control_weight = 1e-3;
+  double posture_weight = 0.0;  // pull of the joints towards the start posture
+
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace spatialchain

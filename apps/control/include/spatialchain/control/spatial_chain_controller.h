@@ -1,0 +1,44 @@
+// Ours (SPEC §2–§5): each control period, the observed cloud → one free region per shaped
+// link → the spatial-chain problem with the collision constraints of every link → backend →
+// a command that is known to keep every link inside its region (else a scaled or no motion).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include <Eigen/Core>
+
+#include "spatialchain/control/controller.h"
+#include "spatialchain/control/reference_tracker.h"
+#include "spatialchain/ocp/problem.h"
+
+namespace spatialchain {
+
+class SpatialChainController final : public Controller {
+ public:
+  static constexpr const char* kId = "spatial-chain";
+  // Throws std::invalid_argument for bad settings (unknown backend, guide settings, …).
+  SpatialChainController(const RobotModel& robot, const ControllerSettings& settings,
+                         const PerceptionSettings& perception);
+  ~SpatialChainController() override;
+  std::string id() const override { return kId; }
+
+  // Test hook: force every solve to fail (exercises the safe fallback).
+  void set_force_failure(bool on) { force_failure_ = on; }
+
+  // The spatial-chain problem of the last tick and the initial guess its solve started from
+  // (null / empty when the tick stopped before building it), e.g. to snap problems from a
+  // closed-loop run for the backend comparison.
+  const StagewiseProblem* last_problem() const;
+  const Eigen::VectorXd& last_guess() const;
+
+ private:
+  void DoReset(const Task& task, const ChainConfiguration& start) override;
+  ControlCommand DoStep(const Observation& observation) override;
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  bool force_failure_ = false;
+};
+
+}  // namespace spatialchain

@@ -1,0 +1,544 @@
+#include "spatialchain/control/spatial_chain_controller.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "spatialchain/control/local_guide.h"
+#include "spatialchain/control/tool_guide.h"
+#include "spatialchain/formulation/kinematics.h"
+#include "spatialchain/formulation/spatial_chain.h"
+#include "spatialchain/regions/kdtree_cloud.h"
+#include "spatialchain/regions/region_builder.h"
+#include "spatialchain/sos/collision_constraint.h"
+
+namespace spatialchain {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Us(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double, std::micro>(b - a).count();
+}
+
+// Constraint rows whose name says they keep a link in its region.
+double CollisionViolation(const StagewiseProblem& problem, const ProblemData& data) {
+  double v = 0.0;
+  const auto names = problem.ConstraintRowNames();
+  for (int i = 0; i < data.constraints.size(); ++i) {
+    if (names[i].find("collision") != std::string::npos) v = std::max(v, data.constraints[i]);
+  }
+  return v;
+}
+
+ToolGuideOptions MakeToolGuideOptions(const ControllerSettings& c) {
+  ToolGuideOptions g;
+  g.resolution = c.tool_guide_resolution;
+  g.inflation = c.tool_guide_inflation;
+  g.margin = c.tool_guide_margin;
+  return g;
+}
+
+RegionOptions MakeRegionOptions(const ControllerSettings& c, const PerceptionSettings& p) {
+  RegionOptions o;
+  o.method = c.region_method;
+  o.band = c.region_band_policy;
+  o.resolution = p.resolution;
+  o.margin = c.region_margin;
+  return o;
+}
+
+// Balls (body frame) whose hull holds a body's shapes: generators where the shape has them
+// exactly (box corners, capsule ends, …), else the corners of its bounding box.
+void KeepBalls(const Body& body, Eigen::Matrix3Xd* points, Eigen::VectorXd* radii) {
+  std::vector<Eigen::Vector3d> pts;
+  std::vector<double> rs;
+  for (const PlacedShape& ps : body.shapes) {
+    Eigen::Matrix3Xd g;
+    double r = 0.0;
+    if (!ps.shape.Generators(&g, &r)) {
+      const Eigen::AlignedBox3d bb = ps.shape.BoundingBox();
+      g.resize(3, 8);
+      for (int c = 0; c < 8; ++c) {
+        g.col(c) = bb.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c));
+      }
+      r = 0.0;
+    }
+    for (int i = 0; i < g.cols(); ++i) {
+      pts.push_back(ps.origin * Eigen::Vector3d(g.col(i)));
+      rs.push_back(r);
+    }
+  }
+  points->resize(3, static_cast<int>(pts.size()));
+  radii->resize(static_cast<int>(rs.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) {
+    points->col(static_cast<int>(i)) = pts[i];
+    (*radii)[static_cast<int>(i)] = rs[i];
+  }
+}
+
+}  // namespace
+
+struct SpatialChainController::Impl {
+  const RobotModel& robot;
+  ControllerSettings settings;
+  PerceptionSettings perception;
+  std::unique_ptr<Solver> solver;
+  SolverOptions solver_options;
+  RegionBuilder builder;
+  CollisionConstraintOptions collision;
+  std::vector<std::shared_ptr<const AlphaModel>> alpha_models;  // per body (null: no shape)
+  // Per body: balls (body frame) whose hull holds its shapes, kept inside its region.
+  std::vector<Eigen::Matrix3Xd> keep_points;
+  std::vector<Eigen::VectorXd> keep_radii;
+  ReferenceTracker tracker;
+  Eigen::VectorXd posture;
+  KdTreeCloud tree;
+  std::vector<LinkSeed> seeds;
+  std::vector<int> seed_body;
+  std::vector<Region> regions;
+  std::vector<ConvexRegion> link_regions;
+  WarmStart warm;
+  Eigen::VectorXd last_u;
+  std::optional<StagewiseProblem> problem;  // of the last tick
+  Eigen::VectorXd guess;
+  LocalGuideWorkspace guide;
+  ToolGuideWorkspace tool_guide;
+  // The guide's memory of perceived obstacles (static scenes: what left the perception sphere
+  // is still there): per floor cell at the guide resolution, the last time a point was seen at
+  // base height (low) and at arm height (high). Without it the carrot oscillates at the edge of
+  // perception. Regions and constraints never use it.
+  struct SeenCell {
+    double low = -1e300, high = -1e300;
+  };
+  std::unordered_map<std::int64_t, SeenCell> seen;
+  PointCloud guide_cloud;
+  double base_radius = 0.0;  // of the base shapes about the base axis, in the floor plane
+  double base_top = 0.0;     // highest point of the base shapes above the floor
+  // This tick's link poses.
+  std::vector<Eigen::Isometry3d> bodies;
+  Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
+
+  Impl(const RobotModel& r, const ControllerSettings& c, const PerceptionSettings& p)
+      : robot(r), settings(c), perception(p), builder(MakeRegionOptions(c, p)) {}
+
+  bool BuildRegions(const ChainConfiguration& measured, ControlCommand* cmd);
+  void GuideBase(const Observation& obs, Eigen::Vector2d* carrot, ControlCommand* cmd,
+                 const Eigen::Vector2d& guide_goal);
+  void GuideTool(const Observation& obs, Eigen::Isometry3d* pose, ControlCommand* cmd,
+                 const Eigen::Vector3d& guide_goal);
+  SpatialChainTask EffortTask(const Observation& obs);
+  void TrackCarrot(const Observation& obs, const Task& goal, SpatialChainTask* task,
+                   ControlCommand* cmd);
+  bool AddCollisionConstraints(SpatialChainTask* task, ControlCommand* cmd);
+  bool BuildProblem(const ChainConfiguration& measured, SpatialChainTask* task,
+                    ControlCommand* cmd);
+  void ApplySafeCommand(const SolveResult& res, ControlCommand* cmd);
+  void KeepWarmStart(const SolveResult& res);
+};
+
+SpatialChainController::SpatialChainController(const RobotModel& robot,
+                                               const ControllerSettings& c,
+                                               const PerceptionSettings& p)
+    : Controller(robot, c.dt), impl_(std::make_unique<Impl>(robot, c, p)) {
+  std::string why;
+  if (!c.IsValid(&why)) throw std::invalid_argument("controller: " + why);
+  if (!p.IsValid(&why)) throw std::invalid_argument("perception: " + why);
+  impl_->solver = MakeSolver(c.backend);
+  if (!impl_->solver->available()) {
+    throw std::invalid_argument("backend '" + c.backend + "' is not available in this build");
+  }
+  impl_->solver_options.max_iterations = c.max_iterations;
+  impl_->solver_options.constraint_tolerance = 1e-5;
+  impl_->solver_options.stationarity_tolerance = 1e-5;
+  impl_->collision.form = c.collision_form;
+  impl_->collision.margin = c.alpha_margin;
+  impl_->collision.smoothing = c.collision_smoothing;
+  if (!impl_->collision.IsValid(&why)) throw std::invalid_argument("controller: " + why);
+  if (c.tool_guide && !MakeToolGuideOptions(c).IsValid(&why)) {
+    throw std::invalid_argument("controller: " + why);
+  }
+  if (c.guide_distance > 0.0) {
+    LocalGuideOptions g;
+    g.resolution = c.guide_resolution;
+    g.radius = p.radius;
+    if (!g.IsValid(&why)) throw std::invalid_argument("controller: " + why);
+  }
+  for (const Body& body : robot.bodies) {
+    Eigen::Matrix3Xd kp;
+    Eigen::VectorXd kr;
+    KeepBalls(body, &kp, &kr);
+    if (&body == &robot.bodies.front()) {
+      for (int i = 0; i < kp.cols(); ++i) {
+        impl_->base_radius = std::max(impl_->base_radius, kp.col(i).head<2>().norm() + kr[i]);
+        impl_->base_top = std::max(impl_->base_top, kp(2, i) + kr[i]);
+      }
+    }
+    impl_->keep_points.push_back(kp);
+    impl_->keep_radii.push_back(kr);
+    impl_->alpha_models.push_back(
+        body.shapes.empty() ? nullptr : std::make_shared<const AlphaModel>(body.shapes, c.alpha));
+  }
+}
+
+SpatialChainController::~SpatialChainController() = default;
+
+const StagewiseProblem* SpatialChainController::last_problem() const {
+  return impl_->problem ? &*impl_->problem : nullptr;
+}
+const Eigen::VectorXd& SpatialChainController::last_guess() const { return impl_->guess; }
+
+void SpatialChainController::DoReset(const Task& task, const ChainConfiguration& start) {
+  Impl& m = *impl_;
+  std::vector<Eigen::Isometry3d> bodies;
+  Eigen::Isometry3d tool;
+  ForwardKinematics(robot(), start, &bodies, &tool);
+  m.tracker = ReferenceTracker(
+      task, task.base_task() ? Eigen::Vector3d(start.x, start.y, 0.0) : tool.translation());
+  m.posture = start.q;
+  m.warm = WarmStart{};
+  m.last_u.resize(0);
+  m.problem.reset();
+  m.guess.resize(0);
+  m.seen.clear();
+  m.guide = LocalGuideWorkspace{};
+  m.tool_guide = ToolGuideWorkspace{};
+}
+
+// Regions around every shaped link's skeleton at the measured pose.
+bool SpatialChainController::Impl::BuildRegions(const ChainConfiguration& measured,
+                                                ControlCommand* cmd) {
+  ForwardKinematics(robot, measured, &bodies, &tool);
+  seeds.clear();
+  seed_body.clear();
+  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
+    if (!alpha_models[b]) continue;
+    const Body& body = robot.bodies[b];
+    LinkSeed seed;
+    seed.p1 = bodies[b] * body.segment_start;
+    seed.p2 = bodies[b] * body.segment_end;
+    seed.box = (body.region_box.array() > 0).all() ? body.region_box
+               : b == 0                              ? BaseRegionBox()
+                                                     : ArmRegionBox();
+    if ((seed.p2 - seed.p1).norm() < kPointSeedLength) seed.box.x() = std::max(seed.box.x(), 0.05);
+    if (settings.keep_link_inside) {
+      seed.keep_points = bodies[b] * keep_points[b];
+      seed.keep_radii = keep_radii[b];
+    }
+    seeds.push_back(seed);
+    seed_body.push_back(static_cast<int>(b));
+  }
+  try {
+    builder.BuildAll(tree, seeds, &regions);
+  } catch (const std::exception& e) {
+    *cmd = ControlCommand{};
+    cmd->reason = std::string("regions failed: ") + e.what();
+    return false;
+  }
+  cmd->region_clearance = std::numeric_limits<double>::infinity();
+  for (const Region& r : regions) {
+    cmd->clamped_planes += r.clamped_planes;
+    cmd->region_clearance = std::min(cmd->region_clearance, r.min_clearance);
+  }
+  return true;
+}
+
+// Local guidance (local_guide.h): the carrot follows a grid path through the perceived (and
+// remembered) cloud towards the reference point guide_distance ahead.
+void SpatialChainController::Impl::GuideBase(const Observation& obs, Eigen::Vector2d* carrot,
+                                             ControlCommand* cmd,
+                                             const Eigen::Vector2d& guide_goal) {
+  double top = 0.0;
+  for (const auto& pose : bodies) top = std::max(top, pose.translation().z());
+  LocalGuideOptions g;
+  g.resolution = settings.guide_resolution;
+  g.radius = perception.radius;
+  g.low_top = robot.base_height + base_top + settings.guide_margin;
+  g.low_half_width = base_radius + settings.guide_margin;
+  g.high_top = top + settings.guide_margin + 0.1;
+  g.high_half_width = settings.guide_arm_half_width;
+  const Eigen::Vector2d base(obs.measured.x, obs.measured.y);
+  const double lookahead = (*carrot - base).norm();
+  const double res = g.resolution;
+  auto key = [](std::int64_t ix, std::int64_t iy) { return (ix << 32) ^ (iy & 0xffffffff); };
+  for (int i = 0; i < obs.cloud.cols(); ++i) {
+    const double z = obs.cloud(2, i);
+    if (z > g.high_top) continue;
+    const auto ix = static_cast<std::int64_t>(std::floor(obs.cloud(0, i) / res));
+    const auto iy = static_cast<std::int64_t>(std::floor(obs.cloud(1, i) / res));
+    SeenCell& cell = seen[key(ix, iy)];
+    (z <= g.low_top ? cell.low : cell.high) = obs.time;
+  }
+  const double since = obs.time - settings.guide_memory;
+  guide_cloud.resize(3, static_cast<Eigen::Index>(2 * seen.size()));
+  int count = 0;
+  for (const auto& [k, cell] : seen) {
+    const double x = (static_cast<double>(k >> 32) + 0.5) * res;
+    const double y = (static_cast<double>(static_cast<std::int32_t>(k & 0xffffffff)) + 0.5) * res;
+    if (std::abs(x - base.x()) > g.radius + 1.0 || std::abs(y - base.y()) > g.radius + 1.0) continue;
+    if (cell.low >= since) guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.low_top - 1e-3);
+    if (cell.high >= since) guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.high_top - 1e-3);
+  }
+  guide_cloud.conservativeResize(3, count);
+  const LocalGuideResult plan = PlanLocalGuide(guide_cloud, base, guide_goal, lookahead, g, &guide);
+  if (plan.ok && (plan.carrot - base).norm() > 1e-6 && lookahead > 1e-6) {
+    const Eigen::Vector2d a = (*carrot - base).normalized(), b = (plan.carrot - base).normalized();
+    cmd->detour_deg = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) * 180.0 / M_PI;
+    *carrot = plan.carrot;
+  }
+}
+
+// Local guidance (tool_guide.h): the carrot follows a 3-D grid path through the perceived
+// cloud towards the reference point ahead, at the plain carrot's distance.
+void SpatialChainController::Impl::GuideTool(const Observation& obs, Eigen::Isometry3d* pose,
+                                             ControlCommand* cmd,
+                                             const Eigen::Vector3d& guide_goal) {
+  const Eigen::Vector3d plain = pose->translation();
+  const double lookahead = (plain - tool.translation()).norm();
+  const ToolGuideResult plan = PlanToolGuide(obs.cloud, tool.translation(), guide_goal, lookahead,
+                                             MakeToolGuideOptions(settings), &tool_guide);
+  if (plan.ok && lookahead > 1e-6) {
+    const Eigen::Vector3d a = plain - tool.translation(), b = plan.carrot - tool.translation();
+    if (b.norm() > 1e-9) cmd->detour_deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180.0 / M_PI;
+    pose->translation() = plan.carrot;
+  }
+}
+
+// The costs of this tick without the carrot: control effort and posture.
+SpatialChainTask SpatialChainController::Impl::EffortTask(const Observation& obs) {
+  const int n = robot.num_stages();
+  const ChainConfiguration& measured = obs.measured;
+  SpatialChainTask task;
+  task.dt = settings.dt;
+  task.control_weights = Eigen::VectorXd::Constant(n, settings.control_weight);
+  task.control_reference = Eigen::VectorXd::Zero(n);
+  if (posture.size() == robot.num_joints() && settings.posture_weight > 0) {
+    for (int i = 0; i < robot.num_joints(); ++i) {
+      const double v = robot.joints[i].velocity;
+      task.control_reference[3 + i] =
+          std::clamp(0.5 * (posture[i] - measured.q[i]) / settings.dt, -v, v);
+      task.control_weights[3 + i] = settings.posture_weight;
+    }
+  }
+  task.knot_targets.resize(n + 1);
+  return task;
+}
+
+// The carrot on the reference (after the guides) as the base or tool target of this tick.
+void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Task& goal,
+                                               SpatialChainTask* task, ControlCommand* cmd) {
+  if (goal.base_task()) {
+    const TrackingTarget target = tracker.Next(Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0),
+                                                 obs.stage, settings.guide_distance);
+    Eigen::Vector2d carrot = *target.base_xy;
+    if (settings.guide_distance > 0.0 && target.base_guide_goal) {
+      GuideBase(obs, &carrot, cmd, *target.base_guide_goal);
+    }
+    cmd->carrot = carrot;
+    PoseTarget t;
+    t.pose = Eigen::Isometry3d::Identity();
+    t.pose.translation() = Eigen::Vector3d(carrot.x(), carrot.y(), robot.base_height);
+    t.components = PoseComponents::kPosition;
+    t.weights = Eigen::Vector3d(settings.base_weight, settings.base_weight, 0.0);
+    task->knot_targets[3] = t;
+  } else {
+    const double ahead =
+        settings.tool_guide ? std::max(settings.guide_distance, goal.lookahead) : 0.0;
+    const TrackingTarget target = tracker.Next(tool.translation(), obs.stage, ahead);
+    PoseTarget t;
+    t.pose = *target.tool_pose;
+    if (settings.tool_guide && target.tool_guide_goal) {
+      GuideTool(obs, &t.pose, cmd, *target.tool_guide_goal);
+    }
+    cmd->tool_carrot = t.pose.translation();
+    t.weights.resize(6);
+    t.weights << Eigen::Vector3d::Constant(settings.tool_position_weight),
+        Eigen::Vector3d::Constant(settings.tool_orientation_weight);
+    task->tool_target = t;
+  }
+}
+
+bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* task,
+                                                           ControlCommand* cmd) {
+  link_regions.clear();
+  for (std::size_t s = 0; s < seeds.size(); ++s) {
+    const Region& r = regions[s];
+    const int b = seed_body[s];
+    if (!r.usable()) {
+      ++cmd->unusable_regions;
+      cmd->reason = "no free region for " + robot.bodies[b].name + ": " + ToString(r.status) +
+                    (r.message.empty() ? "" : " (" + r.message + ")");
+      return false;
+    }
+    const int knot = RobotModel::BodyKnot(b);
+    try {
+      link_regions.push_back(ConvexRegion::FromHalfspaces(r.A, r.b, r.center));
+      task->constraints.push_back(
+          {knot, MakeCollisionConstraint(alpha_models[b], link_regions.back(),
+                                         ChainConstraintNu(robot, knot), collision)});
+    } catch (const std::exception& e) {
+      cmd->reason = "region of " + robot.bodies[b].name + " rejected: " + e.what();
+      return false;
+    }
+  }
+  return true;
+}
+
+// A link may already cross its freshly built region (regions keep the skeleton inside, not
+// always the whole shape). Those rows are relaxed to their present values: standing still
+// stays feasible, and the link may not cross any further.
+bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measured,
+                                                SpatialChainTask* task, ControlCommand* cmd) {
+  const int n = robot.num_stages();
+  try {
+    problem.emplace(BuildSpatialChainProblem(robot, measured, *task));
+    ProblemData standing = CreateProblemData(*problem);
+    Evaluate(*problem, Eigen::VectorXd::Zero(n), &standing, false);
+    bool relaxed = false;
+    for (std::size_t s = 0; s < seeds.size(); ++s) {
+      SpatialChainTask::KnotConstraint& kc = task->constraints[s];
+      std::unique_ptr<ConstraintData> cd = kc.constraint->CreateData();
+      const int nu_k = kc.constraint->nu();
+      kc.constraint->Calc(cd.get(), standing.xs[kc.knot], Eigen::VectorXd::Zero(nu_k));
+      if (cd->c.maxCoeff() <= 0.0) continue;
+      kc.constraint = MakeCollisionConstraint(alpha_models[seed_body[s]], link_regions[s], nu_k,
+                                              collision, cd->c.cwiseMax(0.0));
+      ++cmd->relaxed_links;
+      relaxed = true;
+    }
+    if (relaxed) problem.emplace(BuildSpatialChainProblem(robot, measured, *task));
+  } catch (const std::exception& e) {
+    problem.reset();
+    cmd->reason = std::string("problem rejected: ") + e.what();
+    return false;
+  }
+  return true;
+}
+
+// Safety: apply only a command whose knots satisfy the collision constraints (or do not make
+// the violation of standing still worse), scaled down if needed, else stop.
+void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, ControlCommand* cmd) {
+  const int n = robot.num_stages();
+  ProblemData data = CreateProblemData(*problem);
+  Evaluate(*problem, Eigen::VectorXd::Zero(n), &data, false);
+  const double tol = 10 * solver_options.constraint_tolerance;
+  const double standing = CollisionViolation(*problem, data);
+  const Eigen::VectorXd lo = problem->StackedLowerBounds(), hi = problem->StackedUpperBounds();
+  const bool usable_status = res.status == SolveStatus::kSolved ||
+                             res.status == SolveStatus::kIterationLimit ||
+                             res.status == SolveStatus::kTimeLimit;
+  auto stop = [&](const std::string& reason) {
+    cmd->u.setZero();
+    cmd->stopped = true;
+    cmd->scale = 0.0;
+    cmd->reason = reason;
+  };
+  if (!usable_status || res.us.size() != n || !res.us.allFinite()) {
+    stop(std::string("solver: ") + ToString(res.status) +
+         (res.message.empty() ? "" : " (" + res.message + ")"));
+    return;
+  }
+  for (double scale : {1.0, 0.5, 0.25, 0.125}) {
+    const Eigen::VectorXd u = (scale * res.us)
+                                  .cwiseMax(lo.cwiseMin(Eigen::VectorXd::Zero(n)))
+                                  .cwiseMin(hi.cwiseMax(Eigen::VectorXd::Zero(n)));
+    Evaluate(*problem, u, &data, false);
+    if (CollisionViolation(*problem, data) <= std::max(tol, standing)) {
+      cmd->u = u;
+      cmd->scale = scale;
+      if (scale < 1.0) cmd->reason = "command scaled to stay inside the free regions";
+      return;
+    }
+  }
+  stop("solver answer violates the collision constraints");
+}
+
+void SpatialChainController::Impl::KeepWarmStart(const SolveResult& res) {
+  const int n = robot.num_stages();
+  if (res.status == SolveStatus::kSolved) {
+    warm = res.warm_start;
+    last_u = res.us;
+  } else if ((res.status == SolveStatus::kIterationLimit ||
+              res.status == SolveStatus::kTimeLimit) &&
+             res.warm_start.us.size() == n && res.warm_start.us.allFinite()) {
+    // Cut short: the next tick's solve resumes where this one stopped (its problem differs
+    // only by this tick's motion). Without it a robot held still by an unfinished solve
+    // would meet the same unfinished solve at every tick.
+    warm = res.warm_start;
+    last_u = res.warm_start.us;
+  } else {
+    warm = WarmStart{};
+    last_u.resize(0);
+  }
+}
+
+ControlCommand SpatialChainController::DoStep(const Observation& obs) {
+  Impl& m = *impl_;
+  const int n = robot().num_stages();
+  const auto t0 = Clock::now();
+  ControlCommand cmd;
+  cmd.u = Eigen::VectorXd::Zero(n);
+  cmd.solver_id = m.settings.backend;
+  auto stopped = [&](ControlCommand c) {
+    ControlCommand s = Stop(c.reason);
+    s.solver_id = m.settings.backend;
+    s.timing = cmd.timing;
+    s.cloud_points = cmd.cloud_points;
+    s.unusable_regions = c.unusable_regions;
+    s.timing.total_us = Us(t0, Clock::now());
+    return s;
+  };
+  m.problem.reset();
+  m.guess.resize(0);
+
+  // --- perception: this tick's cloud into the k-d tree.
+  cmd.cloud_points = static_cast<int>(obs.cloud.cols());
+  m.tree.Rebuild(obs.cloud);
+  const auto t1 = Clock::now();
+  cmd.timing.perception_us = Us(t0, t1);
+
+  if (!m.BuildRegions(obs.measured, &cmd)) return stopped(cmd);
+  const auto t2 = Clock::now();
+  cmd.timing.regions_us = Us(t1, t2);
+
+  // --- the spatial-chain problem of this tick.
+  SpatialChainTask task = m.EffortTask(obs);
+  m.TrackCarrot(obs, this->task(), &task, &cmd);
+  if (!m.AddCollisionConstraints(&task, &cmd)) return stopped(cmd);
+  if (!m.BuildProblem(obs.measured, &task, &cmd)) return stopped(cmd);
+  const auto t3 = Clock::now();
+  cmd.timing.setup_us = Us(t2, t3);
+
+  // --- solve, warm-started from the previous tick, within what is left of the period.
+  m.guess = m.last_u.size() == n ? m.last_u : Eigen::VectorXd::Zero(n);
+  SolverOptions options = m.solver_options;
+  if (m.settings.enforce_period) {
+    const double left = m.settings.dt - m.settings.period_reserve - Us(t0, t3) * 1e-6;
+    options.time_limit_s = std::max(left, 1e-3);
+  }
+  SolveResult res;
+  if (force_failure_) {
+    res.status = SolveStatus::kNumericalFailure;
+    res.message = "forced failure (test hook)";
+    res.us = Eigen::VectorXd::Constant(n, 10.0);  // a wild command that must not be applied
+  } else {
+    res = m.solver->Solve(*m.problem, m.guess, options, m.warm.empty() ? nullptr : &m.warm);
+  }
+  const auto t4 = Clock::now();
+  cmd.timing.solve_us = Us(t3, t4);
+  cmd.solver_id = m.solver->id();
+  cmd.status = res.status;
+  cmd.iterations = res.iterations;
+  cmd.max_violation = res.max_violation;
+  cmd.cost = res.cost;
+  m.ApplySafeCommand(res, &cmd);
+  m.KeepWarmStart(res);
+  cmd.timing.total_us = Us(t0, Clock::now());
+  return cmd;
+}
+
+}  // namespace spatialchain

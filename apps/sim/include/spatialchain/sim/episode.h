@@ -1,0 +1,73 @@
+// One closed-loop episode: world → sensor → Observation → Controller → command → plant →
+// ground truth → log, with the task's stage switching and the metrics of SPEC §5.
+#pragma once
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "spatialchain/control/controller.h"
+#include "spatialchain/sim/scenario.h"
+
+namespace spatialchain {
+
+struct EpisodeOptions {
+  std::optional<std::string> controller;  // overrides the scenario's controller.id
+  std::optional<std::string> backend;     // overrides the scenario's controller.backend
+  bool record_steps = true;
+  bool force_solver_failure = false;  // test hook (spatial-chain controller): every solve fails
+  int max_steps = -1;                 // < 0: until the time limit
+  // Called after every control tick with the step index (e.g. to snap the tick's problem).
+  std::function<void(int step, const Controller&, const ControlCommand&)> on_step;
+};
+
+struct StepRecord {
+  double t = 0.0;
+  ChainConfiguration config;  // at the start of the step
+  Eigen::VectorXd u;          // applied (after delay, noise and clipping)
+  bool stopped = false;       // the controller's command of this tick was a stop
+  double scale = 1.0;
+  std::string status;
+  std::string solver_id;  // the backend that answered this tick
+  int iterations = 0;
+  StepTiming timing;
+  bool overrun = false;    // the control step took longer than the period
+  bool clipped = false;    // the plant clipped the applied command (velocity or position)
+  double clearance = 0.0;  // ground-truth minimum over the period
+  int stage = 0;           // index of the current task target / goal
+  int relaxed_links = 0;
+  int cloud_points = 0;
+  int clamped_planes = 0;
+  double region_clearance = 0.0;
+  double detour_deg = 0.0;
+};
+
+struct EpisodeResult {
+  std::string scenario, controller, backend;
+  bool success = false;
+  bool contact = false;
+  std::string termination;   // "goal reached", "contact ...", "time limit", ...
+  double time = 0.0;         // simulated time at the end
+  double path_length = 0.0;  // base path (base goal) or tool path (tool targets)
+  double min_clearance = 0.0;
+  double step_p50_ms = 0.0, step_p99_ms = 0.0, solve_p50_ms = 0.0;
+  int steps = 0, solve_failures = 0, stops = 0, stages_reached = 0;
+  int overruns = 0;                           // control steps longer than the period
+  int velocity_clips = 0, position_clips = 0;  // plant clips of the applied command
+  std::string contact_body, contact_obstacle, contact_kind;
+  double contact_time = 0.0;
+  std::vector<StepRecord> log;
+};
+
+// Throws std::invalid_argument when the start pose is in collision (naming link and obstacle)
+// or the scenario does not fit the robot.
+EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options = {});
+
+void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path);
+void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path);
+std::string FormatEpisodeSummary(const EpisodeResult& r);
+
+}  // namespace spatialchain

@@ -1,0 +1,62 @@
+// The paper's protocols (SPEC §5): Table I (forest: 2 densities × 3 start–goal pairs × N reps)
+// and Table II (multifaceted task: N reps), run in parallel over episodes.
+#pragma once
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "spatialchain/sim/episode.h"
+
+namespace spatialchain {
+
+struct ExperimentOptions {
+  std::string protocol = "forest";  // forest | multifaceted
+  int reps = 20;
+  std::vector<std::string> controllers = {"spatial-chain"};
+  std::vector<std::string> backends = {"alddp"};
+  // Seeds: forest seed_base + 10000·density index + 1000·pair + rep, multifaceted
+  // seed_base + rep. The default (1) gives the seeds of the published figures.
+  unsigned seed_base = 1;
+  int jobs = 1;                     // episodes in parallel
+  std::string scenario_dir;         // empty: data/scenarios
+  std::vector<double> densities = {0.4, 0.7};  // forest only
+  int max_steps = -1;               // per episode (< 0: the scenario's time limit)
+  bool IsValid(std::string* why) const;
+};
+
+struct EpisodeRow {
+  std::string protocol, controller, backend;
+  double density = 0.0;  // forest only
+  int pair = 0, rep = 0;
+  unsigned seed = 0;
+  EpisodeResult result;  // without the step log
+  std::string error;     // a refused episode (e.g. start in collision)
+};
+
+struct ExperimentRow {
+  std::string protocol, controller, backend;
+  double density = 0.0;
+  int episodes = 0;
+  double success_rate = 0.0;
+  int contacts = 0;
+  double path_length = 0.0;  // mean over successful episodes (NaN when none)
+  double step_p50_ms = 0.0, step_p99_ms = 0.0;  // over all steps of all episodes
+  double period_ms = 0.0;  // control period; real-time = step p99 below it
+  int errors = 0;
+};
+
+struct ExperimentReport {
+  std::vector<EpisodeRow> episodes;
+  std::vector<ExperimentRow> rows;
+};
+
+// `progress(done, total)` is called after every episode (from the worker threads, serialised).
+ExperimentReport RunExperiment(const ExperimentOptions& options,
+                               const std::function<void(int, int)>& progress = {});
+
+void WriteEpisodesCsv(const ExperimentReport& report, const std::string& path);
+// Markdown in the paper's format next to the paper's numbers.
+std::string ExperimentMarkdown(const ExperimentReport& report);
+
+}  // namespace spatialchain

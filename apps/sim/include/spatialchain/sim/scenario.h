@@ -1,0 +1,64 @@
+// Closed-loop scenarios (SPEC §5): the world, the task, perception, controller and simulation
+// settings of one episode, read from YAML (schema in README "Scenario files").
+#pragma once
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "spatialchain/control/settings.h"
+#include "spatialchain/control/task.h"
+#include "spatialchain/sim/sensor_settings.h"
+#include "spatialchain/sim/world.h"
+
+namespace spatialchain {
+
+struct SimulationSettings {
+  int substeps = 5;          // ground-truth checks per control period (≥ 5)
+  double command_noise = 0.0;  // std of additive Gaussian noise on each command [unit/s]
+  int delay_steps = 0;       // commands applied this many periods late
+  unsigned seed = 1;
+};
+
+struct Scenario {
+  std::string name;
+  std::string source;  // file it came from
+  std::string robot_urdf;  // resolved path
+  std::string robot_sidecar;
+  std::string robot_tip;
+  std::vector<WorldBox> obstacles;  // explicit + generated
+  std::optional<ForestGenerator> forest;
+  std::optional<MultifacetedGenerator> multifaceted;
+  Task task;
+  PerceptionSettings perception;  // what the controller assumes (radius, resolution)
+  SensorSettings sensor;          // what the simulator's sensor does
+  ControllerSettings controller;
+  SimulationSettings simulation;
+};
+
+// Reads and validates a scenario (unknown keys and bad values → std::invalid_argument naming the
+// file and the field). Relative robot paths resolve against the scenario file's folder, then
+// against data/. Generators run here with their seeds: `seed_override` (when set) replaces every
+// generator and simulation seed, so that repetitions differ only by seed.
+Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override = {});
+Scenario ParseScenario(const std::string& yaml, const std::string& source,
+                       std::optional<unsigned> seed_override = {});
+
+// Moves a base_goal scenario to another start–goal pair (e.g. one of ForestStartGoalPairs()):
+// sets start base and goal, resets the reference to the straight segment start → goal and
+// regenerates the forest (same seed) for the new keep-out discs; explicit obstacles stay.
+// Throws std::invalid_argument for a tool_targets scenario.
+void SetBaseStartGoal(Scenario* scenario, const Eigen::Vector3d& start_base,
+                      const Eigen::Vector2d& goal);
+
+// One episode of the forest protocol from a forest scenario: the density (when > 0) replaces the
+// generator's, the start–goal pair `pair` of ForestStartGoalPairs() replaces the task's (base
+// facing the goal; −1 keeps the task's), explicit obstacles stay. Throws std::invalid_argument when the scenario has
+// no forest generator or `pair` is out of range.
+void SetForestEpisode(Scenario* scenario, double density, int pair);
+
+}  // namespace spatialchain

@@ -1,0 +1,42 @@
+// Settings of the simulated sensor (scenario `perception.sensor`): what the controller's point
+// cloud is made of. Parsed once when the scenario is loaded.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Core>
+
+namespace spatialchain {
+
+enum class SensorKind {
+  kIdeal,        // surface samples of every obstacle inside the perception sphere (the paper's)
+  kLidar,        // rays from a scanner on a link, first hit on the true obstacles (occlusion)
+  kDepthCamera,  // a pinhole depth camera on a link
+};
+const char* ToString(SensorKind kind);
+// "ideal" | "lidar" | "depth_camera"; throws std::invalid_argument listing them otherwise.
+SensorKind ParseSensorKind(const std::string& name);
+
+struct SensorSettings {
+  SensorKind kind = SensorKind::kIdeal;
+  // Sensor frame: on link `link` (empty: the base) at `origin_xyz` / `origin_rpy` in it.
+  std::string link;
+  Eigen::Vector3d origin_xyz = Eigen::Vector3d(0.0, 0.0, 0.5);
+  Eigen::Vector3d origin_rpy = Eigen::Vector3d::Zero();
+  double range = 3.0;  // [m] (ideal: the perception radius is used)
+  // Lidar: horizontal / vertical field of view and resolution [rad].
+  double horizontal_fov = 2.0 * 3.14159265358979323846;
+  double horizontal_resolution = 0.0087;  // ≈ 0.5°
+  double vertical_fov = 1.5708;           // ±45°
+  double vertical_resolution = 0.035;     // ≈ 2°
+  // Depth camera: image size and horizontal field of view (square pixels).
+  int width = 160, height = 120;
+  double camera_fov = 1.5;
+  double range_noise = 0.0;  // std of Gaussian range noise [m]
+  double dropout = 0.0;      // probability that a ray returns nothing
+  unsigned seed = 1;
+
+  bool IsValid(std::string* why) const;
+};
+
+}  // namespace spatialchain

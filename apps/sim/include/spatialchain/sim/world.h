@@ -1,0 +1,62 @@
+// The true world of the simulator (SPEC §5): box obstacles, moving with constant velocity, and
+// the generators of the paper's protocols. Only apps/sim and its users see it; controllers get
+// sensor output only.
+#pragma once
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "spatialchain/control/task.h"
+
+namespace spatialchain {
+
+// A box obstacle of the true world, moving with constant velocity (zero for static ones).
+struct WorldBox {
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  Eigen::Vector3d half_extents = Eigen::Vector3d::Constant(0.1);
+  double yaw = 0.0;
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  // m/s, world frame
+  std::string label;                                   // "cube", "bar", "board", ...
+  Eigen::Vector3d CenterAt(double t) const { return center + t * velocity; }
+};
+
+struct ForestGenerator {
+  double density = 0.7;  // cubes per m² of floor area
+  Eigen::Vector2d size = Eigen::Vector2d(20.0, 10.0);  // x ∈ [0, size.x], y ∈ [0, size.y]
+  double height = 3.0;
+  double cube = 0.2;  // edge length
+  Eigen::Vector2d z_range = Eigen::Vector2d(0.1, 2.9);  // cube centres (floating mode)
+  bool columns = false;  // columns mode: stacks of cubes from the floor up to `height`
+  double keep_out = 1.0;  // no cube centre within this distance (xy) of start or goal
+  unsigned seed = 1;
+
+  bool IsValid(std::string* why) const;
+};
+
+struct MultifacetedGenerator {
+  // Placement jitter (uniform ±) applied per repetition to bar and bookcase.
+  double jitter = 0.05;
+  unsigned seed = 1;
+  // Nominal layout: a floating bar across the way at x = bar_x, then the bookcase at
+  // x = bookcase_x facing −x (SPEC §5 sizes).
+  double bar_x = 2.5;
+  double bar_bottom = 0.75;  // underside height of the bar
+  double bookcase_x = 5.2;  // x of the bookcase's open front face (centred on y = 0)
+
+  bool IsValid(std::string* why) const;
+};
+
+// The generators (deterministic for a given seed).
+std::vector<WorldBox> GenerateForest(const ForestGenerator& g, const Eigen::Vector2d& start,
+                                     const Eigen::Vector2d& goal);
+// Fills obstacles and the tool targets/reference of `task` for the multifaceted protocol.
+std::vector<WorldBox> GenerateMultifaceted(const MultifacetedGenerator& g, Task* task);
+
+// The forest protocol's three start–goal pairs on the 20 × 10 m map's edges (paper Table I).
+std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ForestStartGoalPairs();
+
+}  // namespace spatialchain

@@ -1,0 +1,237 @@
+#include "spatialchain/sim/experiment.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include <fmt/format.h>
+
+#include "spatialchain/sim/paths.h"
+#include "spatialchain/sim/statistics.h"
+#include "spatialchain/solvers/solver.h"
+
+namespace spatialchain {
+namespace {
+
+struct Job {
+  EpisodeRow row;
+  Scenario scenario;
+};
+
+std::string ScenarioFile(const ExperimentOptions& o, const std::string& name) {
+  return (o.scenario_dir.empty() ? DataPath("scenarios/" + name) : o.scenario_dir + "/" + name);
+}
+
+// The protocol's episodes for one (controller, backend): the scenario with its seed.
+std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
+  std::vector<Job> jobs;
+  if (o.protocol == "forest") {
+    const auto pairs = ForestStartGoalPairs();
+    for (std::size_t d = 0; d < o.densities.size(); ++d) {
+      const double density = o.densities[d];
+      const std::string file =
+          ScenarioFile(o, density < 0.55 ? "forest_d04.yaml" : "forest_d07.yaml");
+      for (std::size_t p = 0; p < pairs.size(); ++p) {
+        for (int rep = 0; rep < o.reps; ++rep) {
+          Job j;
+          j.row.protocol = o.protocol;
+          j.row.density = density;
+          j.row.pair = static_cast<int>(p);
+          j.row.rep = rep;
+          // Every (density, pair, rep) has its own forest.
+          j.row.seed = static_cast<unsigned>(o.seed_base + 10000 * d + 1000 * p + rep);
+          j.scenario = LoadScenario(file, j.row.seed);
+          SetForestEpisode(&j.scenario, density, static_cast<int>(p));
+          jobs.push_back(std::move(j));
+        }
+      }
+    }
+    return jobs;
+  }
+  const std::string file = ScenarioFile(o, "multifaceted.yaml");
+  for (int rep = 0; rep < o.reps; ++rep) {
+    Job j;
+    j.row.protocol = o.protocol;
+    j.row.rep = rep;
+    j.row.seed = static_cast<unsigned>(o.seed_base + rep);
+    j.scenario = LoadScenario(file, j.row.seed);
+    jobs.push_back(std::move(j));
+  }
+  return jobs;
+}
+
+// Every (controller, backend) runs the same episodes (same seeds): rows are paired.
+std::vector<Job> MakeJobs(const ExperimentOptions& o) {
+  const std::vector<Job> protocol = ProtocolJobs(o);
+  std::vector<Job> jobs;
+  for (const auto& controller : o.controllers) {
+    for (const auto& backend : o.backends) {
+      for (Job j : protocol) {
+        j.row.controller = controller;
+        j.row.backend = backend;
+        j.scenario.controller.id = controller;
+        j.scenario.controller.backend = backend;
+        jobs.push_back(std::move(j));
+      }
+    }
+  }
+  return jobs;
+}
+
+}  // namespace
+
+bool ExperimentOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
+  };
+  if (protocol != "forest" && protocol != "multifaceted") {
+    return fail("protocol must be forest or multifaceted, got '" + protocol + "'");
+  }
+  if (reps < 1) return fail("reps must be >= 1");
+  if (jobs < 1) return fail("jobs must be >= 1");
+  if (backends.empty()) return fail("no backends");
+  if (controllers.empty()) return fail("no controllers");
+  const auto controller_ids = ControllerIds();
+  for (const auto& c : controllers) {
+    if (std::find(controller_ids.begin(), controller_ids.end(), c) == controller_ids.end())
+      return fail("unknown controller '" + c + "'");
+  }
+  const auto ids = SolverIds();
+  for (const auto& b : backends) {
+    if (std::find(ids.begin(), ids.end(), b) == ids.end()) return fail("unknown backend '" + b + "'");
+  }
+  return true;
+}
+
+ExperimentReport RunExperiment(const ExperimentOptions& o,
+                               const std::function<void(int, int)>& progress) {
+  std::string why;
+  if (!o.IsValid(&why)) throw std::invalid_argument("experiment: " + why);
+  std::vector<Job> jobs = MakeJobs(o);
+  ExperimentReport report;
+  std::vector<std::vector<double>> step_times(jobs.size());
+  std::atomic<std::size_t> next{0};
+  std::atomic<int> done{0};
+  std::mutex progress_mutex;
+  auto worker = [&]() {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
+      EpisodeOptions eo;
+      eo.max_steps = o.max_steps;
+      try {
+        EpisodeResult r = RunEpisode(jobs[i].scenario, eo);
+        for (const auto& s : r.log) step_times[i].push_back(s.timing.total_us * 1e-3);
+        r.log.clear();
+        jobs[i].row.result = std::move(r);
+      } catch (const std::exception& e) {
+        jobs[i].row.error = e.what();
+      }
+      const int d = ++done;
+      if (progress) {
+        std::lock_guard<std::mutex> lock(progress_mutex);
+        progress(d, static_cast<int>(jobs.size()));
+      }
+    }
+  };
+  std::vector<std::thread> threads;
+  for (int t = 0; t < std::min<int>(o.jobs, static_cast<int>(jobs.size())); ++t) threads.emplace_back(worker);
+  for (auto& t : threads) t.join();
+
+  for (auto& j : jobs) report.episodes.push_back(j.row);
+  // One row per (backend, density).
+  for (std::size_t i = 0; i < jobs.size(); ++i) {
+    const EpisodeRow& e = jobs[i].row;
+    auto it = std::find_if(report.rows.begin(), report.rows.end(), [&](const ExperimentRow& r) {
+      return r.controller == e.controller && r.backend == e.backend && r.density == e.density;
+    });
+    if (it == report.rows.end()) {
+      ExperimentRow r;
+      r.protocol = e.protocol;
+      r.controller = e.controller;
+      r.backend = e.backend;
+      r.density = e.density;
+      report.rows.push_back(r);
+      it = report.rows.end() - 1;
+    }
+  }
+  for (auto& row : report.rows) {
+    std::vector<double> times;
+    double length = 0;
+    int successes = 0;
+    for (std::size_t i = 0; i < jobs.size(); ++i) {
+      const EpisodeRow& e = jobs[i].row;
+      if (e.controller != row.controller || e.backend != row.backend || e.density != row.density)
+        continue;
+      ++row.episodes;
+      row.period_ms = std::max(row.period_ms, 1e3 * jobs[i].scenario.controller.dt);
+      if (!e.error.empty()) {
+        ++row.errors;
+        continue;
+      }
+      if (e.result.contact) ++row.contacts;
+      if (e.result.success) {
+        ++successes;
+        length += e.result.path_length;
+      }
+      times.insert(times.end(), step_times[i].begin(), step_times[i].end());
+    }
+    row.success_rate = row.episodes ? static_cast<double>(successes) / row.episodes : 0.0;
+    row.path_length = successes ? length / successes : std::numeric_limits<double>::quiet_NaN();
+    row.step_p50_ms = Quantile(times, 0.5);
+    row.step_p99_ms = Quantile(times, 0.99);
+  }
+  return report;
+}
+
+void WriteEpisodesCsv(const ExperimentReport& report, const std::string& path) {
+  std::ofstream out(path);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out << "protocol,controller,backend,density,pair,rep,seed,success,contact,time_s,path_length_m,"
+         "min_clearance_m,step_p50_ms,step_p99_ms,solve_failures,stops,stages_reached,termination,error\n";
+  for (const auto& e : report.episodes) {
+    const EpisodeResult& r = e.result;
+    std::string term = r.termination, err = e.error;
+    std::replace(term.begin(), term.end(), ',', ';');
+    std::replace(err.begin(), err.end(), ',', ';');
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{:.2f},{:.3f},{:.4f},{:.3f},{:.3f},{},{},{},\"{}\",\"{}\"\n",
+                       e.protocol, e.controller, e.backend, e.density, e.pair, e.rep, e.seed, r.success ? 1 : 0,
+                       r.contact ? 1 : 0, r.time, r.path_length, r.min_clearance, r.step_p50_ms,
+                       r.step_p99_ms, r.solve_failures, r.stops, r.stages_reached, term, err);
+  }
+}
+
+std::string ExperimentMarkdown(const ExperimentReport& report) {
+  std::string md;
+  if (report.rows.empty()) return md;
+  const bool forest = report.rows.front().protocol == "forest";
+  md += forest ? "| Algorithm | Density | Success Rate | Contacts | Path Length [m] | Real-time | "
+                 "Step p50 [ms] | Step p99 [ms] |\n|---|---|---|---|---|---|---|---|\n"
+               : "| Algorithm | Success Rate | Contacts | Path Length [m] | Real-time | Step p50 [ms] "
+                 "| Step p99 [ms] |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& r : report.rows) {
+    const bool realtime = r.step_p99_ms < r.period_ms;
+    const std::string length = std::isnan(r.path_length) ? "n/a" : fmt::format("{:.2f}", r.path_length);
+    if (forest) {
+      md += fmt::format("| {} ({}) | {:.1f} | {:.2f} ({} eps) | {} | {} | {} | {:.2f} | {:.2f} |\n",
+                        r.controller, r.backend, r.density, r.success_rate, r.episodes, r.contacts, length,
+                        realtime ? "yes" : "no", r.step_p50_ms, r.step_p99_ms);
+    } else {
+      md += fmt::format("| {} ({}) | {:.2f} ({} eps) | {} | {} | {} | {:.2f} | {:.2f} |\n",
+                        r.controller, r.backend,
+                        r.success_rate, r.episodes, r.contacts, length, realtime ? "yes" : "no",
+                        r.step_p50_ms, r.step_p99_ms);
+    }
+  }
+  md += forest ? "\nPaper (Table I): RRT 1 / 23.61 m, SLQ-MPC 0.9 / 28.16 m, Coupled-MPC 0.6 / "
+                 "28.33 m, NEO n.a., ours 0.9 / 26.24 m.\n"
+               : "\nPaper (Table II): RRT 1 / 11.25 m, SLQ-MPC 0.8 / 5.8 m, Coupled-MPC 0.6 / 7.21 m, "
+                 "NEO 0.2 / 6.13 m, ours 0.95 / 5.72 m.\n";
+  return md;
+}
+
+}  // namespace spatialchain
