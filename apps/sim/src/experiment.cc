@@ -126,7 +126,7 @@ ExperimentReport RunExperiment(const ExperimentOptions& o,
       try {
         EpisodeResult r = RunEpisode(jobs[i].scenario, eo);
         for (const auto& s : r.log) step_times[i].push_back(s.timing.total_us * 1e-3);
-        r.log.clear();
+        if (!o.keep_step_logs) r.log.clear();
         jobs[i].row.result = std::move(r);
       } catch (const std::exception& e) {
         jobs[i].row.error = e.what();

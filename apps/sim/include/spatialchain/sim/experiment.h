@@ -22,6 +22,7 @@ struct ExperimentOptions {
   std::string scenario_dir;         // empty: data/scenarios
   std::vector<double> densities = {0.4, 0.7};  // forest only
   int max_steps = -1;               // per episode (< 0: the scenario's time limit)
+  bool keep_step_logs = false;      // keep every episode's step log in the report (tests)
   bool IsValid(std::string* why) const;
 };
 
