@@ -23,6 +23,7 @@ task:
 perception:
   radius: 3.0
   resolution: 0.05
+  max_obstacle_speed: 0.4   # bound on the walkers' speed: regions keep what they can cover
 controller:
   dt: 0.05
   backend: alddp

@@ -239,17 +239,25 @@ TEST(Scenario, ControllerIdIsParsedAndValidated) {
   EXPECT_THROW(ParseScenario(goal + "controller: {id: nope}\n", "c.yaml"), std::invalid_argument);
 }
 
-// The shipped dynamic scenario runs in the suite; its outcome is reported as it is (README).
-TEST(ShippedScenarios, DynamicRunsToATermination) {
+// The shipped dynamic scenario: walkers cross the base's way sideways; with the speed bound
+// (perception.max_obstacle_speed) and recovery of lost clearance the base reaches the goal.
+TEST(ShippedScenarios, DynamicReachesTheGoalWithoutContact) {
   const Scenario sc = LoadScenario(DataPath("scenarios/dynamic.yaml"));
+  ASSERT_GT(sc.perception.max_obstacle_speed, 0.0);
   const EpisodeResult r = RunEpisode(sc);
-  EXPECT_FALSE(r.termination.empty());
-  EXPECT_NE(r.termination, "time limit");
-  if (r.contact) {
-    EXPECT_EQ(r.contact_kind, "obstacle");
-    EXPECT_EQ(r.contact_obstacle.rfind("walker", 0), 0u) << r.contact_obstacle;
-  }
-  std::cout << "dynamic.yaml: " << r.termination << " at t = " << r.time << " s\n";
+  EXPECT_TRUE(r.success) << r.termination;
+  EXPECT_FALSE(r.contact) << r.contact_body << " with " << r.contact_obstacle;
+}
+
+// Without the bound and with links only held where they are (the session-3 behaviour) the
+// first walker pushes into the base: the two mechanisms are what makes the difference.
+TEST(ShippedScenarios, DynamicWithoutSpeedBoundOrRecoveryEndsInContact) {
+  Scenario sc = LoadScenario(DataPath("scenarios/dynamic.yaml"));
+  sc.perception.max_obstacle_speed = 0.0;
+  sc.controller.recovery_fraction = 0.0;
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_TRUE(r.contact) << r.termination;
+  EXPECT_EQ(r.contact_obstacle.rfind("walker", 0), 0u) << r.contact_obstacle;
 }
 
 }  // namespace

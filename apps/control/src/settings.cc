@@ -18,6 +18,9 @@ bool PerceptionSettings::IsValid(std::string* why) const {
     return Fail(why, "radius must be finite and > 0, got " + std::to_string(radius));
   if (!(resolution > 0.0) || !std::isfinite(resolution))
     return Fail(why, "resolution must be finite and > 0, got " + std::to_string(resolution));
+  if (!(max_obstacle_speed >= 0.0) || !std::isfinite(max_obstacle_speed))
+    return Fail(why, "max_obstacle_speed must be finite and >= 0, got " +
+                         std::to_string(max_obstacle_speed));
   return true;
 }
 
@@ -25,6 +28,10 @@ bool ControllerSettings::IsValid(std::string* why) const {
   if (!(dt > 0.0) || !std::isfinite(dt)) return Fail(why, "dt must be > 0, got " + std::to_string(dt));
   if (max_iterations < 1)
     return Fail(why, "max_iterations must be >= 1, got " + std::to_string(max_iterations));
+  if (!(recovery_fraction >= 0.0 && recovery_fraction <= 1.0))
+    return Fail(why, "recovery_fraction must be in [0, 1], got " + std::to_string(recovery_fraction));
+  if (command_delay_steps < 0)
+    return Fail(why, "command_delay_steps must be >= 0, got " + std::to_string(command_delay_steps));
   if (!(period_reserve >= 0.0) || period_reserve >= dt)
     return Fail(why, "period_reserve must be in [0, dt), got " + std::to_string(period_reserve));
   const std::pair<const char*, double> nonneg[] = {

@@ -25,6 +25,12 @@ double Us(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::micro>(b - a).count();
 }
 
+// Statuses whose controls may be applied (after the safety check).
+bool Usable(SolveStatus s) {
+  return s == SolveStatus::kSolved || s == SolveStatus::kIterationLimit ||
+         s == SolveStatus::kTimeLimit;
+}
+
 // Constraint rows whose name says they keep a link in its region.
 double CollisionViolation(const StagewiseProblem& problem, const ProblemData& data) {
   double v = 0.0;
@@ -48,7 +54,8 @@ RegionOptions MakeRegionOptions(const ControllerSettings& c, const PerceptionSet
   o.method = c.region_method;
   o.band = c.region_band_policy;
   o.resolution = p.resolution;
-  o.margin = c.region_margin;
+  // Moving obstacles: what an obstacle can cover before the next command takes effect.
+  o.margin = c.region_margin + p.max_obstacle_speed * c.dt * (1 + c.command_delay_steps);
   return o;
 }
 
@@ -136,7 +143,7 @@ struct SpatialChainController::Impl {
                    ControlCommand* cmd);
   bool AddCollisionConstraints(SpatialChainTask* task, ControlCommand* cmd);
   bool BuildProblem(const ChainConfiguration& measured, SpatialChainTask* task,
-                    ControlCommand* cmd);
+                    ControlCommand* cmd, double recovery);
   void ApplySafeCommand(const SolveResult& res, ControlCommand* cmd);
   void KeepWarmStart(const SolveResult& res);
 };
@@ -388,29 +395,32 @@ bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* tas
   return true;
 }
 
-// A link may already cross its freshly built region (regions keep the skeleton inside, not
-// always the whole shape). Those rows are relaxed to their present values: standing still
-// stays feasible, and the link may not cross any further.
+// A link may already cross its freshly built region (an obstacle moved into it, or the
+// regions keep the skeleton inside, not always the whole shape). Those rows are relaxed to
+// (1 − recovery) of their present values: the link must win back that share of the lost
+// clearance this tick (recovery 0: it may only not cross any further), and standing still
+// is no worse than now.
 bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measured,
-                                                SpatialChainTask* task, ControlCommand* cmd) {
+                                                SpatialChainTask* task, ControlCommand* cmd,
+                                                double recovery) {
   const int n = robot.num_stages();
   try {
-    problem.emplace(BuildSpatialChainProblem(robot, measured, *task));
+    SpatialChainTask strict = *task;
+    problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
     ProblemData standing = CreateProblemData(*problem);
     Evaluate(*problem, Eigen::VectorXd::Zero(n), &standing, false);
-    bool relaxed = false;
+    cmd->relaxed_links = 0;
     for (std::size_t s = 0; s < seeds.size(); ++s) {
-      SpatialChainTask::KnotConstraint& kc = task->constraints[s];
+      SpatialChainTask::KnotConstraint& kc = strict.constraints[s];
       std::unique_ptr<ConstraintData> cd = kc.constraint->CreateData();
       const int nu_k = kc.constraint->nu();
       kc.constraint->Calc(cd.get(), standing.xs[kc.knot], Eigen::VectorXd::Zero(nu_k));
       if (cd->c.maxCoeff() <= 0.0) continue;
       kc.constraint = MakeCollisionConstraint(alpha_models[seed_body[s]], link_regions[s], nu_k,
-                                              collision, cd->c.cwiseMax(0.0));
+                                              collision, (1.0 - recovery) * cd->c.cwiseMax(0.0));
       ++cmd->relaxed_links;
-      relaxed = true;
     }
-    if (relaxed) problem.emplace(BuildSpatialChainProblem(robot, measured, *task));
+    if (cmd->relaxed_links > 0) problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
   } catch (const std::exception& e) {
     problem.reset();
     cmd->reason = std::string("problem rejected: ") + e.what();
@@ -428,9 +438,7 @@ void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, Cont
   const double tol = 10 * solver_options.constraint_tolerance;
   const double standing = CollisionViolation(*problem, data);
   const Eigen::VectorXd lo = problem->StackedLowerBounds(), hi = problem->StackedUpperBounds();
-  const bool usable_status = res.status == SolveStatus::kSolved ||
-                             res.status == SolveStatus::kIterationLimit ||
-                             res.status == SolveStatus::kTimeLimit;
+  const bool usable_status = Usable(res.status);
   auto stop = [&](const std::string& reason) {
     cmd->u.setZero();
     cmd->stopped = true;
@@ -476,6 +484,24 @@ void SpatialChainController::Impl::KeepWarmStart(const SolveResult& res) {
   }
 }
 
+SolveResult SpatialChainController::Solve(std::chrono::steady_clock::time_point start) {
+  Impl& m = *impl_;
+  const int n = robot().num_stages();
+  SolverOptions options = m.solver_options;
+  if (m.settings.enforce_period) {
+    const double left = m.settings.dt - m.settings.period_reserve - Us(start, Clock::now()) * 1e-6;
+    options.time_limit_s = std::max(left, 1e-3);
+  }
+  SolveResult res;
+  if (force_failure_) {
+    res.status = SolveStatus::kNumericalFailure;
+    res.message = "forced failure (test hook)";
+    res.us = Eigen::VectorXd::Constant(n, 10.0);  // a wild command that must not be applied
+    return res;
+  }
+  return m.solver->Solve(*m.problem, m.guess, options, m.warm.empty() ? nullptr : &m.warm);
+}
+
 ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   Impl& m = *impl_;
   const int n = robot().num_stages();
@@ -509,24 +535,19 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   SpatialChainTask task = m.EffortTask(obs);
   m.TrackCarrot(obs, this->task(), &task, &cmd);
   if (!m.AddCollisionConstraints(&task, &cmd)) return stopped(cmd);
-  if (!m.BuildProblem(obs.measured, &task, &cmd)) return stopped(cmd);
+  if (!m.BuildProblem(obs.measured, &task, &cmd, m.settings.recovery_fraction)) return stopped(cmd);
   const auto t3 = Clock::now();
   cmd.timing.setup_us = Us(t2, t3);
 
   // --- solve, warm-started from the previous tick, within what is left of the period.
   m.guess = m.last_u.size() == n ? m.last_u : Eigen::VectorXd::Zero(n);
-  SolverOptions options = m.solver_options;
-  if (m.settings.enforce_period) {
-    const double left = m.settings.dt - m.settings.period_reserve - Us(t0, t3) * 1e-6;
-    options.time_limit_s = std::max(left, 1e-3);
-  }
-  SolveResult res;
-  if (force_failure_) {
-    res.status = SolveStatus::kNumericalFailure;
-    res.message = "forced failure (test hook)";
-    res.us = Eigen::VectorXd::Constant(n, 10.0);  // a wild command that must not be applied
-  } else {
-    res = m.solver->Solve(*m.problem, m.guess, options, m.warm.empty() ? nullptr : &m.warm);
+  SolveResult res = Solve(t0);
+  if (!Usable(res.status) && cmd.relaxed_links > 0 && m.settings.recovery_fraction > 0.0 &&
+      !force_failure_) {
+    // Recovery asked for more than the robot can do this tick: hold instead (rows at their
+    // present values), which standing still satisfies.
+    if (!m.BuildProblem(obs.measured, &task, &cmd, 0.0)) return stopped(cmd);
+    res = Solve(t0);
   }
   const auto t4 = Clock::now();
   cmd.timing.solve_us = Us(t3, t4);

@@ -573,7 +573,10 @@ void ParseSensor(const Reader& r, const YAML::Node& n, SensorSettings* s) {
 void ParsePerception(const Reader& r, const YAML::Node& n, PerceptionSettings* s,
                      SensorSettings* sensor) {
   if (!n) return;
-  r.Keys(n, "perception", {"radius", "resolution", "sensor"});
+  r.Keys(n, "perception", {"radius", "resolution", "sensor", "max_obstacle_speed"});
+  if (n["max_obstacle_speed"]) {
+    s->max_obstacle_speed = r.NonNegative(n["max_obstacle_speed"], "perception.max_obstacle_speed");
+  }
   if (n["radius"]) s->radius = r.Positive(n["radius"], "perception.radius");
   if (n["resolution"]) s->resolution = r.Positive(n["resolution"], "perception.resolution");
   sensor->range = s->radius;
@@ -591,7 +594,11 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
           "tool_guide", "tool_guide_resolution", "tool_guide_inflation", "tool_guide_margin",
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
           "tool_orientation_weight", "control_weight", "posture_weight", "enforce_period",
-          "period_reserve"});
+          "period_reserve", "recovery_fraction"});
+  if (n["recovery_fraction"]) {
+    s->recovery_fraction = r.NonNegative(n["recovery_fraction"], p + ".recovery_fraction");
+    if (s->recovery_fraction > 1.0) r.Fail(n["recovery_fraction"], p + ".recovery_fraction", "expected a value in [0, 1]");
+  }
   if (n["dt"]) s->dt = r.Positive(n["dt"], p + ".dt");
   if (n["backend"]) {
     s->backend =
@@ -712,6 +719,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source,
     sc.simulation.seed = *seed_override;
     sc.sensor.seed = *seed_override;
   }
+  sc.controller.command_delay_steps = sc.simulation.delay_steps;
   try {
     if (sc.forest) {
       const std::vector<WorldBox> cubes =

@@ -15,6 +15,10 @@ namespace spatialchain {
 struct PerceptionSettings {
   double radius = 3.0;
   double resolution = 0.05;
+  // Bound on the speed of any obstacle [m/s] (0: a static world). Every region plane is
+  // shifted by the distance an obstacle can cover until the next command has taken effect,
+  // max_obstacle_speed · dt · (1 + command_delay_steps).
+  double max_obstacle_speed = 0.0;
   bool IsValid(std::string* why) const;
 };
 
@@ -33,6 +37,9 @@ struct ControllerSettings {
   // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
   // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
   bool keep_link_inside = true;
+  // A link already across its new region (an obstacle moved into it) must win back this
+  // share of the lost clearance per tick (0: it is only held where it is; 1: at once).
+  double recovery_fraction = 0.5;
   // A link already within the planes' shift of a cloud point (regions/region_options.h).
   BandPolicy region_band_policy = BandPolicy::kKeepShift;
   // Local guide of the base carrot (local_guide.h): grid path through the perceived cloud to
@@ -48,6 +55,9 @@ struct ControllerSettings {
   double tool_guide_inflation = 0.1;    // clearance the plan keeps from perceived points [m]
   double tool_guide_margin = 0.5;       // grid box beyond tool and goal [m]
   int max_iterations = 100;
+  // Periods between computing a command and its taking effect (the robot's known actuation
+  // latency; the scenario sets it from simulation.delay_steps).
+  int command_delay_steps = 0;
   // Real time: every solve gets what is left of the period minus this reserve [s] as its time
   // limit (0 reserve: the whole rest of the period); enforce_period false leaves solves unlimited.
   bool enforce_period = true;

@@ -3,6 +3,7 @@
 // a command that is known to keep every link inside its region (else a scaled or no motion).
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -35,6 +36,7 @@ class SpatialChainController final : public Controller {
  private:
   void DoReset(const Task& task, const ChainConfiguration& start) override;
   ControlCommand DoStep(const Observation& observation) override;
+  SolveResult Solve(std::chrono::steady_clock::time_point tick_start);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
