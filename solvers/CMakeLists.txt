@@ -34,3 +34,8 @@ if(NLopt_FOUND AND EXISTS ${_src}/nlopt_solver.cc)
   target_compile_definitions(sc_solvers PRIVATE SC_WITH_NLOPT)
   target_link_libraries(sc_solvers PRIVATE NLopt::nlopt)
 endif()
+
+# sc_qp: dense convex QPs (Goldfarb–Idnani dual active set), Eigen only; used by the NEO baseline.
+add_library(sc_qp src/qp.cc src/goldfarb_idnani.cc)
+target_include_directories(sc_qp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sc_qp PUBLIC Eigen3::Eigen PRIVATE spatialchain_warnings)

@@ -34,3 +34,10 @@ foreach(_t test_ipopt test_ceres test_nlopt)
     target_include_directories(${_t} PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
   endif()
 endforeach()
+
+# The QP solver against Ipopt (the oracle; linked into the test only).
+pkg_check_modules(IPOPT_ORACLE REQUIRED IMPORTED_TARGET ipopt)
+sc_add_test(test_qp SOURCES test_qp.cc LIBS sc_qp PkgConfig::IPOPT_ORACLE)
+if(TARGET test_qp AND SPATIALCHAIN_SANITIZE)
+  target_compile_definitions(test_qp PRIVATE SC_SANITIZE)
+endif()
