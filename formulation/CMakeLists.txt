@@ -14,7 +14,8 @@ add_library(sc_formulation
   src/robot_model.cc
   src/robot_loader.cc
   src/kinematics.cc
-  src/spatial_chain.cc)
+  src/spatial_chain.cc
+  src/closest_point.cc)
 target_include_directories(sc_formulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sc_formulation PUBLIC sc_ocp
                       PRIVATE PkgConfig::URDFDOM yaml-cpp spatialchain_warnings)

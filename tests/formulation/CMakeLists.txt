@@ -8,3 +8,10 @@ if(TARGET test_kinematics)
   target_include_directories(test_kinematics PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 endif()
 sc_add_test(test_chain_derivatives SOURCES test_chain_derivatives.cc LIBS sc_formulation)
+# FCL is the reference for the exact point distances (test only). Its pkg-config flags carry
+# -std=c++11, so only its include directories and libraries are used.
+pkg_check_modules(FCL REQUIRED fcl)
+sc_add_test(test_closest_point SOURCES test_closest_point.cc LIBS sc_formulation ${FCL_LINK_LIBRARIES})
+if(TARGET test_closest_point)
+  target_include_directories(test_closest_point PRIVATE ${FCL_INCLUDE_DIRS})
+endif()
