@@ -304,6 +304,7 @@ void GoldfarbIdnaniSolver::WriteResult(const QpProblem& p, QpResult* result) {
   result->objective = 0.5 * x_.dot(tmp_) + p.c.dot(x_);
   result->multipliers.setZero(p.num_constraints());
   result->active_set.clear();
+  result->active_set.reserve(n_);
   for (int j = 0; j < q_; ++j) {
     const int index = source_[active_[j]];
     // Rows are n_iᵀx ≥ b_i with Qx + c = Σ u_i n_i; only the equalities keep n_i = +a_i.

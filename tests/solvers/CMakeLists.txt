@@ -38,6 +38,10 @@ endforeach()
 # The QP solver against Ipopt (the oracle; linked into the test only).
 pkg_check_modules(IPOPT_ORACLE REQUIRED IMPORTED_TARGET ipopt)
 sc_add_test(test_qp SOURCES test_qp.cc LIBS sc_qp PkgConfig::IPOPT_ORACLE)
-if(TARGET test_qp AND SPATIALCHAIN_SANITIZE)
-  target_compile_definitions(test_qp PRIVATE SC_SANITIZE)
+if(TARGET test_qp)
+  # Counts allocations of repeated solves (malloc wrapped so that Eigen's are seen too).
+  target_link_options(test_qp PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+  if(SPATIALCHAIN_SANITIZE)
+    target_compile_definitions(test_qp PRIVATE SC_SANITIZE)
+  endif()
 endif()

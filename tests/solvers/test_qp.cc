@@ -6,7 +6,10 @@
 #include <IpTNLP.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <new>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -14,6 +17,49 @@
 #include <vector>
 
 #include "spatialchain/solvers/goldfarb_idnani.h"
+
+// Allocation counter: operator new plus malloc/calloc/realloc wrapped at link time
+// (-Wl,--wrap=..., see CMakeLists.txt) because Eigen allocates through std::malloc.
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+void Count() {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+}  // namespace
+
+extern "C" {
+void* __real_malloc(std::size_t);
+void* __real_calloc(std::size_t, std::size_t);
+void* __real_realloc(void*, std::size_t);
+void* __wrap_malloc(std::size_t n) {
+  Count();
+  return __real_malloc(n);
+}
+void* __wrap_calloc(std::size_t n, std::size_t m) {
+  Count();
+  return __real_calloc(n, m);
+}
+void* __wrap_realloc(void* p, std::size_t n) {
+  Count();
+  return __real_realloc(p, n);
+}
+}
+
+// The replacements pair malloc with free, which GCC's -Wmismatched-new-delete cannot see through.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t n) {
+  Count();
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
 
 namespace spatialchain {
 namespace {
@@ -432,6 +478,41 @@ TEST(GoldfarbIdnani, KktHoldsWithoutOracle) {
       }
     }
   }
+}
+
+// After one solve with NEO-like sizes, further solves of the same sizes (new Q, new rows, cold
+// and warm) do not allocate.
+TEST(GoldfarbIdnani, RepeatedSolvesDoNotAllocate) {
+  std::mt19937 rng(12);
+  std::vector<QpProblem> problems;
+  for (int k = 0; k < 4; ++k) problems.push_back(RandomFeasibleQp(rng, 18, 6, 2000, true));
+  GoldfarbIdnaniSolver solver;
+  QpResult result;
+  const QpOptions options;
+  std::vector<int> warm;
+  solver.Solve(problems[0], options, {}, &result);
+  ASSERT_EQ(result.status, QpStatus::kSolved);
+  warm = result.active_set;
+  warm.reserve(64);
+  int solved = 0;
+  g_allocations = 0;
+  g_counting = true;
+  for (int k = 1; k < 4; ++k) {
+    solver.Solve(problems[k], options, {}, &result);
+    solved += result.solved();
+    solver.Solve(problems[k], options, warm, &result);
+    solved += result.solved() && result.warm_started;
+    warm = result.active_set;
+  }
+  g_counting = false;
+  EXPECT_EQ(solved, 6);
+  EXPECT_EQ(g_allocations.load(), 0);
+  // The counter sees Eigen's allocations (otherwise the check above would pass vacuously).
+  g_counting = true;
+  Eigen::VectorXd v = Eigen::VectorXd::Zero(100);
+  g_counting = false;
+  EXPECT_GE(g_allocations.load(), 1);
+  EXPECT_EQ(v.sum(), 0.0);
 }
 
 TEST(GoldfarbIdnani, IterationLimitIsAStatus) {
