@@ -5,7 +5,6 @@
 #include <limits>
 #include <stdexcept>
 
-
 namespace spatialchain {
 namespace {
 
@@ -78,13 +77,11 @@ GoldfarbIdnaniSolver::Outcome GoldfarbIdnaniSolver::BuildRows(const QpProblem& p
   const int n = p.num_variables(), me = p.num_equalities(), mi = p.num_inequalities();
   row_of_.assign(p.num_constraints(), -1);
   rows_ = 0;
-  // Adds n_iᵀx ≥ b (or = b) from a normal given as a functor of its entries.
-  auto add = [&](int index, const auto& normal, double b, bool equality) {
-    for (int k = 0; k < n; ++k) normals_(k, rows_) = normal(k);
+  // Keeps the normal just written to column rows_ as row n_iᵀx ≥ b (or = b) unless it is zero.
+  auto keep = [&](int index, double b, bool equality) {
     const double norm = normals_.col(rows_).norm();
     if (norm == 0.0) {  // 0 ≥ b or 0 = b: decided here, never factored
-      const bool ok = equality ? std::abs(b) <= feasibility_tolerance_ : b <= feasibility_tolerance_;
-      return ok;
+      return equality ? std::abs(b) <= feasibility_tolerance_ : b <= feasibility_tolerance_;
     }
     rhs_[rows_] = b;
     norms_[rows_] = norm;
@@ -95,20 +92,26 @@ GoldfarbIdnaniSolver::Outcome GoldfarbIdnaniSolver::BuildRows(const QpProblem& p
   };
   bool feasible = true;
   for (int i = 0; i < me; ++i) {
-    feasible &= add(i, [&](int k) { return p.A_eq(i, k); }, p.b_eq[i], true);
+    normals_.col(rows_) = p.A_eq.row(i).transpose();
+    feasible &= keep(i, p.b_eq[i], true);
   }
   equalities_ = rows_;
   for (int i = 0; i < mi; ++i) {
-    feasible &= add(me + i, [&](int k) { return -p.A_in(i, k); }, -p.b_in[i], false);
+    normals_.col(rows_) = -p.A_in.row(i).transpose();
+    feasible &= keep(me + i, -p.b_in[i], false);
   }
   const int base = me + mi;
   for (int j = 0; j < n && p.lower.size() == n; ++j) {
     if (p.lower[j] == -kInf) continue;
-    feasible &= add(base + j, [&](int k) { return k == j ? 1.0 : 0.0; }, p.lower[j], false);
+    normals_.col(rows_).setZero();
+    normals_(j, rows_) = 1.0;
+    feasible &= keep(base + j, p.lower[j], false);
   }
   for (int j = 0; j < n && p.upper.size() == n; ++j) {
     if (p.upper[j] == kInf) continue;
-    feasible &= add(base + n + j, [&](int k) { return k == j ? -1.0 : 0.0; }, -p.upper[j], false);
+    normals_.col(rows_).setZero();
+    normals_(j, rows_) = -1.0;
+    feasible &= keep(base + n + j, -p.upper[j], false);
   }
   return feasible ? Outcome::kOk : Outcome::kInfeasible;
 }

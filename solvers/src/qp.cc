@@ -68,8 +68,8 @@ bool QpProblem::IsValid(std::string* why) const {
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < i; ++j) {
       if (std::abs(Q(i, j) - Q(j, i)) > 1e-9 * scale) {
-        return Fail(why, "Q: not symmetric at (" + std::to_string(i) + ", " + std::to_string(j) +
-                             ")");
+        return Fail(why,
+                    "Q: not symmetric at (" + std::to_string(i) + ", " + std::to_string(j) + ")");
       }
     }
   }

@@ -93,7 +93,8 @@ TEST(ClosestPoint, PoseDerivativeMatchesFiniteDifferences) {
       for (int i = 0; i < 3; ++i) {
         const Eigen::Vector3d e = 1e-6 * Eigen::Vector3d::Unit(i);
         dp[i] = (DistanceToShape(shape, T, p + e).distance -
-                 DistanceToShape(shape, T, p - e).distance) / 2e-6;
+                 DistanceToShape(shape, T, p - e).distance) /
+                2e-6;
       }
       EXPECT_LT((dp - r.normal).norm(), 1e-6) << ShapeKindName(kind) << " " << k;
     }
@@ -143,8 +144,7 @@ TEST(ClosestPoint, IterativeKindsAgreeWithSurfaceSampling) {
     for (int k = 0; k < 40; ++k) {
       const Shape shape = RandomShape(rng, kind);
       const Eigen::Matrix3Xd X = SurfaceSamples(rng, shape, 20000);
-      const Eigen::Vector3d y =
-          1.5 * shape.size().cwiseProduct(RandomVector(rng, -1.0, 1.0));
+      const Eigen::Vector3d y = 1.5 * shape.size().cwiseProduct(RandomVector(rng, -1.0, 1.0));
       const ShapePointDistance r = DistanceToShape(shape, Eigen::Isometry3d::Identity(), y);
       const double sampled = (X.colwise() - y).colwise().norm().minCoeff();
       EXPECT_LE(std::abs(r.distance), sampled + 1e-12) << ShapeKindName(kind) << " " << k;

@@ -9,8 +9,8 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
-#include <new>
 #include <limits>
+#include <new>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -74,8 +74,8 @@ class QpTnlp : public Ipopt::TNLP {
   double objective = 0.0;
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
 
-  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac,
-                    Ipopt::Index& nnz_h, IndexStyleEnum& style) override {
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
+                    IndexStyleEnum& style) override {
     n = p_.num_variables();
     m = p_.num_equalities() + p_.num_inequalities();
     nnz_jac = n * m;

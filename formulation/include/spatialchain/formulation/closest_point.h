@@ -32,13 +32,13 @@ struct ClosestPointOptions {
 };
 
 struct ShapePointDistance {
-  double distance = 0.0;  // signed: > 0 outside the shape, < 0 inside
+  double distance = 0.0;                              // signed: > 0 outside the shape, < 0 inside
   Eigen::Vector3d closest = Eigen::Vector3d::Zero();  // nearest surface point, world frame
   Eigen::Vector3d normal = Eigen::Vector3d::UnitZ();  // unit, from the shape toward the point
   // ∂distance/∂[dp (world); dθ (body)] of the pose passed in (README "Conventions"); the
   // derivative with respect to the point is `normal`.
   Eigen::Matrix<double, 1, 6> d_pose = Eigen::Matrix<double, 1, 6>::Zero();
-  bool converged = true;  // false only when an iterative solve hit max_iterations
+  bool converged = true;  // false when an iterative solve missed the tolerance
   int iterations = 0;     // Newton steps of the iterative kinds (0 for the exact ones)
 };
 

@@ -25,12 +25,12 @@ enum class QpStatus {
 const char* ToString(QpStatus status);
 
 struct QpProblem {
-  Eigen::MatrixXd Q;  // n×n, symmetric positive definite
-  Eigen::VectorXd c;  // n
-  Eigen::MatrixXd A_eq;  // me×n (0×n or empty: none)
-  Eigen::VectorXd b_eq;  // me
-  Eigen::MatrixXd A_in;  // mi×n, rows A_in x ≤ b_in
-  Eigen::VectorXd b_in;  // mi
+  Eigen::MatrixXd Q;      // n×n, symmetric positive definite
+  Eigen::VectorXd c;      // n
+  Eigen::MatrixXd A_eq;   // me×n (0×n or empty: none)
+  Eigen::VectorXd b_eq;   // me
+  Eigen::MatrixXd A_in;   // mi×n, rows A_in x ≤ b_in
+  Eigen::VectorXd b_in;   // mi
   Eigen::VectorXd lower;  // empty (none) or n entries, −∞ allowed
   Eigen::VectorXd upper;  // empty (none) or n entries, +∞ allowed
 
