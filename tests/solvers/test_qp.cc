@@ -14,6 +14,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spatialchain/solvers/goldfarb_idnani.h"
@@ -66,33 +67,53 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// ---- Ipopt oracle: the QP as a TNLP with dense derivatives. ----
+// ---- Ipopt oracle: a batch of independent QPs as one block-diagonal TNLP (dense blocks). ----
+// Ipopt's fixed cost per call dominates at these sizes; the blocks share no variable, so the
+// batch's solution is the concatenation of the QPs' own (unique, Q ≻ 0) solutions.
 class QpTnlp : public Ipopt::TNLP {
  public:
-  explicit QpTnlp(const QpProblem& p) : p_(p) {}
-  Eigen::VectorXd x;
-  double objective = 0.0;
+  explicit QpTnlp(std::vector<const QpProblem*> batch) : batch_(std::move(batch)) {
+    int n = 0, m = 0;
+    for (const QpProblem* p : batch_) {
+      var_.push_back(n);
+      row_.push_back(m);
+      n += p->num_variables();
+      m += p->num_equalities() + p->num_inequalities();
+    }
+    var_.push_back(n);
+    row_.push_back(m);
+  }
   Ipopt::SolverReturn status = Ipopt::INTERNAL_ERROR;
+  // Solution and objective of QP b of the batch.
+  Eigen::VectorXd X(int b) const { return x_.segment(var_[b], var_[b + 1] - var_[b]); }
+  double Objective(int b) const { return Value(*batch_[b], X(b)); }
 
   bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnz_jac, Ipopt::Index& nnz_h,
                     IndexStyleEnum& style) override {
-    n = p_.num_variables();
-    m = p_.num_equalities() + p_.num_inequalities();
-    nnz_jac = n * m;
-    nnz_h = n * (n + 1) / 2;
+    n = var_.back();
+    m = row_.back();
+    nnz_jac = nnz_h = 0;
+    for (const QpProblem* p : batch_) {
+      const int nb = p->num_variables();
+      nnz_jac += nb * (p->num_equalities() + p->num_inequalities());
+      nnz_h += nb * (nb + 1) / 2;
+    }
     style = C_STYLE;
     return true;
   }
-  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m,
+  bool get_bounds_info(Ipopt::Index, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index,
                        Ipopt::Number* gl, Ipopt::Number* gu) override {
-    for (int j = 0; j < n; ++j) {
-      xl[j] = p_.lower.size() ? std::max(p_.lower[j], -1e20) : -1e20;
-      xu[j] = p_.upper.size() ? std::min(p_.upper[j], 1e20) : 1e20;
-    }
-    const int me = p_.num_equalities();
-    for (int i = 0; i < m; ++i) {
-      gl[i] = i < me ? p_.b_eq[i] : -1e20;
-      gu[i] = i < me ? p_.b_eq[i] : p_.b_in[i - me];
+    for (size_t b = 0; b < batch_.size(); ++b) {
+      const QpProblem& p = *batch_[b];
+      for (int j = 0; j < p.num_variables(); ++j) {
+        xl[var_[b] + j] = p.lower.size() ? std::max(p.lower[j], -1e20) : -1e20;
+        xu[var_[b] + j] = p.upper.size() ? std::min(p.upper[j], 1e20) : 1e20;
+      }
+      const int me = p.num_equalities();
+      for (int i = 0; i < me + p.num_inequalities(); ++i) {
+        gl[row_[b] + i] = i < me ? p.b_eq[i] : -1e20;
+        gu[row_[b] + i] = i < me ? p.b_eq[i] : p.b_in[i - me];
+      }
     }
     return true;
   }
@@ -102,47 +123,61 @@ class QpTnlp : public Ipopt::TNLP {
     return true;
   }
   bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
-    const Eigen::Map<const Eigen::VectorXd> v(x, n);
-    f = 0.5 * v.dot(p_.Q * v) + p_.c.dot(v);
+    f = 0.0;
+    for (size_t b = 0; b < batch_.size(); ++b) f += Value(*batch_[b], Block(x, b));
     return true;
   }
-  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
-    const Eigen::Map<const Eigen::VectorXd> v(x, n);
-    Eigen::Map<Eigen::VectorXd>(g, n) = p_.Q * v + p_.c;
+  bool eval_grad_f(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Number* g) override {
+    for (size_t b = 0; b < batch_.size(); ++b) {
+      const QpProblem& p = *batch_[b];
+      Eigen::Map<Eigen::VectorXd>(g + var_[b], p.num_variables()) = p.Q * Block(x, b) + p.c;
+    }
     return true;
   }
-  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m,
-              Ipopt::Number* g) override {
-    const Eigen::Map<const Eigen::VectorXd> v(x, n);
-    const int me = p_.num_equalities();
-    for (int i = 0; i < m; ++i) g[i] = i < me ? p_.A_eq.row(i).dot(v) : p_.A_in.row(i - me).dot(v);
+  bool eval_g(Ipopt::Index, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Number* g) override {
+    for (size_t b = 0; b < batch_.size(); ++b) {
+      const QpProblem& p = *batch_[b];
+      const Eigen::VectorXd v = Block(x, b);
+      const int me = p.num_equalities();
+      for (int i = 0; i < me + p.num_inequalities(); ++i) {
+        g[row_[b] + i] = i < me ? p.A_eq.row(i).dot(v) : p.A_in.row(i - me).dot(v);
+      }
+    }
     return true;
   }
-  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Index m, Ipopt::Index,
+  bool eval_jac_g(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index,
                   Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
-    const int me = p_.num_equalities();
-    for (int i = 0, k = 0; i < m; ++i) {
-      for (int j = 0; j < n; ++j, ++k) {
-        if (values == nullptr) {
-          rows[k] = i;
-          cols[k] = j;
-        } else {
-          values[k] = i < me ? p_.A_eq(i, j) : p_.A_in(i - me, j);
+    int k = 0;
+    for (size_t b = 0; b < batch_.size(); ++b) {
+      const QpProblem& p = *batch_[b];
+      const int me = p.num_equalities();
+      for (int i = 0; i < me + p.num_inequalities(); ++i) {
+        for (int j = 0; j < p.num_variables(); ++j, ++k) {
+          if (values == nullptr) {
+            rows[k] = row_[b] + i;
+            cols[k] = var_[b] + j;
+          } else {
+            values[k] = i < me ? p.A_eq(i, j) : p.A_in(i - me, j);
+          }
         }
       }
     }
     return true;
   }
-  bool eval_h(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index,
+  bool eval_h(Ipopt::Index, const Ipopt::Number*, bool, Ipopt::Number obj_factor, Ipopt::Index,
               const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
               Ipopt::Number* values) override {
-    for (int i = 0, k = 0; i < n; ++i) {
-      for (int j = 0; j <= i; ++j, ++k) {
-        if (values == nullptr) {
-          rows[k] = i;
-          cols[k] = j;
-        } else {
-          values[k] = obj_factor * p_.Q(i, j);
+    int k = 0;
+    for (size_t b = 0; b < batch_.size(); ++b) {
+      const QpProblem& p = *batch_[b];
+      for (int i = 0; i < p.num_variables(); ++i) {
+        for (int j = 0; j <= i; ++j, ++k) {
+          if (values == nullptr) {
+            rows[k] = var_[b] + i;
+            cols[k] = var_[b] + j;
+          } else {
+            values[k] = obj_factor * p.Q(i, j);
+          }
         }
       }
     }
@@ -150,15 +185,23 @@ class QpTnlp : public Ipopt::TNLP {
   }
   void finalize_solution(Ipopt::SolverReturn s, Ipopt::Index n, const Ipopt::Number* xs,
                          const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
-                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number f,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number,
                          const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
     status = s;
-    x = Eigen::Map<const Eigen::VectorXd>(xs, n);
-    objective = f;
+    x_ = Eigen::Map<const Eigen::VectorXd>(xs, n);
   }
 
  private:
-  const QpProblem& p_;
+  static double Value(const QpProblem& p, const Eigen::VectorXd& v) {
+    return 0.5 * v.dot(p.Q * v) + p.c.dot(v);
+  }
+  Eigen::VectorXd Block(const Ipopt::Number* x, size_t b) const {
+    return Eigen::Map<const Eigen::VectorXd>(x + var_[b], var_[b + 1] - var_[b]);
+  }
+
+  std::vector<const QpProblem*> batch_;
+  std::vector<int> var_, row_;  // offsets of each QP's variables and rows
+  Eigen::VectorXd x_;
 };
 
 Ipopt::SmartPtr<Ipopt::IpoptApplication> MakeIpopt() {
@@ -274,22 +317,34 @@ TEST(GoldfarbIdnani, MatchesIpoptOnRandomFeasibleQps) {
   std::mt19937 rng(20261216);
   auto ipopt = MakeIpopt();
   GoldfarbIdnaniSolver solver;
-  QpResult result;
+  constexpr int kBatch = 20;  // QPs per Ipopt call
   int with_active_rows = 0;
-  for (int k = 0; k < kRandomQps; ++k) {
-    const Sizes s = RandomSizes(rng);
-    const QpProblem p = RandomFeasibleQp(rng, s.n, s.me, s.mi, s.bounds);
-    solver.Solve(p, QpOptions(), {}, &result);
-    ASSERT_EQ(result.status, QpStatus::kSolved) << "problem " << k << ": " << result.message;
-    Ipopt::SmartPtr<QpTnlp> nlp = new QpTnlp(p);
+  for (int start = 0; start < kRandomQps; start += kBatch) {
+    std::vector<QpProblem> problems;
+    std::vector<QpResult> results(kBatch);
+    std::vector<const QpProblem*> batch;
+    for (int b = 0; b < kBatch; ++b) {
+      const Sizes s = RandomSizes(rng);
+      problems.push_back(RandomFeasibleQp(rng, s.n, s.me, s.mi, s.bounds));
+    }
+    for (int b = 0; b < kBatch; ++b) {
+      const QpProblem& p = problems[b];
+      solver.Solve(p, QpOptions(), {}, &results[b]);
+      ASSERT_EQ(results[b].status, QpStatus::kSolved)
+          << "problem " << start + b << ": " << results[b].message;
+      EXPECT_LT(KktResidual(p, results[b]), 1e-8) << "problem " << start + b;
+      with_active_rows += static_cast<int>(results[b].active_set.size()) > p.num_equalities();
+      batch.push_back(&p);
+    }
+    Ipopt::SmartPtr<QpTnlp> nlp = new QpTnlp(batch);
     ipopt->OptimizeTNLP(nlp);
-    ASSERT_TRUE(IpoptConverged(nlp->status)) << "problem " << k << ": " << nlp->status;
-    EXPECT_LT(RelativeDiff(result.x, nlp->x), 1e-6) << "problem " << k << " n=" << s.n;
-    EXPECT_LT(std::abs(result.objective - nlp->objective) / std::max(1.0, std::abs(nlp->objective)),
-              1e-6)
-        << "problem " << k;
-    EXPECT_LT(KktResidual(p, result), 1e-8) << "problem " << k;
-    with_active_rows += static_cast<int>(result.active_set.size()) > s.me;
+    ASSERT_TRUE(IpoptConverged(nlp->status)) << "batch at " << start << ": " << nlp->status;
+    for (int b = 0; b < kBatch; ++b) {
+      const double f = nlp->Objective(b);
+      EXPECT_LT(RelativeDiff(results[b].x, nlp->X(b)), 1e-6) << "problem " << start + b;
+      EXPECT_LT(std::abs(results[b].objective - f) / std::max(1.0, std::abs(f)), 1e-6)
+          << "problem " << start + b;
+    }
   }
   // The problems must exercise the inequality machinery, not just the unconstrained minimum.
   EXPECT_GT(with_active_rows, kRandomQps * 8 / 10);
@@ -304,10 +359,10 @@ TEST(GoldfarbIdnani, LargeRowCountsMatchIpopt) {
     const QpProblem p = RandomFeasibleQp(rng, 18, 6, k == 0 ? 500 : 3000, true);
     const QpResult result = solver.Solve(p);
     ASSERT_EQ(result.status, QpStatus::kSolved) << result.message;
-    Ipopt::SmartPtr<QpTnlp> nlp = new QpTnlp(p);
+    Ipopt::SmartPtr<QpTnlp> nlp = new QpTnlp({&p});
     ipopt->OptimizeTNLP(nlp);
     ASSERT_TRUE(IpoptConverged(nlp->status)) << nlp->status;
-    EXPECT_LT(RelativeDiff(result.x, nlp->x), 1e-6);
+    EXPECT_LT(RelativeDiff(result.x, nlp->X(0)), 1e-6);
     EXPECT_LT(KktResidual(p, result), 1e-8);
   }
 }
