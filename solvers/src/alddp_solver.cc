@@ -12,8 +12,9 @@
 // set, Gauss-Newton SQP steps on it with a quasi-Newton curvature correction finish the solve;
 // if they do not meet the tolerances, the AL loop continues from where it was.
 //
-// Everything the iterations touch lives in one Workspace, cached per thread for repeated solves
-// of the same models; the loops do not allocate (tests/solvers/test_alddp.cc counts).
+// Everything the iterations touch lives in one Workspace, kept by the solver object for repeated
+// solves of problems of the same structure; the loops do not allocate (tests/solvers/test_alddp.cc
+// counts).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -31,6 +32,7 @@
 #include "alddp_polish.h"
 #include "alddp_test_hooks.h"
 #include "backends.h"
+#include "eval_profile.h"
 #include "spatialchain/ocp/problem.h"
 
 namespace spatialchain::internal {
@@ -289,12 +291,22 @@ class Alddp {
 
   double Merit(const ProblemData& d) const { return d.cost + AlTerm(d.constraints); }
 
+  // One problem evaluation: rollout of `us` and the costs and constraints along it.
+  void RolloutAndValues(const ConstVectorRef& us, ProblemData* d) const {
+    EvalScope scope(true, false);
+    Rollout(p_, us, d);
+    CalcCostsAndConstraints(p_, d->us, d);
+  }
+
   // Stage derivatives at the nominal plus the AL terms (Gauss-Newton in c).
   // Stage derivatives at the nominal (left untouched in the ProblemData, so that the polish can
   // reuse them) and their AL-augmented copies in the stage work (Gauss-Newton in c).
   bool Derivatives() {
     ProblemData& d = *w_.nom;
-    CalcStageDerivatives(p_, d.us, &d);
+    {
+      EvalScope scope(false, true);
+      CalcStageDerivatives(p_, d.us, &d);
+    }
     nominal_derivatives_ = true;
     for (int k = 0; k <= n_; ++k) {
       const StageData& sd = d.stages[k];
@@ -377,7 +389,9 @@ class Alddp {
   }
 
   // Closed-loop rollout with step α into the trial data; returns its merit (NaN on failure).
+  // The whole pass counts as one problem evaluation (the dynamics are evaluated inside it).
   double ForwardPass(double alpha) {
+    EvalScope scope(true, false);
     const ProblemData& nom = *w_.nom;
     ProblemData& tr = *w_.trial;
     tr.xs[0] = nom.xs[0];
@@ -546,7 +560,10 @@ class Alddp {
       ++polish_iterations_;
       ProblemData& d = *w_.nom;
       // The inner loop leaves the plain stage derivatives of its last iterate in place.
-      if (!nominal_derivatives_) CalcStageDerivatives(p_, d.us, &d);
+      if (!nominal_derivatives_) {
+        EvalScope scope(false, true);
+        CalcStageDerivatives(p_, d.us, &d);
+      }
       nominal_derivatives_ = false;
       pw.Condense(p_, d);
       if (it > 0) pw.UpdateCurvature();
@@ -623,8 +640,7 @@ class Alddp {
                 std::clamp(d.us[off + i] + alpha * pw.delta[off + i], s.lo[i], s.hi[i]);
           }
         }
-        Rollout(p_, tr.us, &tr);
-        CalcCostsAndConstraints(p_, tr.us, &tr);
+        RolloutAndValues(tr.us, &tr);
         const double phi = PolishMerit(tr, sigma);
         if (std::isfinite(phi) && phi <= phi0 + 1e-12 * std::abs(phi0)) {
           accepted = true;
@@ -656,8 +672,7 @@ class Alddp {
     }
     // Not converged: back to the AL iterate.
     nominal_derivatives_ = false;
-    Rollout(p_, pw.backup_us, w_.nom);
-    CalcCostsAndConstraints(p_, w_.nom->us, w_.nom);
+    RolloutAndValues(pw.backup_us, w_.nom);
     return false;
   }
 
@@ -682,8 +697,7 @@ class Alddp {
         d.cost <= w_.best_cost) {
       return false;
     }
-    Rollout(p_, w_.best_us, w_.nom);
-    CalcCostsAndConstraints(p_, w_.nom->us, w_.nom);
+    RolloutAndValues(w_.best_us, w_.nom);
     nominal_derivatives_ = false;
     polished_ = false;
     return true;
@@ -718,8 +732,7 @@ class Alddp {
             std::clamp(it->second, par_.penalty_init, par_.penalty_init * par_.penalty_scaling));
       }
     }
-    Rollout(p_, us0, w_.nom);
-    CalcCostsAndConstraints(p_, w_.nom->us, w_.nom);
+    RolloutAndValues(us0, w_.nom);
     w_.have_best = false;
     RememberIfBest();
     w_.merit = Merit(*w_.nom);
@@ -905,34 +918,57 @@ class Alddp {
 };
 
 // ------------------------------------------------------------------------------ cache
-// Workspaces cached per thread and keyed by the identity of every model of the problem (the
-// entry holds shared_ptrs to them, so an address cannot be reused by another model while the
-// entry lives). Model data (DynamicsData, ResidualData, ...) may be model-specific types, so
-// equal shapes are not enough. Repeated solves of one problem (control ticks that keep their
-// models, benchmarks) then skip the allocation of three ProblemData; a miss costs one creation.
+// Workspaces kept by the solver object, so that the same object reused in a closed loop or a
+// benchmark reuses them (a fresh object starts cold). An entry fits a problem of the same
+// structure: stage count, per-knot coordinate and tangent sizes, per-stage control sizes and
+// per-term row counts. Model data (DynamicsData, ResidualData, ...) may be model-specific
+// types, so when a model differs from the entry's (a control tick rebuilds its constraint
+// models) its data is re-created in the entry; every other buffer is kept. The entry holds
+// shared_ptrs to its models, so that an address cannot be reused by another model meanwhile.
 class WorkspaceCache {
  public:
+  struct Stats {
+    int created = 0;    // workspaces built from scratch
+    int refreshed = 0;  // hits whose model data was (partly) re-created
+    int hits = 0;       // hits on the very same models
+  };
+
   Workspace& Get(const StagewiseProblem& p) {
+    Structure(p, &key_);
+    int fit = -1;
     for (std::size_t i = 0; i < entries_.size(); ++i) {
-      if (Matches(entries_[i], p)) {
-        if (i > 0) std::swap(entries_[0], entries_[i]);
-        return *entries_[0].ws;
+      if (entries_[i].structure != key_) continue;
+      if (SameModels(entries_[i], p)) {
+        fit = static_cast<int>(i);
+        ++stats_.hits;
+        break;
       }
+      if (fit < 0) fit = static_cast<int>(i);
     }
-    Entry e;
-    ForEachModel(p, [&](const std::shared_ptr<const void>& m) { e.models.push_back(m); });
-    e.shape = Shape(p);
-    e.ws = std::make_unique<Workspace>(p);
-    if (entries_.size() >= kMaxEntries) entries_.pop_back();
-    entries_.insert(entries_.begin(), std::move(e));
+    if (fit >= 0 && !SameModels(entries_[fit], p)) {
+      Refresh(p, &entries_[fit]);
+      ++stats_.refreshed;
+    }
+    if (fit < 0) {
+      Entry e;
+      e.structure = key_;
+      ForEachModel(p, [&](const std::shared_ptr<const void>& m) { e.models.push_back(m); });
+      e.ws = std::make_unique<Workspace>(p);
+      if (entries_.size() >= kMaxEntries) entries_.pop_back();
+      entries_.insert(entries_.begin(), std::move(e));
+      ++stats_.created;
+      fit = 0;
+    }
+    if (fit > 0) std::swap(entries_[0], entries_[fit]);
     return *entries_[0].ws;
   }
+  const Stats& stats() const { return stats_; }
 
  private:
   static constexpr std::size_t kMaxEntries = 4;
   struct Entry {
+    std::vector<int> structure;
     std::vector<std::shared_ptr<const void>> models;
-    std::vector<int> shape;
     std::unique_ptr<Workspace> ws;
   };
 
@@ -947,33 +983,27 @@ class WorkspaceCache {
     for (const auto& c : p.terminal().constraints) f(c);
   }
 
-  // Term counts per stage, so that the same models grouped differently do not match.
-  static std::vector<int> Shape(const StagewiseProblem& p) {
-    std::vector<int> v;
-    for (const auto& s : p.stages()) {
-      v.push_back(static_cast<int>(s.costs.size()));
-      v.push_back(static_cast<int>(s.constraints.size()));
+  // Every size a Workspace depends on, with the term counts, so that the same sizes grouped
+  // differently do not match. Reuses *out's storage.
+  static void Structure(const StagewiseProblem& p, std::vector<int>* out) {
+    out->clear();
+    const int n = p.num_stages();
+    out->push_back(n);
+    for (int k = 0; k <= n; ++k) {
+      out->push_back(p.state_space(k).nx());
+      out->push_back(p.state_space(k).ndx());
+      const auto& costs = k < n ? p.stage(k).costs : p.terminal().costs;
+      const auto& cons = k < n ? p.stage(k).constraints : p.terminal().constraints;
+      out->push_back(k < n ? p.nu(k) : 0);
+      out->push_back(static_cast<int>(costs.size()));
+      for (const auto& t : costs) out->push_back(t.residual->nr());
+      out->push_back(static_cast<int>(cons.size()));
+      for (const auto& c : cons) out->push_back(c->nc());
     }
-    v.push_back(static_cast<int>(p.terminal().costs.size()));
-    v.push_back(static_cast<int>(p.terminal().constraints.size()));
-    return v;
   }
 
-  static bool Matches(const Entry& e, const StagewiseProblem& p) {
-    const std::size_t n = p.stages().size();
-    if (e.shape.size() != 2 * n + 2) return false;
+  static bool SameModels(const Entry& e, const StagewiseProblem& p) {
     std::size_t i = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const StageModel& s = p.stages()[k];
-      if (e.shape[2 * k] != static_cast<int>(s.costs.size()) ||
-          e.shape[2 * k + 1] != static_cast<int>(s.constraints.size())) {
-        return false;
-      }
-    }
-    if (e.shape[2 * n] != static_cast<int>(p.terminal().costs.size()) ||
-        e.shape[2 * n + 1] != static_cast<int>(p.terminal().constraints.size())) {
-      return false;
-    }
     bool same = true;
     ForEachModel(p, [&](const auto& m) {
       same = same && i < e.models.size() && e.models[i].get() == m.get();
@@ -982,7 +1012,32 @@ class WorkspaceCache {
     return same && i == e.models.size();
   }
 
+  // Re-creates the data of every model that differs from the entry's (same structure).
+  static void Refresh(const StagewiseProblem& p, Entry* e) {
+    for (ProblemData* d : {&e->ws->a, &e->ws->b, &e->ws->c}) {
+      std::size_t i = 0;
+      auto changed = [&](const auto& m) { return e->models[i++].get() != m.get(); };
+      const int n = p.num_stages();
+      for (int k = 0; k <= n; ++k) {
+        StageData& sd = d->stages[k];
+        if (k < n && changed(p.stage(k).dynamics)) sd.dynamics = p.stage(k).dynamics->CreateData();
+        const auto& costs = k < n ? p.stage(k).costs : p.terminal().costs;
+        const auto& cons = k < n ? p.stage(k).constraints : p.terminal().constraints;
+        for (std::size_t t = 0; t < costs.size(); ++t) {
+          if (changed(costs[t].residual)) sd.residuals[t] = costs[t].residual->CreateData();
+        }
+        for (std::size_t c = 0; c < cons.size(); ++c) {
+          if (changed(cons[c])) sd.constraints[c] = cons[c]->CreateData();
+        }
+      }
+    }
+    std::size_t i = 0;
+    ForEachModel(p, [&](const std::shared_ptr<const void>& m) { e->models[i++] = m; });
+  }
+
   std::vector<Entry> entries_;
+  std::vector<int> key_;
+  Stats stats_;
 };
 
 class AlddpSolver final : public Solver {
@@ -995,8 +1050,7 @@ class AlddpSolver final : public Solver {
                const SolverOptions& options, const WarmStart* warm_start,
                SolveResult* result) const override {
     const Params params = ParseParams(options);
-    thread_local WorkspaceCache cache;
-    Workspace& ws = cache.Get(problem);
+    Workspace& ws = cache_.Get(problem);
     ws.Reset(problem);
     Eigen::VectorXd us0 = initial_us;
     if (warm_start && warm_start->us.allFinite()) {
@@ -1004,7 +1058,14 @@ class AlddpSolver final : public Solver {
                 .cwiseMin(problem.StackedUpperBounds());
     }
     Alddp(problem, options, params, &ws).Solve(us0, warm_start, result);
+    const WorkspaceCache::Stats& st = cache_.stats();
+    result->details["workspaces_created"] = st.created;
+    result->details["workspaces_refreshed"] = st.refreshed;
+    result->details["workspace_hits"] = st.hits;
   }
+
+ private:
+  mutable WorkspaceCache cache_;  // Solve() holds the object's mutex
 };
 
 }  // namespace

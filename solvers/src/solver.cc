@@ -7,19 +7,35 @@
 #include <stdexcept>
 
 #include "backends.h"
+#include "eval_profile.h"
 
 namespace spatialchain {
 
+namespace internal {
+EvalProfile*& ActiveEvalProfile() {
+  thread_local EvalProfile* active = nullptr;
+  return active;
+}
+}  // namespace internal
+
 const char* ToString(SolveStatus status) {
   switch (status) {
-    case SolveStatus::kSolved: return "solved";
-    case SolveStatus::kIterationLimit: return "iteration_limit";
-    case SolveStatus::kTimeLimit: return "time_limit";
-    case SolveStatus::kInfeasible: return "infeasible";
-    case SolveStatus::kNumericalFailure: return "numerical_failure";
-    case SolveStatus::kUnsupported: return "unsupported";
-    case SolveStatus::kInvalidInput: return "invalid_input";
-    case SolveStatus::kUnavailable: return "unavailable";
+    case SolveStatus::kSolved:
+      return "solved";
+    case SolveStatus::kIterationLimit:
+      return "iteration_limit";
+    case SolveStatus::kTimeLimit:
+      return "time_limit";
+    case SolveStatus::kInfeasible:
+      return "infeasible";
+    case SolveStatus::kNumericalFailure:
+      return "numerical_failure";
+    case SolveStatus::kUnsupported:
+      return "unsupported";
+    case SolveStatus::kInvalidInput:
+      return "invalid_input";
+    case SolveStatus::kUnavailable:
+      return "unavailable";
   }
   return "?";
 }
@@ -82,7 +98,10 @@ std::string SolveResult::FullReport() const {
      << "stationarity    " << stationarity << "\n"
      << "iterations      " << iterations << "\n"
      << "solve time [us] " << solve_time_s * 1e6 << "\n"
-     << "controls        " << us.transpose() << "\n";
+     << "evaluations     " << function_evaluations << " function, " << derivative_evaluations
+     << " derivative\n";
+  if (callback_time_s >= 0.0) os << "callbacks [us]  " << callback_time_s * 1e6 << "\n";
+  os << "controls        " << us.transpose() << "\n";
   for (const auto& [k, v] : details) os << "  " << k << " = " << v << "\n";
   return os.str();
 }
@@ -126,6 +145,12 @@ SolveResult Solver::Solve(const StagewiseProblem& problem, const Eigen::VectorXd
     warm = warm_start;
   }
 
+  std::unique_lock<std::mutex> lock(mutex_);
+  internal::EvalProfile profile;
+  profile.timed = options.profile;
+  internal::EvalProfile*& active = internal::ActiveEvalProfile();
+  internal::EvalProfile* const outer = active;  // a solve inside a callback of another
+  active = &profile;
   const auto t0 = std::chrono::steady_clock::now();
   try {
     DoSolve(problem, guess, options, warm, &result);
@@ -137,7 +162,13 @@ SolveResult Solver::Solve(const StagewiseProblem& problem, const Eigen::VectorXd
     result.message = std::string("backend threw: ") + e.what();
   }
   const auto t1 = std::chrono::steady_clock::now();
+  active = outer;
+  lock.unlock();
   result.solve_time_s = std::chrono::duration<double>(t1 - t0).count();
+  result.function_evaluations = profile.function_evaluations;
+  result.derivative_evaluations = profile.derivative_evaluations;
+  if (options.profile)
+    result.callback_time_s = std::min(profile.callback_time_s, result.solve_time_s);
 
   // Same metrics for every backend: roll the returned controls out through the problem.
   if (result.us.size() != problem.nu_total() || !result.us.allFinite()) {
@@ -177,7 +208,8 @@ class UnavailableSolver final : public Solver {
   std::string id() const override { return id_; }
   bool available() const override { return false; }
   bool Supports(const StagewiseProblem&, std::string* why) const override {
-    if (why) *why = "backend '" + id_ + "' was not built (its library was missing at configure time)";
+    if (why)
+      *why = "backend '" + id_ + "' was not built (its library was missing at configure time)";
     return false;
   }
 

@@ -3,10 +3,27 @@
 // Solve() is non-virtual: it validates the inputs, asks the backend whether it can handle the
 // problem, times the backend's DoSolve(), and re-evaluates the returned controls with the
 // problem itself, so that cost and violation mean the same for every backend.
+//
+// A Solver object keeps its backend's expensive set-up between solves, as a user of that
+// library would: alddp its workspace, ipopt/ipopt-ss one IpoptApplication (re-optimised while
+// the NLP structure stays), ceres its Problem, nlopt its nlopt::opt. A problem of a different
+// structure is detected and the set-up rebuilt, so one object may serve any sequence of
+// problems. Solve() serialises calls on one object (one mutex per object). A fresh object per
+// solve measures first ("cold") solves; one object reused measures the steady state.
+//
+// What SolveResult::iterations counts, per backend:
+//   alddp     iLQR iterations (one backward pass plus its line search) of all AL outer loops,
+//             plus the polish's Newton steps.
+//   ipopt(-ss) Ipopt's interior-point iterations (one KKT solve plus line search each).
+//   ceres     Levenberg-Marquardt iterations over all AL / active-set rounds.
+//   nlopt     NLopt's objective evaluations (what its maxeval counts; SLSQP exposes no
+//             iteration count).
+// The common measures beside it are function_evaluations and derivative_evaluations.
 #pragma once
 
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -29,7 +46,8 @@ enum class SolveStatus {
 const char* ToString(SolveStatus status);
 
 // Options common to all backends. Per-backend options are strings keyed "<id>.<name>"
-// (e.g. "ipopt.hessian" = "exact"); each backend rejects keys of its own prefix it does not know.
+// (e.g. "ipopt.hessian" = "finite-difference"); each backend rejects keys of its own prefix it does
+// not know.
 struct SolverOptions {
   double constraint_tolerance = 1e-6;    // max_i c_i(x, u) and bound violation
   double stationarity_tolerance = 1e-6;  // ‖∇ Lagrangian‖∞ (backend-measured)
@@ -38,6 +56,7 @@ struct SolverOptions {
   double time_limit_s = 0.0;             // 0 = no limit
   bool warm_start = true;                // use WarmStart passed to Solve when given
   int verbosity = 0;                     // 0 silent, 1 summary, 2 per iteration
+  bool profile = false;                  // time the problem evaluations (callback_time_s)
   std::map<std::string, std::string> backend;
 
   bool IsValid(std::string* why) const;
@@ -66,11 +85,21 @@ struct SolveResult {
   Eigen::VectorXd us;               // stacked controls
   std::vector<Eigen::VectorXd> xs;  // rolled-out knots from us
   double cost = 0.0;
-  double max_violation = 0.0;       // max(0, c_i) and bound violation, from the problem itself
-  double stationarity = -1.0;       // as reported by the backend, −1 if unknown
+  double max_violation = 0.0;  // max(0, c_i) and bound violation, from the problem itself
+  double stationarity = -1.0;  // as reported by the backend, −1 if unknown
   int iterations = 0;
-  double solve_time_s = 0.0;        // wall time of DoSolve
-  WarmStart warm_start;             // feed into the next Solve
+  double solve_time_s = 0.0;  // wall time of DoSolve
+  // Evaluations of the problem the backend asked for, counted alike for every backend: one
+  // function evaluation = the cost and constraint values at one point (a rollout, or every
+  // stage of a multiple-shooting point); one derivative evaluation = their first derivatives
+  // there (gradients/Jacobians; the inner evaluations of a finite-difference Hessian are not
+  // counted, their time is).
+  int function_evaluations = 0;
+  int derivative_evaluations = 0;
+  // Wall time inside those evaluations (our callbacks) during DoSolve, ≤ solve_time_s; the
+  // rest is the backend's own work. −1 unless SolverOptions::profile.
+  double callback_time_s = -1.0;
+  WarmStart warm_start;                   // feed into the next Solve
   std::map<std::string, double> details;  // per-backend figures (inner iterations, μ, …)
 
   bool solved() const { return status == SolveStatus::kSolved; }
@@ -80,6 +109,9 @@ struct SolveResult {
 
 class Solver {
  public:
+  Solver() = default;
+  Solver(const Solver&) = delete;
+  Solver& operator=(const Solver&) = delete;
   virtual ~Solver() = default;
 
   virtual std::string id() const = 0;
@@ -96,6 +128,9 @@ class Solver {
   virtual void DoSolve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
                        const SolverOptions& options, const WarmStart* warm_start,
                        SolveResult* result) const = 0;
+
+ private:
+  mutable std::mutex mutex_;  // one Solve at a time per object (backends keep set-up state)
 };
 
 // Every backend id this build knows, in a stable order: alddp, ipopt, ipopt-ss, ceres, nlopt.
