@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "eval_profile.h"
+
 namespace spatialchain::internal {
 
 CondensedLeastSquares::CondensedLeastSquares(const StagewiseProblem& problem)
@@ -23,6 +25,7 @@ bool CondensedLeastSquares::Evaluate(const double* u_ptr, const Eigen::VectorXd&
   const int nu = problem_.nu_total(), n = problem_.num_stages();
   const Eigen::Map<const Eigen::VectorXd> u(u_ptr, nu);
   const bool jac = jacobian != nullptr;
+  EvalScope scope(true, jac);
   const double cost = spatialchain::Evaluate(problem_, u, &data_, jac, jac);
   if (!std::isfinite(cost) || !data_.constraints.allFinite()) return false;
   Eigen::Map<Eigen::VectorXd> res(residuals, num_rows());

@@ -9,6 +9,13 @@
 // Solved when an inner solve converged at the common tolerances (Ceres' relative cost change
 // ≤ cost_change_tolerance or projected gradient ≤ stationarity_tolerance / 10), the pinned set
 // is stable, and ‖max(c, −λ/ρ)‖∞ (violation and complementarity) ≤ constraint_tolerance / 10.
+//
+// Kept across solves: the ceres::Problem with its one parameter block (a buffer the object
+// owns) and its one residual block, while the number of controls and residual rows stay; only
+// the bounds and the pinned-bound manifold are reset. The condensed least-squares evaluator is
+// rebuilt per solve, since it holds the problem's model data (a few allocations). Ceres itself
+// runs its preprocessor (program, evaluator, linear solver) inside every ceres::Solve call:
+// its API offers no way to keep that between calls, so each AL round pays it.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -24,6 +31,7 @@
 
 #include "backends.h"
 #include "ceres_residuals.h"
+#include "eval_profile.h"
 
 namespace spatialchain::internal {
 namespace {
@@ -92,10 +100,15 @@ CeresSettings ParseSettings(const SolverOptions& options) {
 // Ceres' view of CondensedLeastSquares at the current multipliers and penalty.
 class CondensedCost final : public ceres::CostFunction {
  public:
-  CondensedCost(CondensedLeastSquares* ls, const Eigen::VectorXd* lambda, const double* rho)
-      : ls_(ls), lambda_(lambda), rho_(rho) {
-    set_num_residuals(ls->num_rows());
-    mutable_parameter_block_sizes()->push_back(ls->num_controls());
+  CondensedCost(int num_rows, int num_controls) {
+    set_num_residuals(num_rows);
+    mutable_parameter_block_sizes()->push_back(num_controls);
+  }
+  // The evaluator and AL state of the next solve (sizes as at construction).
+  void Bind(CondensedLeastSquares* ls, const Eigen::VectorXd* lambda, const double* rho) {
+    ls_ = ls;
+    lambda_ = lambda;
+    rho_ = rho;
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -105,9 +118,48 @@ class CondensedCost final : public ceres::CostFunction {
   }
 
  private:
-  CondensedLeastSquares* ls_;
-  const Eigen::VectorXd* lambda_;
-  const double* rho_;
+  CondensedLeastSquares* ls_ = nullptr;
+  const Eigen::VectorXd* lambda_ = nullptr;
+  const double* rho_ = nullptr;
+};
+
+// The Ceres objects one solver object keeps (see the file comment).
+struct CeresState {
+  int num_rows = -1, num_controls = -1;
+  Eigen::VectorXd u;  // the parameter block; never reallocated while `problem` lives
+  std::unique_ptr<CondensedCost> cost;
+  std::unique_ptr<ceres::Problem> problem;
+  // Manifolds that pin active bounds (the problem does not own them), kept until the next
+  // Prepare has detached them.
+  std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
+  int builds = 0, reuses = 0;
+
+  // Ready for a problem with these sizes and bounds, parameter block = u.
+  void Prepare(int rows, int nu, const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+    if (problem && rows == num_rows && nu == num_controls) {
+      ++reuses;
+      problem->SetManifold(u.data(), nullptr);
+      manifolds.clear();
+    } else {
+      ++builds;
+      problem.reset();
+      manifolds.clear();
+      num_rows = rows;
+      num_controls = nu;
+      u = Eigen::VectorXd::Zero(nu);
+      cost = std::make_unique<CondensedCost>(rows, nu);
+      ceres::Problem::Options po;
+      po.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      po.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
+      problem = std::make_unique<ceres::Problem>(po);
+      problem->AddResidualBlock(cost.get(), nullptr, u.data());
+    }
+    constexpr double kNone = std::numeric_limits<double>::max();  // Ceres' "no bound"
+    for (int i = 0; i < nu; ++i) {
+      problem->SetParameterLowerBound(u.data(), i, std::isfinite(lo[i]) ? lo[i] : -kNone);
+      problem->SetParameterUpperBound(u.data(), i, std::isfinite(hi[i]) ? hi[i] : kNone);
+    }
+  }
 };
 
 // Stops an inner solve when a variable reaches a bound it was not on at the start.
@@ -189,27 +241,21 @@ class CeresSolver final : public Solver {
     const auto t_start = std::chrono::steady_clock::now();
     const int nc = problem.nc_total(), nu = problem.nu_total();
     const Eigen::VectorXd lo = problem.StackedLowerBounds(), hi = problem.StackedUpperBounds();
-    Eigen::VectorXd u = warm ? Eigen::VectorXd(warm->us.cwiseMax(lo).cwiseMin(hi)) : initial_us;
+    CondensedLeastSquares ls(problem);
+    if (!state_) state_ = std::make_unique<CeresState>();
+    state_->Prepare(ls.num_rows(), nu, lo, hi);
+    Eigen::VectorXd& u = state_->u;
+    u = warm ? Eigen::VectorXd(warm->us.cwiseMax(lo).cwiseMin(hi)) : initial_us;
     Eigen::VectorXd lambda = Eigen::VectorXd::Zero(nc);
     if (warm && warm->constraint_multipliers.size() == nc) {
       lambda = warm->constraint_multipliers.cwiseMax(0.0);
     }
     double rho = settings.penalty_initial;
 
-    CondensedLeastSquares ls(problem);
     ProblemData& data = ls.data();
-    CondensedCost residuals(&ls, &lambda, &rho);
-    // Manifolds that pin active bounds; the problem does not own them, so they outlive it.
-    std::vector<std::unique_ptr<ceres::Manifold>> manifolds;
-    ceres::Problem::Options problem_options;
-    problem_options.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    problem_options.manifold_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;
-    ceres::Problem cp(problem_options);
-    cp.AddResidualBlock(&residuals, nullptr, u.data());
-    for (int i = 0; i < nu; ++i) {
-      if (std::isfinite(lo[i])) cp.SetParameterLowerBound(u.data(), i, lo[i]);
-      if (std::isfinite(hi[i])) cp.SetParameterUpperBound(u.data(), i, hi[i]);
-    }
+    state_->cost->Bind(&ls, &lambda, &rho);
+    ceres::Problem& cp = *state_->problem;
+    std::vector<std::unique_ptr<ceres::Manifold>>& manifolds = state_->manifolds;
 
     ceres::Solver::Options so;
     so.minimizer_type = ceres::TRUST_REGION;
@@ -284,7 +330,10 @@ class CeresSolver final : public Solver {
         if (at_upper(i)) u[i] = hi[i];
       }
       // Outer-loop measures at the inner solution (condensed derivatives for stationarity).
-      spatialchain::Evaluate(problem, u, &data, true, true);
+      {
+        EvalScope scope(true, true);
+        spatialchain::Evaluate(problem, u, &data, true, true);
+      }
       const Eigen::VectorXd& c = data.constraints;
       violation = nc > 0 ? std::max(0.0, c.maxCoeff()) : 0.0;
       double feas_compl = 0.0;  // ‖max(c, −λ/ρ)‖∞: violation and complementarity in one
@@ -374,6 +423,9 @@ class CeresSolver final : public Solver {
       }
     }
 
+    state_->cost->Bind(nullptr, nullptr, nullptr);  // ls, lambda and rho die here
+    result->details["ceres_problem_builds"] = state_->builds;
+    result->details["ceres_problem_reuses"] = state_->reuses;
     result->status = status;
     result->message = message;
     result->us = u;
@@ -390,6 +442,9 @@ class CeresSolver final : public Solver {
     ws.bound_multipliers = BoundMultipliers(u, grad_l, lo, hi);
     ws.scalars["ceres.penalty"] = rho;
   }
+
+ private:
+  mutable std::unique_ptr<CeresState> state_;  // Solve() holds the object's mutex
 };
 
 }  // namespace

@@ -3,7 +3,7 @@
 //
 // Solver::Solve installs one EvalProfile per solve on its thread; each backend wraps its calls
 // into the problem (rollouts, cost/constraint values, their derivatives) in an EvalScope.
-// Nested scopes are counted and timed once, by the outermost one.
+// Every scope counts its evaluations; nested scopes are timed once, by the outermost one.
 #pragma once
 
 #include <chrono>
@@ -26,10 +26,10 @@ class EvalScope {
   // `values`: the scope evaluates the problem's values at a point; `derivatives`: its first
   // derivatives there (both for an evaluation that does both).
   EvalScope(bool values, bool derivatives) : p_(ActiveEvalProfile()) {
-    if (!p_ || p_->depth++ > 0) return;
+    if (!p_) return;
     p_->function_evaluations += values ? 1 : 0;
     p_->derivative_evaluations += derivatives ? 1 : 0;
-    if (p_->timed) t0_ = std::chrono::steady_clock::now();
+    if (p_->depth++ == 0 && p_->timed) t0_ = std::chrono::steady_clock::now();
   }
   ~EvalScope() {
     if (!p_ || --p_->depth > 0 || !p_->timed) return;

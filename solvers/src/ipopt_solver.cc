@@ -4,10 +4,11 @@
 // starting point and multipliers, the process-wide lock, status mapping.
 //
 // Options ("<id>." with id = ipopt or ipopt-ss):
-//   hessian      gauss-newton | limited-memory | exact (= finite-difference): the Lagrangian
+//   hessian      gauss-newton | limited-memory | finite-difference: the last is the Lagrangian
 //                Hessian by central differences of the analytic Lagrangian gradient (the models
-//                give first derivatives only). Default exact for `ipopt`, gauss-newton for
-//                `ipopt-ss` (see ParseSettings for why).
+//                give first derivatives only; there is no analytic second-order option).
+//                Default finite-difference for `ipopt`, gauss-newton for `ipopt-ss` (see
+//                ParseSettings for why).
 //   mu_strategy  monotone | adaptive;  mu_init (0.1);  warm_start_mu (1e-6, the barrier
 //                parameter when restarting from a primal-dual warm start);  fd_step (1e-5,
 //                relative);  print_level (0..12, overrides verbosity).
@@ -15,6 +16,14 @@
 // the rollout), dual_inf_tol = stationarity_tolerance, tol and compl_inf_tol a hundredth of
 // it, max_iter = max_iterations, max_cpu_time = time_limit_s. cost_change_tolerance has no
 // Ipopt counterpart and is not used.
+//
+// Set-up kept across solves, as an Ipopt user would: one IpoptApplication per solver object,
+// Initialize()d once; while the NLP structure (sizes, sparsity, which bounds are finite, the
+// Hessian mode) stays the same, the next solve is ReOptimizeTNLP on the same TNLP object
+// (Ipopt keeps its algorithm objects and linear-solver set-up); otherwise OptimizeTNLP builds
+// them anew. Every option is set before every solve, so none leaks from one solve to the next.
+// Warm start: the primal point always, multipliers too when the WarmStart carries them all
+// (warm_start_init_point).
 //
 // Ipopt 3.11 with MUMPS keeps global state (MUMPS' Fortran modules, the shared journalist):
 // two solves at once corrupt each other. Every use of Ipopt — application creation, options,
@@ -79,18 +88,18 @@ IpoptSettings ParseSettings(const std::string& id, const SolverOptions& options)
   // targets); on the 9-stage examples the FD Hessian also needs half the iterations.
   // Default for single shooting: Gauss-Newton, which converged on every example, and whose
   // cost does not grow with the horizon (the FD Hessian costs 2 nu condensed evaluations).
-  const std::string hessian =
-      options.BackendOption(id, "hessian", std::string(id == "ipopt" ? "exact" : "gauss-newton"));
+  const std::string hessian = options.BackendOption(
+      id, "hessian", std::string(id == "ipopt" ? "finite-difference" : "gauss-newton"));
   if (hessian == "gauss-newton") {
     s.hessian = HessianMode::kGaussNewton;
   } else if (hessian == "limited-memory") {
     s.hessian = HessianMode::kLimitedMemory;
-  } else if (hessian == "exact" || hessian == "finite-difference") {
+  } else if (hessian == "finite-difference") {
     s.hessian = HessianMode::kFiniteDifference;
   } else {
     throw std::invalid_argument("option '" + prefix +
-                                "hessian': expected gauss-newton, limited-memory or exact "
-                                "(= finite-difference), got '" +
+                                "hessian': expected gauss-newton, limited-memory or "
+                                "finite-difference, got '" +
                                 hessian + "'");
   }
   s.mu_strategy = options.BackendOption(id, "mu_strategy", s.mu_strategy);
@@ -123,9 +132,20 @@ IpoptSettings ParseSettings(const std::string& id, const SolverOptions& options)
 // Ipopt's view of an NlpTranscription plus the starting point and the final iterate.
 class TnlpAdapter final : public Ipopt::TNLP {
  public:
-  TnlpAdapter(NlpTranscription* nlp, Eigen::VectorXd z0, const Eigen::VectorXd* lambda0,
-              const Eigen::VectorXd* z_lower0, const Eigen::VectorXd* z_upper0)
-      : nlp_(nlp), z0_(std::move(z0)), lambda0_(lambda0), zl0_(z_lower0), zu0_(z_upper0) {}
+  // The NLP and starting point of the next solve (the same adapter serves every re-solve).
+  void Bind(NlpTranscription* nlp, Eigen::VectorXd z0, const Eigen::VectorXd* lambda0,
+            const Eigen::VectorXd* z_lower0, const Eigen::VectorXd* z_upper0,
+            bool clear_result = true) {
+    nlp_ = nlp;
+    z0_ = std::move(z0);
+    lambda0_ = lambda0;
+    zl0_ = z_lower0;
+    zu0_ = z_upper0;
+    if (!clear_result) return;
+    finalized = false;
+    callback_error.clear();
+  }
+  void Unbind() { Bind(nullptr, Eigen::VectorXd(), nullptr, nullptr, nullptr, false); }
 
   bool finalized = false;
   Eigen::VectorXd z, z_lower_mult, z_upper_mult, lambda;
@@ -233,11 +253,45 @@ class TnlpAdapter final : public Ipopt::TNLP {
     }
   }
 
-  NlpTranscription* nlp_;
+  NlpTranscription* nlp_ = nullptr;
   Eigen::VectorXd z0_;
-  const Eigen::VectorXd* lambda0_;
-  const Eigen::VectorXd* zl0_;
-  const Eigen::VectorXd* zu0_;
+  const Eigen::VectorXd* lambda0_ = nullptr;
+  const Eigen::VectorXd* zl0_ = nullptr;
+  const Eigen::VectorXd* zu0_ = nullptr;
+};
+
+// What Ipopt fixes at OptimizeTNLP and ReOptimizeTNLP requires unchanged: sizes, sparsity,
+// which bounds are finite (Ipopt builds its bound spaces from them) and which are equalities,
+// whether a Hessian is given, and the print level (set up by Initialize).
+void StructureKey(const NlpTranscription& nlp, int print_level, std::vector<int>* key) {
+  key->clear();
+  key->push_back(nlp.n());
+  key->push_back(nlp.m());
+  key->push_back(nlp.hessian_mode() == HessianMode::kLimitedMemory);
+  key->push_back(print_level);
+  auto bounds = [&](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
+    for (int i = 0; i < lo.size(); ++i) {
+      key->push_back((lo[i] > -kIpoptInf) | (hi[i] < kIpoptInf) << 1 | (lo[i] == hi[i]) << 2);
+    }
+  };
+  bounds(nlp.z_lower(), nlp.z_upper());
+  bounds(nlp.g_lower(), nlp.g_upper());
+  key->push_back(static_cast<int>(nlp.jacobian_rows().size()));
+  key->insert(key->end(), nlp.jacobian_rows().begin(), nlp.jacobian_rows().end());
+  key->insert(key->end(), nlp.jacobian_cols().begin(), nlp.jacobian_cols().end());
+  if (nlp.hessian_mode() != HessianMode::kLimitedMemory) {
+    key->insert(key->end(), nlp.hessian_rows().begin(), nlp.hessian_rows().end());
+    key->insert(key->end(), nlp.hessian_cols().begin(), nlp.hessian_cols().end());
+  }
+}
+
+// The Ipopt objects one solver object keeps (created, used and released under IpoptMutex).
+struct IpoptState {
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app;
+  Ipopt::SmartPtr<TnlpAdapter> adapter;  // the TNLP of the last (Re)OptimizeTNLP
+  std::vector<int> key, next_key;        // structure of the adapter's last NLP
+  bool optimized = false;                // the adapter went through OptimizeTNLP
+  int initializations = 0, rebuilds = 0, reoptimizations = 0;
 };
 
 const char* ReturnName(Ipopt::ApplicationReturnStatus s) {
@@ -328,9 +382,50 @@ SolveStatus MapStatus(Ipopt::ApplicationReturnStatus s, bool meets_tolerances, s
   }
 }
 
+// Every option of one solve (all of them each time: the application keeps its option list).
+void SetOptions(const IpoptSettings& settings, const SolverOptions& options, bool warm_duals,
+                const Ipopt::SmartPtr<Ipopt::OptionsList>& o) {
+  bool ok = true;
+  ok &= o->SetIntegerValue("print_level", settings.print_level);
+  // Ipopt's "tol" bounds its scaled overall error, complementarity included: the barrier
+  // parameter ends near tol/10, and inactive-but-close constraints keep slacks ~ μ/λ.
+  // A hundredth of the stationarity tolerance puts the returned controls within ~1e-5 of
+  // the optimum on the examples; the absolute tests below are the common tolerances.
+  ok &= o->SetNumericValue("tol", 0.01 * options.stationarity_tolerance);
+  ok &= o->SetNumericValue("dual_inf_tol", options.stationarity_tolerance);
+  // The reported violation is measured on the rollout of the returned controls, where the
+  // knots' constraint slack and the defects add up: ask Ipopt for a tenth of it.
+  ok &= o->SetNumericValue("constr_viol_tol", 0.1 * options.constraint_tolerance);
+  // Ipopt relaxes every bound by this (relative) amount; keep it well inside the tolerance.
+  ok &=
+      o->SetNumericValue("bound_relax_factor", std::min(1e-8, 0.01 * options.constraint_tolerance));
+  ok &= o->SetNumericValue("compl_inf_tol", 0.01 * options.stationarity_tolerance);
+  ok &= o->SetIntegerValue("max_iter", options.max_iterations);
+  // Ipopt's default (1e6 s) when there is no limit.
+  ok &= o->SetNumericValue("max_cpu_time", options.time_limit_s > 0.0 ? options.time_limit_s : 1e6);
+  ok &= o->SetStringValue("mu_strategy", settings.mu_strategy);
+  ok &= o->SetNumericValue("mu_init", warm_duals ? settings.warm_start_mu : settings.mu_init);
+  ok &= o->SetStringValue("hessian_approximation", settings.hessian == HessianMode::kLimitedMemory
+                                                       ? "limited-memory"
+                                                       : "exact");
+  ok &= o->SetStringValue("warm_start_init_point", warm_duals ? "yes" : "no");
+  if (warm_duals) {
+    ok &= o->SetNumericValue("warm_start_bound_push", 1e-9);
+    ok &= o->SetNumericValue("warm_start_bound_frac", 1e-9);
+    ok &= o->SetNumericValue("warm_start_slack_bound_push", 1e-9);
+    ok &= o->SetNumericValue("warm_start_slack_bound_frac", 1e-9);
+    ok &= o->SetNumericValue("warm_start_mult_bound_push", 1e-9);
+  }
+  if (!ok) throw std::logic_error("Ipopt rejected one of the backend's own option settings");
+}
+
 class IpoptSolver final : public Solver {
  public:
   explicit IpoptSolver(bool single_shooting) : single_shooting_(single_shooting) {}
+  ~IpoptSolver() override {
+    std::lock_guard<std::mutex> lock(IpoptMutex());
+    state_.reset();
+  }
 
   std::string id() const override { return single_shooting_ ? "ipopt-ss" : "ipopt"; }
 
@@ -391,55 +486,49 @@ class IpoptSolver final : public Solver {
       }
     }
 
-    Ipopt::SmartPtr<TnlpAdapter> adapter =
-        new TnlpAdapter(nlp.get(), z0, warm_duals ? &lambda0 : nullptr, warm_duals ? &zl0 : nullptr,
-                        warm_duals ? &zu0 : nullptr);
     Ipopt::ApplicationReturnStatus status;
     int iterations = 0;
     double dual_inf = -1.0, constr_viol = -1.0, compl_inf = -1.0;
     int obj_evals = 0, hess_evals = 0;
+    bool reoptimized = false;
     {
       std::lock_guard<std::mutex> lock(IpoptMutex());
-      Ipopt::SmartPtr<Ipopt::IpoptApplication> app = IpoptApplicationFactory();
-      Ipopt::SmartPtr<Ipopt::OptionsList> o = app->Options();
-      bool ok = true;
-      ok &= o->SetIntegerValue("print_level", settings.print_level);
-      ok &= o->SetStringValue("sb", "yes");
-      // Ipopt's "tol" bounds its scaled overall error, complementarity included: the barrier
-      // parameter ends near tol/10, and inactive-but-close constraints keep slacks ~ μ/λ.
-      // A hundredth of the stationarity tolerance puts the returned controls within ~1e-5 of
-      // the optimum on the examples; the absolute tests below are the common tolerances.
-      ok &= o->SetNumericValue("tol", 0.01 * options.stationarity_tolerance);
-      ok &= o->SetNumericValue("dual_inf_tol", options.stationarity_tolerance);
-      // The reported violation is measured on the rollout of the returned controls, where the
-      // knots' constraint slack and the defects add up: ask Ipopt for a tenth of it.
-      ok &= o->SetNumericValue("constr_viol_tol", 0.1 * options.constraint_tolerance);
-      // Ipopt relaxes every bound by this (relative) amount; keep it well inside the tolerance.
-      ok &= o->SetNumericValue("bound_relax_factor",
-                               std::min(1e-8, 0.01 * options.constraint_tolerance));
-      ok &= o->SetNumericValue("compl_inf_tol", 0.01 * options.stationarity_tolerance);
-      ok &= o->SetIntegerValue("max_iter", options.max_iterations);
-      if (options.time_limit_s > 0.0) {
-        ok &= o->SetNumericValue("max_cpu_time", options.time_limit_s);
+      if (!state_) state_ = std::make_unique<IpoptState>();
+      IpoptState& st = *state_;
+      StructureKey(*nlp, settings.print_level, &st.next_key);
+      const bool same = st.optimized && st.next_key == st.key;
+      if (!same && Ipopt::IsValid(st.app) && st.key.size() > 3 &&
+          st.key[3] != settings.print_level) {
+        st.app = nullptr;  // the journalist's print level is fixed by Initialize
       }
-      ok &= o->SetStringValue("mu_strategy", settings.mu_strategy);
-      ok &= o->SetNumericValue("mu_init", warm_duals ? settings.warm_start_mu : settings.mu_init);
-      if (settings.hessian == HessianMode::kLimitedMemory) {
-        ok &= o->SetStringValue("hessian_approximation", "limited-memory");
+      if (Ipopt::IsNull(st.app)) {
+        st.app = IpoptApplicationFactory();
+        st.app->Options()->SetIntegerValue("print_level", settings.print_level);
+        st.app->Options()->SetStringValue("sb", "yes");
+        // "" = do not read an ipopt.opt from the working directory.
+        status = st.app->Initialize("");
+        ++st.initializations;
+        st.optimized = false;
+        if (status != Ipopt::Solve_Succeeded) {
+          st.app = nullptr;
+          throw std::runtime_error("Ipopt's Initialize failed");
+        }
       }
-      if (warm_duals) {
-        ok &= o->SetStringValue("warm_start_init_point", "yes");
-        ok &= o->SetNumericValue("warm_start_bound_push", 1e-9);
-        ok &= o->SetNumericValue("warm_start_bound_frac", 1e-9);
-        ok &= o->SetNumericValue("warm_start_slack_bound_push", 1e-9);
-        ok &= o->SetNumericValue("warm_start_slack_bound_frac", 1e-9);
-        ok &= o->SetNumericValue("warm_start_mult_bound_push", 1e-9);
+      SetOptions(settings, options, warm_duals, st.app->Options());
+      if (!same) st.adapter = new TnlpAdapter();
+      st.adapter->Bind(nlp.get(), z0, warm_duals ? &lambda0 : nullptr, warm_duals ? &zl0 : nullptr,
+                       warm_duals ? &zu0 : nullptr);
+      reoptimized = same;
+      if (reoptimized) {
+        status = st.app->ReOptimizeTNLP(Ipopt::GetRawPtr(st.adapter));
+        ++st.reoptimizations;
+      } else {
+        status = st.app->OptimizeTNLP(Ipopt::GetRawPtr(st.adapter));
+        ++st.rebuilds;
+        st.key.swap(st.next_key);
+        st.optimized = true;
       }
-      if (!ok) throw std::logic_error("Ipopt rejected one of the backend's own option settings");
-      // "" = do not read an ipopt.opt from the working directory.
-      status = app->Initialize("");
-      if (status == Ipopt::Solve_Succeeded) status = app->OptimizeTNLP(adapter);
-      Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app->Statistics();
+      Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = st.app->Statistics();
       if (Ipopt::IsValid(stats)) {
         iterations = stats->IterationCount();
         double kkt = 0.0;
@@ -447,7 +536,13 @@ class IpoptSolver final : public Solver {
         int n_con = 0, n_grad = 0, n_jac = 0;
         stats->NumberOfEvaluations(obj_evals, n_con, n_grad, n_jac, hess_evals);
       }
+      result->details["ipopt_initializations"] = st.initializations;
+      result->details["ipopt_structure_builds"] = st.rebuilds;
+      result->details["ipopt_reoptimizations"] = st.reoptimizations;
+      st.adapter->Unbind();  // the transcription does not outlive this solve
     }
+    // Read without IpoptMutex: only this object (whose mutex Solve holds) touches the adapter.
+    const TnlpAdapter* adapter = Ipopt::GetRawPtr(state_->adapter);
 
     const bool meets = constr_viol >= 0.0 && constr_viol <= options.constraint_tolerance &&
                        dual_inf >= 0.0 && dual_inf <= options.stationarity_tolerance;
@@ -470,6 +565,7 @@ class IpoptSolver final : public Solver {
     result->details["objective_evaluations"] = obj_evals;
     result->details["hessian_evaluations"] = hess_evals;
     result->details["warm_started_duals"] = warm_duals ? 1.0 : 0.0;
+    result->details["ipopt_reoptimized"] = reoptimized ? 1.0 : 0.0;
 
     if (!adapter->finalized || adapter->z.size() != nlp->n()) return;
     nlp->Controls(adapter->z.data(), &result->us);
@@ -493,6 +589,7 @@ class IpoptSolver final : public Solver {
   }
 
   bool single_shooting_;
+  mutable std::unique_ptr<IpoptState> state_;  // Solve() holds the object's mutex
 };
 
 }  // namespace

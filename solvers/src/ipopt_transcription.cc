@@ -7,6 +7,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "eval_profile.h"
+
 namespace spatialchain::internal {
 namespace {
 
@@ -327,6 +329,7 @@ bool MultipleShootingNlp::Update(const double* z, bool derivatives) {
     have_values_ = have_derivatives_ = false;
   }
   if (derivatives ? have_derivatives_ : have_values_) return last_ok_;
+  EvalScope scope(!have_values_, derivatives);  // values at z are counted once
   bool ok = true;
   for (int k = 0; k <= num_stages_; ++k) ok = EvalStage(k, z, derivatives, &main_[k]) && ok;
   have_values_ = true;
@@ -423,6 +426,7 @@ bool MultipleShootingNlp::HessianValues(const double* z, double sigma, const dou
   if (mode_ == HessianMode::kLimitedMemory) {
     throw std::logic_error("MultipleShootingNlp: no Hessian in limited-memory mode");
   }
+  EvalScope scope(false, false);  // times the finite differences (counted by Ipopt)
   std::fill(values, values + hess_rows_.size(), 0.0);
   if (mode_ == HessianMode::kGaussNewton) {
     if (!Update(z, true)) return false;
@@ -574,6 +578,7 @@ bool SingleShootingNlp::Update(const double* z, bool derivatives) {
     have_values_ = have_derivatives_ = false;
   }
   if (derivatives ? have_derivatives_ : have_values_) return last_ok_;
+  EvalScope scope(!have_values_, derivatives);  // values at z are counted once
   const double cost = Evaluate(problem_, u_cache_, &data_, derivatives, derivatives);
   bool ok = std::isfinite(cost) && data_.constraints.allFinite();
   if (derivatives) ok = ok && data_.gradient.allFinite() && data_.constraint_jacobian.allFinite();
@@ -624,6 +629,7 @@ bool SingleShootingNlp::HessianValues(const double* z, double sigma, const doubl
   if (mode_ == HessianMode::kLimitedMemory) {
     throw std::logic_error("SingleShootingNlp: no Hessian in limited-memory mode");
   }
+  EvalScope scope(false, false);  // times the finite differences (counted by Ipopt)
   const int nu = n();
   if (mode_ == HessianMode::kGaussNewton) {
     if (!Update(z, true)) return false;

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "eval_profile.h"
+
 namespace spatialchain::internal {
 
 ScaledCondensedProblem::ScaledCondensedProblem(const StagewiseProblem& problem,
@@ -24,7 +26,10 @@ ScaledCondensedProblem::ScaledCondensedProblem(const StagewiseProblem& problem,
 Eigen::VectorXd ScaledCondensedProblem::GaussNewtonScaling(const StagewiseProblem& problem,
                                                            const Eigen::VectorXd& u0) {
   ProblemData data = CreateProblemData(problem);
-  Evaluate(problem, u0, &data, true, true);
+  {
+    EvalScope scope(true, true);
+    Evaluate(problem, u0, &data, true, true);
+  }
   const Eigen::VectorXd diag = data.hessian_gn.diagonal().cwiseMax(0.0);
   const double top = diag.size() > 0 ? diag.maxCoeff() : 0.0;
   if (!(top > 0.0) || !std::isfinite(top)) return Eigen::VectorXd::Ones(u0.size());
@@ -33,7 +38,8 @@ Eigen::VectorXd ScaledCondensedProblem::GaussNewtonScaling(const StagewiseProble
 
 void ScaledCondensedProblem::Update(const double* y, bool derivatives) {
   const std::size_t bytes = sizeof(double) * static_cast<std::size_t>(y_.size());
-  if (!valid_ || std::memcmp(y, y_.data(), bytes) != 0) {
+  const bool fresh = !valid_ || std::memcmp(y, y_.data(), bytes) != 0;
+  if (fresh) {
     std::memcpy(y_.data(), y, bytes);
     u_ = y_.cwiseQuotient(scale_);
     valid_ = true;
@@ -41,6 +47,7 @@ void ScaledCondensedProblem::Update(const double* y, bool derivatives) {
   } else if (derivatives_ || !derivatives) {
     return;
   }
+  EvalScope scope(fresh, derivatives);  // values at y are counted once
   Evaluate(problem_, u_, &data_, derivatives, derivatives);
   derivatives_ = derivatives;
   ++evaluations_;

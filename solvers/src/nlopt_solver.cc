@@ -8,6 +8,8 @@
 // counts evaluations), maxtime = time_limit_s. SLSQP returns no multipliers: the reported
 // stationarity and the warm start's multipliers are least-squares estimates at the final point.
 // Options: nlopt.xtol_rel, nlopt.ftol_abs, nlopt.scaling (gauss-newton | none).
+// Kept across solves: the nlopt::opt object while the number of controls stays (every setting,
+// the objective and the constraint are set again each solve; NLopt keeps no other state).
 #include <algorithm>
 #include <cmath>
 #include <memory>
@@ -21,6 +23,7 @@
 #include <nlopt.hpp>
 
 #include "backends.h"
+#include "eval_profile.h"
 #include "nlopt_problem.h"
 
 namespace spatialchain::internal {
@@ -180,7 +183,14 @@ class NloptSolver final : public Solver {
     const Eigen::VectorXd& scale = scaled.scale();
     const Eigen::VectorXd y_lo = lo.cwiseProduct(scale), y_hi = hi.cwiseProduct(scale);
 
-    nlopt::opt opt(nlopt::LD_SLSQP, static_cast<unsigned>(nu));
+    if (!opt_ || static_cast<int>(opt_->get_dimension()) != nu) {
+      opt_ = std::make_unique<nlopt::opt>(nlopt::LD_SLSQP, static_cast<unsigned>(nu));
+      ++builds_;
+    } else {
+      opt_->remove_inequality_constraints();
+      ++reuses_;
+    }
+    nlopt::opt& opt = *opt_;
     // NLopt takes ±HUGE_VAL as "no bound", which is what ±infinity is.
     opt.set_lower_bounds(std::vector<double>(y_lo.data(), y_lo.data() + nu));
     opt.set_upper_bounds(std::vector<double>(y_hi.data(), y_hi.data() + nu));
@@ -195,11 +205,11 @@ class NloptSolver final : public Solver {
                                      std::vector<double>(nc, 1e-3 * options.constraint_tolerance));
     }
     opt.set_ftol_rel(options.cost_change_tolerance);
-    if (settings.ftol_abs > 0.0) opt.set_ftol_abs(settings.ftol_abs);
+    opt.set_ftol_abs(settings.ftol_abs);  // 0 = off
     opt.set_xtol_rel(settings.xtol_rel);
     // NLopt counts objective evaluations, not SLSQP iterations.
     opt.set_maxeval(options.max_iterations);
-    if (options.time_limit_s > 0.0) opt.set_maxtime(options.time_limit_s);
+    opt.set_maxtime(options.time_limit_s);  // 0 = no limit
 
     const Eigen::VectorXd y0 = u0.cwiseProduct(scale).cwiseMax(y_lo).cwiseMin(y_hi);
     std::vector<double> x(y0.data(), y0.data() + nu);
@@ -227,7 +237,10 @@ class NloptSolver final : public Solver {
                                   .cwiseMax(lo)
                                   .cwiseMin(hi);
     ProblemData data = CreateProblemData(problem);
-    spatialchain::Evaluate(problem, u, &data, true, true);
+    {
+      EvalScope scope(true, true);
+      spatialchain::Evaluate(problem, u, &data, true, true);
+    }
     const double violation = nc > 0 ? std::max(0.0, data.constraints.maxCoeff()) : 0.0;
     const KktEstimate kkt =
         EstimateKkt(problem, data, u, std::max(1e-7, 10.0 * options.constraint_tolerance));
@@ -295,11 +308,20 @@ class NloptSolver final : public Solver {
     result->stationarity = kkt.stationarity;
     result->details["nlopt_result"] = static_cast<double>(code);
     result->details["model_evaluations"] = scaled.evaluations();
+    result->details["nlopt_opt_builds"] = builds_;
+    result->details["nlopt_opt_reuses"] = reuses_;
+    // `scaled` dies here: the objective is set again before the next optimize.
+    opt.remove_inequality_constraints();
     WarmStart& ws = result->warm_start;
     ws.us = u;
     ws.constraint_multipliers = kkt.constraint_multipliers;
     ws.bound_multipliers = kkt.bound_multipliers;
   }
+
+ private:
+  // Solve() holds the object's mutex.
+  mutable std::unique_ptr<nlopt::opt> opt_;
+  mutable int builds_ = 0, reuses_ = 0;
 };
 
 }  // namespace

@@ -113,7 +113,7 @@ INSTANTIATE_TEST_SUITE_P(AllProblems, IpoptExamples,
                          ::testing::Combine(::testing::ValuesIn(examples::GenericExampleProblems()),
                                             ::testing::Values("ipopt", "ipopt-ss"),
                                             ::testing::Values("gauss-newton", "limited-memory",
-                                                              "exact")),
+                                                              "finite-difference")),
                          [](const ::testing::TestParamInfo<BackendCase>& info) {
                            return Name(std::get<0>(info.param).name + "_" +
                                        std::get<1>(info.param) + "_" + std::get<2>(info.param));

@@ -169,11 +169,11 @@ TEST(SolverOptions, EveryFieldIsChecked) {
 
 TEST(SolverOptions, BackendOptionParsing) {
   SolverOptions o;
-  o.backend["ipopt.hessian"] = "exact";
+  o.backend["ipopt.hessian"] = "finite-difference";
   o.backend["alddp.mu_init"] = "1e-4";
   o.backend["alddp.bad"] = "1.5x";
   o.backend["alddp.word"] = "abc";
-  EXPECT_EQ(o.BackendOption("ipopt", "hessian", std::string("gn")), "exact");
+  EXPECT_EQ(o.BackendOption("ipopt", "hessian", std::string("gn")), "finite-difference");
   EXPECT_EQ(o.BackendOption("ipopt", "missing", std::string("gn")), "gn");
   EXPECT_EQ(o.BackendOption("alddp", "mu_init", 1.0), 1e-4);
   EXPECT_EQ(o.BackendOption("alddp", "missing", 2.5), 2.5);
