@@ -208,5 +208,58 @@ void BM_RegionOneLink(benchmark::State& state) {
 }
 BENCHMARK(BM_RegionOneLink)->Arg(0)->Arg(4)->Unit(benchmark::kMicrosecond);
 
+// One region on a dense cloud (issue 16): a 0.4 m segment, box (0.4, 0.3, 0.3), 11 760 points
+// uniform in a 2.4 x 1.2 x 1.2 m block around it except within 0.1 m of the segment (so every
+// point is beyond the shift); about 1 500–1 700 of them fall in the grown local box. Warm:
+// one builder, the tree built once. Target ≤ 100 µs per region.
+struct DenseCase {
+  LinkSeed seed;
+  PointCloud cloud;
+  std::unique_ptr<KdTreeCloud> tree;
+
+  DenseCase() {
+    seed.p1 = Eigen::Vector3d(-0.2, 0.0, 1.0);
+    seed.p2 = Eigen::Vector3d(0.2, 0.0, 1.0);
+    seed.box = ArmRegionBox();
+    std::mt19937 rng(16);
+    std::uniform_real_distribution<double> ux(-1.2, 1.2), uyz(-0.6, 0.6);
+    std::vector<Eigen::Vector3d> points;
+    while (points.size() < 11760) {
+      const Eigen::Vector3d l(ux(rng), uyz(rng), uyz(rng));
+      const Eigen::Vector3d on(std::clamp(l.x(), -0.2, 0.2), 0.0, 0.0);
+      if ((l - on).norm() > 0.1) points.push_back(l + Eigen::Vector3d(0.0, 0.0, 1.0));
+    }
+    cloud.resize(3, static_cast<Eigen::Index>(points.size()));
+    for (std::size_t i = 0; i < points.size(); ++i) cloud.col(static_cast<Eigen::Index>(i)) = points[i];
+    tree = std::make_unique<KdTreeCloud>(cloud);
+  }
+};
+
+void BM_RegionDenseCloud(benchmark::State& state) {
+  static const DenseCase dense;
+  RegionOptions options;
+  options.method = static_cast<RegionMethod>(state.range(0));
+  options.resolution = state.range(1) == 0 ? 0.0 : 0.05;
+  RegionBuilder builder(options);
+  Region r = builder.Build(*dense.tree, dense.seed);
+  for (auto _ : state) {
+    r = builder.Build(*dense.tree, dense.seed);
+    benchmark::DoNotOptimize(r.volume);
+  }
+  state.counters["cloud_pts"] = static_cast<double>(dense.cloud.cols());
+  state.counters["box_pts"] = r.cloud_points;
+  state.counters["planes"] = r.obstacle_planes;
+  state.counters["facets"] = static_cast<double>(r.A.rows());
+  state.counters["m3"] = r.volume;
+  state.counters["build_us"] = r.build_time_us;
+  state.SetLabel(std::string(ToString(options.method)) + ", resolution " +
+                 (state.range(1) == 0 ? "0" : "0.05") + ", " + ToString(r.status));
+}
+// Args: method, resolution (0 = points are the obstacles, 1 = 0.05 m).
+BENCHMARK(BM_RegionDenseCloud)
+    ->Args({static_cast<int>(RegionMethod::kEllipsoid), 1})
+    ->Args({static_cast<int>(RegionMethod::kEllipsoid), 0})
+    ->Unit(benchmark::kMicrosecond);
+
 }  // namespace
 }  // namespace spatialchain

@@ -4,8 +4,8 @@
 #include <iostream>
 #include <map>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "spatialchain/apps/command.h"
 #include "spatialchain/apps/compare_cli.h"
@@ -58,7 +58,24 @@ std::string BenchTable(const ComparisonReport& report) {
                ? fmt::format(" {:>11.1f}x", b.median_us / alddp->median_us)
                : fmt::format(" {:>12}", "-");
   }
-  return out + "\n";
+  out += "\n";
+  // Problem evaluations per solve and, with --profile, the share of the time spent in them.
+  out += fmt::format("\n{:<18}", "evals / callbacks");
+  for (const auto& b : report.backends) out += fmt::format(" {:>12}", b.id);
+  out += "\n";
+  for (const auto& p : problems) {
+    out += fmt::format("{:<18}", p);
+    for (const auto& b : report.backends) {
+      const ProblemOutcome* o = cell[{p, b.id}];
+      std::string s = o ? std::to_string(o->function_evaluations) : "-";
+      if (o && o->callback_us >= 0.0 && o->time_us > 0.0) {
+        s += fmt::format(" {:.0f}%", 100.0 * o->callback_us / o->time_us);
+      }
+      out += fmt::format(" {:>12}", s);
+    }
+    out += "\n";
+  }
+  return out;
 }
 
 void Setup(CLI::App& top) {
@@ -67,7 +84,11 @@ void Setup(CLI::App& top) {
   CLI::App* cmd = top.add_subcommand(
       "bench", "Median solve times per backend and problem, with ratios to alddp (same run)");
   AddCompareOptions(cmd, args.get());
-  cmd->callback([args] { std::cout << BenchTable(RunCompareArgs(*args)); });
+  cmd->callback([args] {
+    std::cout << (args->cold ? "cold: a fresh solver object per solve\n"
+                             : "steady state: one solver object per backend, reused\n")
+              << BenchTable(RunCompareArgs(*args));
+  });
 }
 
 }  // namespace

@@ -39,12 +39,21 @@ void AddCompareOptions(CLI::App* cmd, CompareArgs* a) {
   cmd->add_option("--max-iterations", a->max_iterations, "iteration limit of every backend")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  cmd->add_flag("--cold", a->cold,
+                "a fresh solver object per solve (first solves); default: one object per "
+                "backend reused (steady state)");
+  cmd->add_flag("--profile", a->profile,
+                "report the time spent in the problem's evaluations (our callbacks)");
+  cmd->add_option("--option", a->options,
+                  "backend option BACKEND.NAME=VALUE (repeatable), e.g. ipopt.hessian=gauss-newton")
+      ->take_all();
 }
 
 ComparisonReport RunCompareArgs(const CompareArgs& a) {
   std::vector<NamedProblem> problems;
   if (a.problems == "closed-loop") {
-    if (!a.robot.empty()) throw UsageError("--robot: closed-loop problems use the scenario's robot");
+    if (!a.robot.empty())
+      throw UsageError("--robot: closed-loop problems use the scenario's robot");
     try {
       std::optional<unsigned> seed;
       if (a.seed >= 0) seed = static_cast<unsigned>(a.seed);
@@ -72,6 +81,20 @@ ComparisonReport RunCompareArgs(const CompareArgs& a) {
   ComparisonOptions options;
   options.repeats = a.repeats;
   options.solver.max_iterations = a.max_iterations;
+  options.cold = a.cold;
+  options.solver.profile = a.profile;
+  for (const std::string& kv : a.options) {
+    const std::size_t eq = kv.find('=');
+    if (eq == std::string::npos || eq == 0) {
+      throw UsageError("--option: expected BACKEND.NAME=VALUE, got '" + kv + "'");
+    }
+    options.solver.backend[kv.substr(0, eq)] = kv.substr(eq + 1);
+  }
+  try {
+    CheckBackendOptions(options.solver);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(std::string("--option: ") + e.what());
+  }
   if (!a.backends.empty()) {
     options.backends.clear();
     std::stringstream ss(a.backends);

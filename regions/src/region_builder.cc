@@ -168,23 +168,24 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
                      Scratch* ws, Region* region) {
   const Metric metric = GrowEllipsoid(box, ws);
   const int n_points = static_cast<int>(ws->world.size());
+  // Remaining points as (ρ², index); each new covering plane drops the points behind it, and
+  // the next point is the remaining one nearest in the metric (lowest index on ties) — the
+  // order of a full sort, at the cost of one pass over the remaining points per plane.
   ws->order.clear();
   for (int k = 0; k < n_points; ++k) ws->order.emplace_back(metric.Rho2(ws->local[k]), k);
-  std::sort(ws->order.begin(), ws->order.end());  // nearest in the metric first, then index
   const double shift = options.PlaneShift();
   const double half = 0.5 * box.seed_length;
-  for (const auto& entry : ws->order) {
-    const Eigen::Vector3d& x = ws->world[entry.second];
-    bool behind = false;
-    for (const Plane& p : ws->planes) {
-      if (p.covers && p.n.dot(x) >= p.c) {
-        behind = true;
-        break;
-      }
+  std::size_t remaining = ws->order.size();
+  while (remaining > 0) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < remaining; ++i) {
+      if (ws->order[i] < ws->order[best]) best = i;
     }
-    if (behind) continue;
+    const int index = ws->order[best].second;
+    ws->order[best] = ws->order[--remaining];  // taken
+    const Eigen::Vector3d& x = ws->world[index];
     if (static_cast<int>(ws->planes.size()) >= options.max_planes) return false;
-    const Eigen::Vector3d& l = ws->local[entry.second];
+    const Eigen::Vector3d& l = ws->local[index];
     Eigen::Vector3d n = box.axes * metric.Gradient(l);
     n.normalize();
     // The tangent plane separates the point from the seed (the ellipsoid holds the seed and no
@@ -216,7 +217,7 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
           // caller holds the link where it is across it); only the segment stops it.
           plane = ShiftedPlane(sep, x, seed, shift, options.seed_tolerance, false, &clamped);
           plane.covers = false;
-          done = plane.c > plane.b;
+          done = plane.c >= plane.b;
         } else if (cuts_link && gap > 2.0 * options.seed_tolerance) {
           const double c = sep.dot(x);
           plane = Plane{sep, c, c - gap + std::min(options.seed_tolerance, 0.5 * gap)};
@@ -226,7 +227,8 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
       }
       if (cuts_link && !done) clamped = true;  // the link touches the point: its direction below
     }
-    if (!done && (!n.allFinite() || clamped || !(plane.c > plane.b))) {
+    // (At shift 0 the plane passes through the point, c == b: Liu's plane, kept.)
+    if (!done && (!n.allFinite() || clamped || !(plane.c >= plane.b))) {
       n = (box.axes * (l - ClosestOnSeed(l, half))).normalized();
       plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
     }
@@ -235,6 +237,14 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
     }
     ws->planes.push_back(plane);
     if (clamped) ++region->clamped_planes;
+    if (!plane.covers) continue;
+    for (std::size_t i = 0; i < remaining;) {  // drop the points behind the new plane
+      if (plane.n.dot(ws->world[ws->order[i].second]) >= plane.c) {
+        ws->order[i] = ws->order[--remaining];
+      } else {
+        ++i;
+      }
+    }
   }
   return true;
 }

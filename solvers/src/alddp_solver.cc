@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -1043,6 +1044,9 @@ class WorkspaceCache {
 class AlddpSolver final : public Solver {
  public:
   std::string id() const override { return kId; }
+  std::vector<std::string> OptionNames() const override {
+    return std::vector<std::string>(std::begin(kOptionNames), std::end(kOptionNames));
+  }
   bool Supports(const StagewiseProblem&, std::string*) const override { return true; }
 
  protected:

@@ -20,6 +20,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <sstream>
@@ -215,6 +216,9 @@ Eigen::VectorXd BoundMultipliers(const Eigen::VectorXd& u, const Eigen::VectorXd
 class CeresSolver final : public Solver {
  public:
   std::string id() const override { return "ceres"; }
+  std::vector<std::string> OptionNames() const override {
+    return std::vector<std::string>(std::begin(kKnownOptions), std::end(kKnownOptions));
+  }
 
   bool Supports(const StagewiseProblem& problem, std::string* why) const override {
     if (problem.nu_total() == 0) {

@@ -30,6 +30,7 @@
 // solve, destruction — happens under one process-wide mutex.
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <mutex>
 #include <sstream>
@@ -428,6 +429,9 @@ class IpoptSolver final : public Solver {
   }
 
   std::string id() const override { return single_shooting_ ? "ipopt-ss" : "ipopt"; }
+  std::vector<std::string> OptionNames() const override {
+    return std::vector<std::string>(std::begin(kKnownOptions), std::end(kKnownOptions));
+  }
 
   bool Supports(const StagewiseProblem& problem, std::string* why) const override {
     if (problem.nu_total() == 0) {

@@ -12,6 +12,7 @@
 // the objective and the constraint are set again each solve; NLopt keeps no other state).
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <memory>
 #include <new>
 #include <sstream>
@@ -154,6 +155,9 @@ const char* ResultName(nlopt::result r) {
 class NloptSolver final : public Solver {
  public:
   std::string id() const override { return "nlopt"; }
+  std::vector<std::string> OptionNames() const override {
+    return std::vector<std::string>(std::begin(kKnownOptions), std::end(kKnownOptions));
+  }
 
   bool Supports(const StagewiseProblem& problem, std::string* why) const override {
     if (problem.nu_total() == 0) {

@@ -224,6 +224,27 @@ class UnavailableSolver final : public Solver {
 };
 }  // namespace
 
+void CheckBackendOptions(const SolverOptions& options) {
+  const std::vector<std::string> ids = SolverIds();
+  for (const auto& [key, value] : options.backend) {
+    const std::size_t dot = key.find('.');
+    const std::string id = key.substr(0, dot);
+    if (dot == std::string::npos || std::find(ids.begin(), ids.end(), id) == ids.end()) {
+      std::string known;
+      for (const auto& s : ids) known += (known.empty() ? "" : ", ") + s;
+      throw std::invalid_argument("backend option '" + key + "': expected <backend>.<name> with " +
+                                  "backend one of " + known);
+    }
+    const std::vector<std::string> names = MakeSolver(id)->OptionNames();
+    if (std::find(names.begin(), names.end(), key.substr(dot + 1)) == names.end()) {
+      std::string known;
+      for (const auto& s : names) known += (known.empty() ? "" : ", ") + id + "." + s;
+      throw std::invalid_argument("unknown option '" + key + "' for backend '" + id +
+                                  "' (known: " + (known.empty() ? "none" : known) + ")");
+    }
+  }
+}
+
 std::unique_ptr<Solver> MakeSolver(const std::string& id) {
 #ifdef SC_WITH_ALDDP
   if (id == "alddp") return internal::MakeAlddpSolver();

@@ -1,5 +1,5 @@
 # Perception and free-region tests. FCL (ground truth for "no obstacle intersects the region").
 pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
 sc_add_test(sc_regions_test
-  SOURCES test_perception.cc test_polytope.cc test_regions.cc test_keep_hull.cc region_test_util.cc
+  SOURCES test_perception.cc test_polytope.cc test_regions.cc test_keep_hull.cc test_liu_region.cc region_test_util.cc
   LIBS sc_regions PkgConfig::FCL)

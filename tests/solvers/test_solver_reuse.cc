@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <stdexcept>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -184,6 +185,41 @@ TEST(CeresNloptReuse, KeptObjectsAreReusedForTheSameSizes) {
     EXPECT_EQ(Detail(r2, reuses), 1.0);
     const SolveResult r3 = solver->Solve(*b.problem, b.initial_guess, SolverOptions());
     EXPECT_EQ(Detail(r3, builds), 2.0);
+  }
+}
+
+}  // namespace
+}  // namespace spatialchain
+
+namespace spatialchain {
+namespace {
+
+TEST(BackendOptions, UnknownBackendsAndNamesAreErrorsListingTheKnownOnes) {
+  SolverOptions o;
+  o.backend["ipopt.hessian"] = "gauss-newton";
+  o.backend["alddp.mu_init"] = "1e-5";
+  EXPECT_NO_THROW(CheckBackendOptions(o));
+  o.backend["ipopt.hesian"] = "x";
+  try {
+    CheckBackendOptions(o);
+    ADD_FAILURE() << "no throw for ipopt.hesian";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("ipopt.hesian"), std::string::npos) << m;
+    EXPECT_NE(m.find("ipopt.hessian"), std::string::npos) << m;  // a known one listed
+  }
+  o.backend.erase("ipopt.hesian");
+  o.backend["snopt.major_iterations"] = "3";
+  try {
+    CheckBackendOptions(o);
+    ADD_FAILURE() << "no throw for snopt";
+  } catch (const std::invalid_argument& e) {
+    const std::string m = e.what();
+    for (const auto& id : SolverIds()) EXPECT_NE(m.find(id), std::string::npos) << m;
+  }
+  for (const auto& id : SolverIds()) {
+    const auto s = MakeSolver(id);
+    if (s->available()) EXPECT_FALSE(s->OptionNames().empty()) << id;
   }
 }
 

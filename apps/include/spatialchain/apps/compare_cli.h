@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "spatialchain/apps/comparison.h"
 
@@ -12,7 +13,7 @@ class App;
 namespace spatialchain::cli {
 
 struct CompareArgs {
-  std::string robot;     // empty: the default robot
+  std::string robot;  // empty: the default robot
   std::string problems = "default";
   std::string backends;  // comma-separated; empty: all
   int repeats = 3;
@@ -24,6 +25,9 @@ struct CompareArgs {
   int seed = -1;         // replaces the scenario's seeds (>= 0)
   int pair = -1;         // forest start-goal pair (>= 0)
   int every = 20, first = 0, snaps = 20;
+  bool cold = false;                 // a fresh solver object per solve
+  bool profile = false;              // time our callbacks
+  std::vector<std::string> options;  // "BACKEND.NAME=VALUE"
 };
 
 void AddCompareOptions(CLI::App* cmd, CompareArgs* args);

@@ -11,8 +11,11 @@ namespace spatialchain {
 
 struct ComparisonOptions {
   std::vector<std::string> backends = SolverIds();
-  int repeats = 3;  // solves per (backend, problem); the time is their median
-  SolverOptions solver;
+  int repeats = 3;       // solves per (backend, problem); the time is their median
+  SolverOptions solver;  // solver.profile: time our callbacks; solver.backend: backend options
+  // true: a fresh solver object per solve (first solves); false: one object per backend kept
+  // across all solves (its set-up reused: the steady state).
+  bool cold = false;
   bool IsValid(std::string* why) const;
 };
 
@@ -22,6 +25,8 @@ struct ProblemOutcome {
   std::string message;
   double cost = 0.0, max_violation = 0.0, time_us = 0.0;
   int iterations = 0;
+  int function_evaluations = 0;  // problem evaluations (common to every backend)
+  double callback_us = -1.0;     // time in our callbacks (median over repeats); −1 unprofiled
   double cost_gap = 0.0;  // (cost − best solved cost) / max(|best|, 1e-9); NaN if not solved
   Eigen::VectorXd us;
 };
@@ -32,6 +37,8 @@ struct BackendSummary {
   int solved = 0, unsupported = 0, total = 0;
   double median_us = 0.0, p90_us = 0.0;  // over solved problems
   double mean_iterations = 0.0;
+  double mean_function_evaluations = 0.0;
+  double callback_share = -1.0;  // Σ callback time / Σ solve time over solved; −1 unprofiled
   double median_cost_gap = 0.0;
   double max_violation = 0.0;  // over solved problems
 };

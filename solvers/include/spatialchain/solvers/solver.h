@@ -118,6 +118,8 @@ class Solver {
   virtual bool available() const { return true; }
   // Whether this backend can solve `problem`; when not, `why` says what it cannot do.
   virtual bool Supports(const StagewiseProblem& problem, std::string* why) const = 0;
+  // Names of this backend's own options (keys "<id>.<name>" of SolverOptions::backend).
+  virtual std::vector<std::string> OptionNames() const { return {}; }
 
   SolveResult Solve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
                     const SolverOptions& options, const WarmStart* warm_start = nullptr) const;
@@ -137,5 +139,8 @@ class Solver {
 std::vector<std::string> SolverIds();
 // Throws std::invalid_argument listing the known ids when `id` is unknown.
 std::unique_ptr<Solver> MakeSolver(const std::string& id);
+// Throws std::invalid_argument when a key of options.backend names an unknown backend (listing
+// the known ids) or an option its backend does not have (listing that backend's options).
+void CheckBackendOptions(const SolverOptions& options);
 
 }  // namespace spatialchain
