@@ -230,7 +230,8 @@ struct DenseCase {
       if ((l - on).norm() > 0.1) points.push_back(l + Eigen::Vector3d(0.0, 0.0, 1.0));
     }
     cloud.resize(3, static_cast<Eigen::Index>(points.size()));
-    for (std::size_t i = 0; i < points.size(); ++i) cloud.col(static_cast<Eigen::Index>(i)) = points[i];
+    for (std::size_t i = 0; i < points.size(); ++i)
+      cloud.col(static_cast<Eigen::Index>(i)) = points[i];
     tree = std::make_unique<KdTreeCloud>(cloud);
   }
 };

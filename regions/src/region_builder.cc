@@ -58,7 +58,7 @@ struct Scratch {
   std::vector<Eigen::Vector3d> world;
   std::vector<Eigen::Vector3d> local;
   std::vector<std::pair<double, int>> order;
-  std::vector<int> inside, inside_next;
+  std::vector<int> candidates, inside, inside_next;
   std::vector<Plane> planes;
   Eigen::MatrixX3d A;
   Eigen::VectorXd b;
@@ -86,11 +86,18 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
   const double f = 0.5 * box.seed_length;
   metric.s = Eigen::Vector3d::Constant(f);
   const std::vector<Eigen::Vector3d>& local = ws->local;
+  // Every semi-axis stays ≤ f, so ρ² ≥ ‖l‖²/f²: only points in the ball of radius f about the
+  // midpoint can ever be inside (the margin covers the rounding of ρ²).
+  ws->candidates.clear();
+  const double ball2 = f * f * (1.0 - kInside) * (1.0 + 1e-9);
+  for (int k = 0; k < static_cast<int>(local.size()); ++k) {
+    if (local[k].squaredNorm() < ball2) ws->candidates.push_back(k);
+  }
 
   // Pass 1: a spheroid (both short axes equal), shrunk until no point is strictly inside; the
   // roll follows the last point that shrank it.
   ws->inside.clear();
-  for (int k = 0; k < static_cast<int>(local.size()); ++k) {
+  for (int k : ws->candidates) {
     if (metric.Rho2(local[k]) < 1.0 - kInside) ws->inside.push_back(k);
   }
   while (!ws->inside.empty()) {
@@ -118,7 +125,7 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
   const double s1 = metric.s.y();
   metric.s.z() = f;
   ws->inside.clear();
-  for (int k = 0; k < static_cast<int>(local.size()); ++k) {
+  for (int k : ws->candidates) {
     if (metric.Rho2(local[k]) < 1.0 - kInside) ws->inside.push_back(k);
   }
   while (!ws->inside.empty()) {
@@ -351,8 +358,9 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
   for (int k = 0; k < n_points; ++k) {
     ws->world[k] = cloud.point(ws->indices[k]);
     ws->local[k] = box.ToLocal(ws->world[k]);
-    const double dist = (ws->local[k] - ClosestOnSeed(ws->local[k], half)).norm();
-    if (dist <= options.seed_tolerance) {
+    const double dist2 = (ws->local[k] - ClosestOnSeed(ws->local[k], half)).squaredNorm();
+    if (dist2 <= options.seed_tolerance * options.seed_tolerance) {
+      const double dist = std::sqrt(dist2);
       std::ostringstream msg;
       msg << "cloud point " << ws->indices[k] << " (" << ws->world[k].transpose()
           << ") is on the seed (distance " << dist << " <= seed_tolerance "
