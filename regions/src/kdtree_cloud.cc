@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <stdexcept>
 #include <string>
@@ -44,6 +45,24 @@ void SortByDistanceThenIndex(std::vector<std::pair<uint32_t, double>>* matches) 
   std::sort(matches->begin(), matches->end(), [](const auto& x, const auto& y) {
     return x.second < y.second || (x.second == y.second && x.first < y.first);
   });
+}
+
+// Distinct indices in [0, n) into ascending order. Many of them (a crop of a dense cloud): one
+// bitmap pass (per-thread buffer, n/64 words) instead of a comparison sort.
+void SortDistinctIndices(int n, std::vector<int>* v) {
+  if (v->size() < 64) {
+    std::sort(v->begin(), v->end());
+    return;
+  }
+  thread_local std::vector<std::uint64_t> bits;
+  bits.assign((static_cast<std::size_t>(n) + 63) / 64, 0);
+  for (int i : *v) bits[static_cast<std::size_t>(i) >> 6] |= std::uint64_t{1} << (i & 63);
+  std::size_t k = 0;
+  for (std::size_t w = 0; w < bits.size(); ++w) {
+    for (std::uint64_t b = bits[w]; b != 0; b &= b - 1) {
+      (*v)[k++] = static_cast<int>(w * 64 + static_cast<std::size_t>(__builtin_ctzll(b)));
+    }
+  }
 }
 
 }  // namespace
@@ -156,7 +175,7 @@ void KdTreeCloud::PointsInAlignedBox(const Eigen::AlignedBox3d& box,
   indices->clear();
   if (empty() || box.isEmpty()) return;
   impl_->CollectAligned(SC_KD_ROOT(*impl_->tree), box.min(), box.max(), indices);
-  std::sort(indices->begin(), indices->end());
+  SortDistinctIndices(size(), indices);
 }
 
 void KdTreeCloud::PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix3d& axes,
@@ -175,7 +194,7 @@ void KdTreeCloud::PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix
       (*indices)[kept++] = (*indices)[i];
   }
   indices->resize(kept);
-  std::sort(indices->begin(), indices->end());
+  SortDistinctIndices(size(), indices);
 }
 
 }  // namespace spatialchain
