@@ -58,7 +58,7 @@ struct Scratch {
   std::vector<Eigen::Vector3d> world;
   std::vector<Eigen::Vector3d> local;
   std::vector<std::pair<double, int>> order;
-  std::vector<int> inside, inside_next;
+  std::vector<int> candidates, inside, inside_next;
   std::vector<Plane> planes;
   Eigen::MatrixX3d A;
   Eigen::VectorXd b;
@@ -86,11 +86,18 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
   const double f = 0.5 * box.seed_length;
   metric.s = Eigen::Vector3d::Constant(f);
   const std::vector<Eigen::Vector3d>& local = ws->local;
+  // Every semi-axis stays ≤ f, so ρ² ≥ ‖l‖²/f²: only points in the ball of radius f about the
+  // midpoint can ever be inside (the margin covers the rounding of ρ²).
+  ws->candidates.clear();
+  const double ball2 = f * f * (1.0 - kInside) * (1.0 + 1e-9);
+  for (int k = 0; k < static_cast<int>(local.size()); ++k) {
+    if (local[k].squaredNorm() < ball2) ws->candidates.push_back(k);
+  }
 
   // Pass 1: a spheroid (both short axes equal), shrunk until no point is strictly inside; the
   // roll follows the last point that shrank it.
   ws->inside.clear();
-  for (int k = 0; k < static_cast<int>(local.size()); ++k) {
+  for (int k : ws->candidates) {
     if (metric.Rho2(local[k]) < 1.0 - kInside) ws->inside.push_back(k);
   }
   while (!ws->inside.empty()) {
@@ -118,7 +125,7 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
   const double s1 = metric.s.y();
   metric.s.z() = f;
   ws->inside.clear();
-  for (int k = 0; k < static_cast<int>(local.size()); ++k) {
+  for (int k : ws->candidates) {
     if (metric.Rho2(local[k]) < 1.0 - kInside) ws->inside.push_back(k);
   }
   while (!ws->inside.empty()) {
@@ -168,23 +175,24 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
                      Scratch* ws, Region* region) {
   const Metric metric = GrowEllipsoid(box, ws);
   const int n_points = static_cast<int>(ws->world.size());
+  // Remaining points as (ρ², index); each new covering plane drops the points behind it, and
+  // the next point is the remaining one nearest in the metric (lowest index on ties) — the
+  // order of a full sort, at the cost of one pass over the remaining points per plane.
   ws->order.clear();
   for (int k = 0; k < n_points; ++k) ws->order.emplace_back(metric.Rho2(ws->local[k]), k);
-  std::sort(ws->order.begin(), ws->order.end());  // nearest in the metric first, then index
   const double shift = options.PlaneShift();
   const double half = 0.5 * box.seed_length;
-  for (const auto& entry : ws->order) {
-    const Eigen::Vector3d& x = ws->world[entry.second];
-    bool behind = false;
-    for (const Plane& p : ws->planes) {
-      if (p.covers && p.n.dot(x) >= p.c) {
-        behind = true;
-        break;
-      }
+  std::size_t remaining = ws->order.size();
+  while (remaining > 0) {
+    std::size_t best = 0;
+    for (std::size_t i = 1; i < remaining; ++i) {
+      if (ws->order[i] < ws->order[best]) best = i;
     }
-    if (behind) continue;
+    const int index = ws->order[best].second;
+    ws->order[best] = ws->order[--remaining];  // taken
+    const Eigen::Vector3d& x = ws->world[index];
     if (static_cast<int>(ws->planes.size()) >= options.max_planes) return false;
-    const Eigen::Vector3d& l = ws->local[entry.second];
+    const Eigen::Vector3d& l = ws->local[index];
     Eigen::Vector3d n = box.axes * metric.Gradient(l);
     n.normalize();
     // The tangent plane separates the point from the seed (the ellipsoid holds the seed and no
@@ -216,7 +224,7 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
           // caller holds the link where it is across it); only the segment stops it.
           plane = ShiftedPlane(sep, x, seed, shift, options.seed_tolerance, false, &clamped);
           plane.covers = false;
-          done = plane.c > plane.b;
+          done = plane.c >= plane.b;
         } else if (cuts_link && gap > 2.0 * options.seed_tolerance) {
           const double c = sep.dot(x);
           plane = Plane{sep, c, c - gap + std::min(options.seed_tolerance, 0.5 * gap)};
@@ -226,7 +234,8 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
       }
       if (cuts_link && !done) clamped = true;  // the link touches the point: its direction below
     }
-    if (!done && (!n.allFinite() || clamped || !(plane.c > plane.b))) {
+    // (At shift 0 the plane passes through the point, c == b: Liu's plane, kept.)
+    if (!done && (!n.allFinite() || clamped || !(plane.c >= plane.b))) {
       n = (box.axes * (l - ClosestOnSeed(l, half))).normalized();
       plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
     }
@@ -235,6 +244,14 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
     }
     ws->planes.push_back(plane);
     if (clamped) ++region->clamped_planes;
+    if (!plane.covers) continue;
+    for (std::size_t i = 0; i < remaining;) {  // drop the points behind the new plane
+      if (plane.n.dot(ws->world[ws->order[i].second]) >= plane.c) {
+        ws->order[i] = ws->order[--remaining];
+      } else {
+        ++i;
+      }
+    }
   }
   return true;
 }
@@ -341,8 +358,9 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
   for (int k = 0; k < n_points; ++k) {
     ws->world[k] = cloud.point(ws->indices[k]);
     ws->local[k] = box.ToLocal(ws->world[k]);
-    const double dist = (ws->local[k] - ClosestOnSeed(ws->local[k], half)).norm();
-    if (dist <= options.seed_tolerance) {
+    const double dist2 = (ws->local[k] - ClosestOnSeed(ws->local[k], half)).squaredNorm();
+    if (dist2 <= options.seed_tolerance * options.seed_tolerance) {
+      const double dist = std::sqrt(dist2);
       std::ostringstream msg;
       msg << "cloud point " << ws->indices[k] << " (" << ws->world[k].transpose()
           << ") is on the seed (distance " << dist << " <= seed_tolerance "
