@@ -69,7 +69,15 @@ void Run(ExperimentArgs a) {
 void Setup(CLI::App& top) {
   auto args = std::make_shared<ExperimentArgs>();
   CLI::App* cmd = top.add_subcommand("experiment", "The paper's protocols (Table I / Table II)");
-  cmd->add_option("--protocol", args->options.protocol, "forest | multifaceted")->capture_default_str();
+  cmd->add_option("--protocol", args->options.protocol, "forest | multifaceted | crossing | columns")
+      ->capture_default_str();
+  cmd->add_option("--densities", args->options.densities,
+                  "forest: cubes per m^2 (space or comma separated)")
+      ->delimiter(',')
+      ->capture_default_str();
+  cmd->add_option("--people", args->options.people, "crossing: numbers of people k")
+      ->delimiter(',')
+      ->capture_default_str();
   cmd->add_option("--reps", args->options.reps, "repetitions (per start-goal pair and density)")
       ->capture_default_str();
   cmd->add_option("--backends", args->backends, "comma-separated backend ids")->capture_default_str();

@@ -48,11 +48,16 @@ bool ControllerSettings::IsValid(std::string* why) const {
       {"tool_position_weight", tool_position_weight},
       {"tool_orientation_weight", tool_orientation_weight},
       {"control_weight", control_weight},
-      {"posture_weight", posture_weight}};
+      {"posture_weight", posture_weight},
+      {"stuck_progress", stuck_progress},
+      {"recovery_time", recovery_time},
+      {"backoff_distance", backoff_distance},
+      {"pocket_radius", pocket_radius}};
   for (const auto& [name, v] : nonneg) {
     if (!(v >= 0.0) || !std::isfinite(v))
       return Fail(why, std::string(name) + " must be finite and >= 0, got " + std::to_string(v));
   }
+  if (!(stuck_time > 0.0)) return Fail(why, "stuck_time must be > 0, got " + std::to_string(stuck_time));
   if (!(guide_resolution > 0.0))
     return Fail(why, "guide_resolution must be > 0, got " + std::to_string(guide_resolution));
   if (!(tool_guide_resolution > 0.0))

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "spatialchain/control/local_guide.h"
+#include "spatialchain/control/stuck_monitor.h"
 #include "spatialchain/control/tool_guide.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/spatial_chain.h"
@@ -124,6 +125,12 @@ struct SpatialChainController::Impl {
   };
   std::unordered_map<std::int64_t, SeenCell> seen;
   PointCloud guide_cloud;
+  // Stuck detection and recovery (settings.h): pockets the guide avoids (centre, time seen).
+  StuckMonitor monitor;
+  std::vector<std::pair<Eigen::Vector2d, double>> pockets;
+  double recover_until = -1e300;
+  Eigen::Vector2d backoff_target = Eigen::Vector2d::Zero();
+  bool last_moving = false;
   double base_radius = 0.0;  // of the base shapes about the base axis, in the floor plane
   double base_top = 0.0;     // highest point of the base shapes above the floor
   // This tick's link poses.
@@ -131,7 +138,11 @@ struct SpatialChainController::Impl {
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
 
   Impl(const RobotModel& r, const ControllerSettings& c, const PerceptionSettings& p)
-      : robot(r), settings(c), perception(p), builder(MakeRegionOptions(c, p)) {}
+      : robot(r), settings(c), perception(p), builder(MakeRegionOptions(c, p)),
+        monitor(StuckMonitorOptions{c.stuck_time, c.stuck_progress, 0.05}) {}
+  void AddPockets(double time, double res, double low, double high, int* count);
+  void WatchProgress(const Observation& obs, const Eigen::Vector2d& point,
+                     const Eigen::Vector2d& plain_carrot, ControlCommand* cmd);
 
   bool BuildRegions(const ChainConfiguration& measured, ControlCommand* cmd);
   void GuideBase(const Observation& obs, Eigen::Vector2d* carrot, ControlCommand* cmd,
@@ -214,6 +225,45 @@ void SpatialChainController::DoReset(const Task& task, const ChainConfiguration&
   m.seen.clear();
   m.guide = LocalGuideWorkspace{};
   m.tool_guide = ToolGuideWorkspace{};
+  m.monitor.Reset();
+  m.pockets.clear();
+  m.recover_until = -1e300;
+  m.last_moving = false;
+}
+
+// The tracked point's progress; at a stuck event (base tasks) the pocket ahead becomes an
+// obstacle of the guide and the base backs off along its own path for recovery_time.
+void SpatialChainController::Impl::WatchProgress(const Observation& obs,
+                                                 const Eigen::Vector2d& point,
+                                                 const Eigen::Vector2d& plain_carrot,
+                                                 ControlCommand* cmd) {
+  if (!monitor.Update(obs.time, tracker.progress(), point, last_moving)) return;
+  cmd->stuck = true;
+  if (!tracker.reference().empty() && settings.guide_distance > 0.0 &&
+      (plain_carrot - point).norm() > 1e-6) {
+    const Eigen::Vector2d ahead = (plain_carrot - point).normalized();
+    pockets.emplace_back(point + (settings.pocket_radius + 0.3) * ahead, obs.time);
+    recover_until = obs.time + settings.recovery_time;
+    backoff_target = monitor.BackAlongPath(settings.backoff_distance);
+  }
+}
+
+// Virtual obstacle points on the discs of the remembered pockets (base and arm heights).
+void SpatialChainController::Impl::AddPockets(double time, double res, double low, double high,
+                                              int* count) {
+  const int r = static_cast<int>(std::ceil(settings.pocket_radius / res));
+  for (const auto& [centre, seen_at] : pockets) {
+    if (time - seen_at > settings.guide_memory) continue;
+    for (int i = -r; i <= r; ++i) {
+      for (int j = -r; j <= r; ++j) {
+        const Eigen::Vector2d p = centre + res * Eigen::Vector2d(i, j);
+        if ((p - centre).norm() > settings.pocket_radius) continue;
+        if (*count + 2 > guide_cloud.cols()) guide_cloud.conservativeResize(3, 2 * (*count + 2));
+        guide_cloud.col((*count)++) = Eigen::Vector3d(p.x(), p.y(), low);
+        guide_cloud.col((*count)++) = Eigen::Vector3d(p.x(), p.y(), high);
+      }
+    }
+  }
 }
 
 // Regions around every shaped link's skeleton at the measured pose.
@@ -290,6 +340,7 @@ void SpatialChainController::Impl::GuideBase(const Observation& obs, Eigen::Vect
     if (cell.low >= since) guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.low_top - 1e-3);
     if (cell.high >= since) guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.high_top - 1e-3);
   }
+  AddPockets(obs.time, res, g.low_top - 1e-3, g.high_top - 1e-3, &count);
   guide_cloud.conservativeResize(3, count);
   const LocalGuideResult plan = PlanLocalGuide(guide_cloud, base, guide_goal, lookahead, g, &guide);
   if (plan.ok && (plan.carrot - base).norm() > 1e-6 && lookahead > 1e-6) {
@@ -342,7 +393,12 @@ void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Tas
     const TrackingTarget target = tracker.Next(Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0),
                                                  obs.stage, settings.guide_distance);
     Eigen::Vector2d carrot = *target.base_xy;
-    if (settings.guide_distance > 0.0 && target.base_guide_goal) {
+    const Eigen::Vector2d base(obs.measured.x, obs.measured.y);
+    WatchProgress(obs, base, carrot, cmd);
+    if (obs.time < recover_until) {
+      carrot = backoff_target;  // back off along the own path; the guide re-plans after
+      cmd->recovering = true;
+    } else if (settings.guide_distance > 0.0 && target.base_guide_goal) {
       GuideBase(obs, &carrot, cmd, *target.base_guide_goal);
     }
     cmd->carrot = carrot;
@@ -356,6 +412,7 @@ void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Tas
     const double ahead =
         settings.tool_guide ? std::max(settings.guide_distance, goal.lookahead) : 0.0;
     const TrackingTarget target = tracker.Next(tool.translation(), obs.stage, ahead);
+    WatchProgress(obs, tool.translation().head<2>(), tool.translation().head<2>(), cmd);
     PoseTarget t;
     t.pose = *target.tool_pose;
     if (settings.tool_guide && target.tool_guide_goal) {
@@ -515,6 +572,9 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
     s.timing = cmd.timing;
     s.cloud_points = cmd.cloud_points;
     s.unusable_regions = c.unusable_regions;
+    s.stuck = c.stuck;
+    s.recovering = c.recovering;
+    m.last_moving = false;
     s.timing.total_us = Us(t0, Clock::now());
     return s;
   };
@@ -558,6 +618,7 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   cmd.cost = res.cost;
   m.ApplySafeCommand(res, &cmd);
   m.KeepWarmStart(res);
+  m.last_moving = !cmd.stopped;
   cmd.timing.total_us = Us(t0, Clock::now());
   return cmd;
 }

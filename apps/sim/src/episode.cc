@@ -187,6 +187,8 @@ void EpisodeRun::Act(int step, const ControlCommand& cmd) {
     rec.iterations = cmd.iterations;
     rec.timing = cmd.timing;
     rec.overrun = cmd.overrun;
+    rec.stuck = cmd.stuck;
+    rec.recovering = cmd.recovering;
     rec.clipped = applied.velocity_clipped || applied.position_clipped;
     rec.clearance = clearance;
     rec.stage = stage_;
@@ -234,6 +236,11 @@ EpisodeResult EpisodeRun::Run() {
     r_.stops += cmd.stopped ? 1 : 0;
     r_.solve_failures += cmd.status != SolveStatus::kSolved ? 1 : 0;
     r_.overruns += cmd.overrun ? 1 : 0;
+    if (cmd.stuck) {
+      ++r_.stuck_events;
+      r_.stuck_time += sc_.controller.stuck_time;
+    }
+    if (cmd.recovering) r_.stuck_time += settings_.dt;
     step_ms_.push_back(cmd.timing.total_us * 1e-3);
     solve_ms_.push_back(cmd.timing.solve_us * 1e-3);
     Act(step, cmd);
@@ -271,6 +278,8 @@ void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path) {
                       {"stops", r.stops},
                       {"stages_reached", r.stages_reached},
                       {"overruns", r.overruns},
+                      {"stuck_events", r.stuck_events},
+                      {"stuck_time_s", r.stuck_time},
                       {"velocity_clips", r.velocity_clips},
                       {"position_clips", r.position_clips}};
   if (r.contact) {
@@ -293,7 +302,7 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
   const int nu = r.log.empty() ? 0 : static_cast<int>(r.log[0].u.size());
   for (int i = 0; i < nu; ++i) out << ",u" << i;
   out << ",stopped,scale,status,solver,iterations,step_us,solve_us,regions_us,perception_us,"
-         "overrun,clipped,clearance,stage,relaxed_links,cloud_points,clamped_planes,"
+         "overrun,clipped,stuck,recovering,clearance,stage,relaxed_links,cloud_points,clamped_planes,"
          "region_clearance,detour_deg\n";
   for (const auto& s : r.log) {
     out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", s.t, s.config.x, s.config.y, s.config.yaw);
@@ -302,10 +311,10 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
     std::string status = s.status;
     std::replace(status.begin(), status.end(), ',', ';');
     out << fmt::format(
-        ",{},{:.3f},\"{}\",{},{},{:.1f},{:.1f},{:.1f},{:.1f},{},{},{:.5f},{},{},{},{},{:.5f},{:.0f}\n",
+        ",{},{:.3f},\"{}\",{},{},{:.1f},{:.1f},{:.1f},{:.1f},{},{},{},{},{:.5f},{},{},{},{},{:.5f},{:.0f}\n",
         s.stopped ? 1 : 0, s.scale, status, s.solver_id, s.iterations, s.timing.total_us,
         s.timing.solve_us, s.timing.regions_us, s.timing.perception_us, s.overrun ? 1 : 0,
-        s.clipped ? 1 : 0, s.clearance, s.stage, s.relaxed_links, s.cloud_points,
+        s.clipped ? 1 : 0, s.stuck ? 1 : 0, s.recovering ? 1 : 0, s.clearance, s.stage, s.relaxed_links, s.cloud_points,
         s.clamped_planes, s.region_clearance, s.detour_deg);
   }
 }
@@ -314,10 +323,10 @@ std::string FormatEpisodeSummary(const EpisodeResult& r) {
   return fmt::format(
       "scenario {} with {} ({}): {}\n  success {}  contact {}  time {:.2f} s  path length {:.2f} m\n"
       "  min clearance {:.3f} m  step p50 {:.2f} ms  p99 {:.2f} ms  (solve p50 {:.2f} ms)\n"
-      "  steps {}  solve failures {}  stops {}  stages reached {}\n",
+      "  steps {}  solve failures {}  stops {}  stages reached {}  overruns {}  stuck events {}\n",
       r.scenario, r.controller, r.backend, r.termination, r.success ? "yes" : "no", r.contact ? "YES" : "no",
       r.time, r.path_length, r.min_clearance, r.step_p50_ms, r.step_p99_ms, r.solve_p50_ms, r.steps,
-      r.solve_failures, r.stops, r.stages_reached);
+      r.solve_failures, r.stops, r.stages_reached, r.overruns, r.stuck_events);
 }
 
 }  // namespace spatialchain

@@ -53,6 +53,40 @@ std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
     }
     return jobs;
   }
+  if (o.protocol == "crossing") {
+    // The row's "density" column holds the number of people k.
+    for (std::size_t k = 0; k < o.people.size(); ++k) {
+      for (int rep = 0; rep < o.reps; ++rep) {
+        Job j;
+        j.row.protocol = o.protocol;
+        j.row.density = o.people[k];
+        j.row.rep = rep;
+        j.row.seed = static_cast<unsigned>(o.seed_base + 10000 * k + rep);
+        j.scenario = LoadScenario(ScenarioFile(o, "crossing.yaml"), j.row.seed);
+        if (!j.scenario.crossing) throw std::invalid_argument("crossing.yaml has no world.crossing");
+        j.scenario.crossing->people = o.people[k];
+        RegenerateCrossing(&j.scenario);
+        jobs.push_back(std::move(j));
+      }
+    }
+    return jobs;
+  }
+  if (o.protocol == "columns") {
+    for (int rep = 0; rep < o.reps; ++rep) {
+      for (std::size_t p = 0; p < ForestStartGoalPairs().size(); ++p) {
+        Job j;
+        j.row.protocol = o.protocol;
+        j.row.pair = static_cast<int>(p);
+        j.row.rep = rep;
+        j.row.seed = static_cast<unsigned>(o.seed_base + 1000 * p + rep);
+        j.scenario = LoadScenario(ScenarioFile(o, "forest_columns.yaml"), j.row.seed);
+        SetForestEpisode(&j.scenario, 0.0, static_cast<int>(p));
+        j.row.density = j.scenario.forest->density;
+        jobs.push_back(std::move(j));
+      }
+    }
+    return jobs;
+  }
   const std::string file = ScenarioFile(o, "multifaceted.yaml");
   for (int rep = 0; rep < o.reps; ++rep) {
     Job j;
@@ -90,8 +124,14 @@ bool ExperimentOptions::IsValid(std::string* why) const {
     if (why) *why = m;
     return false;
   };
-  if (protocol != "forest" && protocol != "multifaceted") {
-    return fail("protocol must be forest or multifaceted, got '" + protocol + "'");
+  if (protocol != "forest" && protocol != "multifaceted" && protocol != "crossing" &&
+      protocol != "columns") {
+    return fail("protocol must be forest, multifaceted, crossing or columns, got '" + protocol +
+                "'");
+  }
+  if (protocol == "crossing" && people.empty()) return fail("crossing: no people counts");
+  for (int k : people) {
+    if (k < 0 || k > 1000) return fail("crossing: people must be in 0..1000, got " + std::to_string(k));
   }
   if (reps < 1) return fail("reps must be >= 1");
   if (jobs < 1) return fail("jobs must be >= 1");
@@ -208,8 +248,10 @@ void WriteEpisodesCsv(const ExperimentReport& report, const std::string& path) {
 std::string ExperimentMarkdown(const ExperimentReport& report) {
   std::string md;
   if (report.rows.empty()) return md;
-  const bool forest = report.rows.front().protocol == "forest";
-  md += forest ? "| Algorithm | Density | Success Rate | Contacts | Path Length [m] | Real-time | "
+  const std::string& protocol = report.rows.front().protocol;
+  const bool forest = protocol == "forest" || protocol == "columns" || protocol == "crossing";
+  md += forest ? std::string("| Algorithm | ") + (protocol == "crossing" ? "People" : "Density") +
+                     " | Success Rate | Contacts | Path Length [m] | Real-time | "
                  "Step p50 [ms] | Step p99 [ms] |\n|---|---|---|---|---|---|---|---|\n"
                : "| Algorithm | Success Rate | Contacts | Path Length [m] | Real-time | Step p50 [ms] "
                  "| Step p99 [ms] |\n|---|---|---|---|---|---|---|\n";
@@ -227,6 +269,7 @@ std::string ExperimentMarkdown(const ExperimentReport& report) {
                         r.step_p50_ms, r.step_p99_ms);
     }
   }
+  if (protocol == "crossing" || protocol == "columns") return md;
   md += forest ? "\nPaper (Table I): RRT 1 / 23.61 m, SLQ-MPC 0.9 / 28.16 m, Coupled-MPC 0.6 / "
                  "28.33 m, NEO n.a., ours 0.9 / 26.24 m.\n"
                : "\nPaper (Table II): RRT 1 / 11.25 m, SLQ-MPC 0.8 / 5.8 m, Coupled-MPC 0.6 / 7.21 m, "

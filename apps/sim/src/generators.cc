@@ -246,4 +246,57 @@ std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> ForestStartGoalPairs() 
           {Eigen::Vector2d(0.5, 9.0), Eigen::Vector2d(19.5, 1.0)}};
 }
 
+bool CrossingGenerator::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& w) {
+    if (why) *why = w;
+    return false;
+  };
+  if (people < 0 || people > 1000) return fail("people: expected 0..1000, got " + std::to_string(people));
+  if (cubes < 0 || cubes > 10000) return fail("cubes: expected 0..10000, got " + std::to_string(cubes));
+  if (!(length >= 3.0 && length <= 1000.0)) return fail("length: expected 3..1000 m");
+  if (!(min_speed > 0.0 && max_speed >= min_speed && max_speed < 10.0))
+    return fail("max_speed: expected 0 < min_speed <= max_speed < 10");
+  if (!(nominal_speed > 0.0)) return fail("nominal_speed: expected > 0");
+  if (!(timing_jitter >= 0.0)) return fail("timing_jitter: expected >= 0");
+  if (!((person_size.array() > 0).all())) return fail("person_size: expected > 0");
+  if (!(cube > 0.0) || !(arm_z.x() <= arm_z.y()) || !(lateral >= 0.0))
+    return fail("cube: expected a positive edge, arm_z lo <= hi, lateral >= 0");
+  return true;
+}
+
+std::vector<WorldBox> GenerateCrossing(const CrossingGenerator& g, const Eigen::Vector2d& start) {
+  std::string why;
+  if (!g.IsValid(&why)) throw std::invalid_argument("crossing: " + why);
+  std::mt19937 rng(g.seed);
+  auto uniform = [&](double lo, double hi) {
+    return std::uniform_real_distribution<double>(lo, hi)(rng);
+  };
+  std::vector<WorldBox> out;
+  for (int i = 0; i < g.people; ++i) {
+    const double x = uniform(2.0, g.length - 1.0);
+    const double side = uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
+    const double speed = uniform(g.min_speed, g.max_speed);
+    // They would meet the base at time x / nominal_speed, give or take the jitter; a person
+    // starts at least 1.5 m off the way.
+    const double meet = std::max(0.0, x / g.nominal_speed + uniform(-g.timing_jitter, g.timing_jitter));
+    const double offset = std::max(1.5, speed * meet);
+    WorldBox b;
+    b.half_extents = 0.5 * g.person_size;
+    b.center = Eigen::Vector3d(start.x() + x, start.y() + side * offset, b.half_extents.z());
+    b.velocity = Eigen::Vector3d(0.0, -side * speed, 0.0);
+    b.label = "person_" + std::to_string(i + 1);
+    out.push_back(b);
+  }
+  for (int i = 0; i < g.cubes; ++i) {
+    WorldBox b;
+    b.half_extents = Eigen::Vector3d::Constant(0.5 * g.cube);
+    b.center = Eigen::Vector3d(start.x() + uniform(1.0 + g.cube, g.length - 1.0 - g.cube),
+                               start.y() + uniform(-g.lateral, g.lateral),
+                               uniform(g.arm_z.x(), g.arm_z.y()));
+    b.label = "cube_" + std::to_string(i + 1);
+    out.push_back(b);
+  }
+  return out;
+}
+
 }  // namespace spatialchain

@@ -25,6 +25,11 @@
 //       mode: floating | columns
 //       keep_out: D                     # no cube centre within D (xy) of start or goal
 //       seed: UINT
+//     crossing:                         # people crossing the base's way (+x from the start)
+//       people: K                       # 0..1000 boxes of person_size [x, y, z]
+//       length, min_speed, max_speed, nominal_speed, timing_jitter: X   # m, m/s, s
+//       cubes: N                        # static floating cubes (edge `cube`) at z in arm_z
+//       cube: EDGE, arm_z: [lo, hi], lateral: D, seed: UINT
 //     multifaceted:                     # floating bar + three-layer bookcase (paper Table II);
 //       jitter: J                       # generates task.targets and task.reference
 //       seed: UINT
@@ -48,7 +53,12 @@
 //         orientation_tolerance: RAD    # > 0
 //     lookahead: D                      # carrot distance along the reference, > 0
 //     time_limit: T                     # > 0
-//   perception: {radius: R, resolution: D}                     # both > 0
+//   perception:
+//     radius: R, resolution: D          # both > 0 (what the controller assumes)
+//     max_obstacle_speed: V             # bound on obstacle speed [m/s], >= 0
+//     sensor: ideal | lidar | depth_camera | {kind, link, origin: {xyz, rpy}, range,
+//              horizontal_fov, horizontal_resolution, vertical_fov, vertical_resolution,
+//              width, height, camera_fov, range_noise, dropout, seed}
 //   controller:
 //     dt: T                             # > 0
 //     backend: alddp | ipopt | ipopt-ss | ceres | nlopt
@@ -68,6 +78,11 @@
 //     tool_guide_resolution: D          # its grid cell [m], > 0
 //     tool_guide_inflation, tool_guide_margin: D   # clearance kept, grid box margin, >= 0 [m]
 //     max_iterations: N                 # >= 1
+//     recovery_fraction: F              # share of lost clearance won back per tick, [0, 1]
+//     stuck_time, stuck_progress, recovery_time, backoff_distance, pocket_radius: X
+//                                       # stuck detection and recovery (settings.h)
+//     enforce_period: B, period_reserve: T   # solves limited to the rest of the period
+//     id: spatial-chain | ...           # controller registry id
 //     base_weight, tool_position_weight, tool_orientation_weight, control_weight,
 //     posture_weight: W                 # >= 0
 //   simulation:
@@ -385,9 +400,39 @@ MultifacetedGenerator ParseMultifaceted(const Reader& r, const YAML::Node& n) {
   return g;
 }
 
+CrossingGenerator ParseCrossing(const Reader& r, const YAML::Node& n) {
+  const std::string p = "world.crossing";
+  r.Keys(n, p,
+         {"people", "length", "person_size", "min_speed", "max_speed", "nominal_speed",
+          "timing_jitter", "cubes", "cube", "arm_z", "lateral", "seed"});
+  CrossingGenerator g;
+  if (n["people"]) g.people = static_cast<int>(r.Integer(n["people"], p + ".people", 0, 1000));
+  if (n["cubes"]) g.cubes = static_cast<int>(r.Integer(n["cubes"], p + ".cubes", 0, 10000));
+  const std::pair<const char*, double*> positive[] = {{"length", &g.length},
+                                                      {"min_speed", &g.min_speed},
+                                                      {"max_speed", &g.max_speed},
+                                                      {"nominal_speed", &g.nominal_speed},
+                                                      {"cube", &g.cube}};
+  for (const auto& [key, value] : positive) {
+    if (n[key]) *value = r.Positive(n[key], Child(p, key));
+  }
+  if (n["timing_jitter"]) g.timing_jitter = r.NonNegative(n["timing_jitter"], p + ".timing_jitter");
+  if (n["lateral"]) g.lateral = r.NonNegative(n["lateral"], p + ".lateral");
+  if (n["person_size"]) g.person_size = r.Vector3(n["person_size"], p + ".person_size");
+  if (n["arm_z"]) g.arm_z = r.Vector2(n["arm_z"], p + ".arm_z");
+  if (n["seed"]) g.seed = r.Seed(n["seed"], p + ".seed");
+  std::string why;
+  if (!g.IsValid(&why)) {
+    const std::string field = why.substr(0, why.find(':'));
+    r.Fail(n[field] ? n[field] : n, p + "." + field, why.substr(why.find(':') + 2));
+  }
+  return g;
+}
+
 void ParseWorld(const Reader& r, const YAML::Node& n, Scenario* sc) {
   if (!n) return;
-  r.Keys(n, "world", {"obstacles", "forest", "multifaceted"});
+  r.Keys(n, "world", {"obstacles", "forest", "multifaceted", "crossing"});
+  if (n["crossing"]) sc->crossing = ParseCrossing(r, n["crossing"]);
   if (const YAML::Node obs = n["obstacles"]) {
     if (!obs.IsSequence()) {
       r.Fail(obs, "world.obstacles", "expected a list of boxes, got " + Describe(obs));
@@ -594,7 +639,16 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
           "tool_guide", "tool_guide_resolution", "tool_guide_inflation", "tool_guide_margin",
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
           "tool_orientation_weight", "control_weight", "posture_weight", "enforce_period",
-          "period_reserve", "recovery_fraction"});
+          "period_reserve", "recovery_fraction", "stuck_time", "stuck_progress",
+          "recovery_time", "backoff_distance", "pocket_radius"});
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"stuck_progress", &s->stuck_progress},
+        {"recovery_time", &s->recovery_time},
+        {"backoff_distance", &s->backoff_distance},
+        {"pocket_radius", &s->pocket_radius}}) {
+    if (n[key]) *value = r.NonNegative(n[key], Child(p, key));
+  }
+  if (n["stuck_time"]) s->stuck_time = r.Positive(n["stuck_time"], p + ".stuck_time");
   if (n["recovery_fraction"]) {
     s->recovery_fraction = r.NonNegative(n["recovery_fraction"], p + ".recovery_fraction");
     if (s->recovery_fraction > 1.0) r.Fail(n["recovery_fraction"], p + ".recovery_fraction", "expected a value in [0, 1]");
@@ -716,6 +770,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source,
   if (seed_override) {
     if (sc.forest) sc.forest->seed = *seed_override;
     if (sc.multifaceted) sc.multifaceted->seed = *seed_override;
+    if (sc.crossing) sc.crossing->seed = *seed_override;
     sc.simulation.seed = *seed_override;
     sc.sensor.seed = *seed_override;
   }
@@ -728,6 +783,10 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source,
     }
     if (sc.multifaceted) {
       const std::vector<WorldBox> boxes = GenerateMultifaceted(*sc.multifaceted, &sc.task);
+      sc.obstacles.insert(sc.obstacles.end(), boxes.begin(), boxes.end());
+    }
+    if (sc.crossing) {
+      const std::vector<WorldBox> boxes = GenerateCrossing(*sc.crossing, sc.task.start_base.head<2>());
       sc.obstacles.insert(sc.obstacles.end(), boxes.begin(), boxes.end());
     }
   } catch (const std::invalid_argument& e) {
@@ -801,6 +860,19 @@ Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_over
   std::stringstream text;
   text << in.rdbuf();
   return ParseScenario(text.str(), path, seed_override);
+}
+
+void RegenerateCrossing(Scenario* sc) {
+  if (!sc->crossing) throw std::invalid_argument(sc->source + ": no world.crossing generator");
+  // The crossing boxes were appended last when the scenario was loaded.
+  std::size_t keep = sc->obstacles.size();
+  while (keep > 0 && (sc->obstacles[keep - 1].label.rfind("person_", 0) == 0 ||
+                      sc->obstacles[keep - 1].label.rfind("cube_", 0) == 0)) {
+    --keep;
+  }
+  sc->obstacles.resize(keep);
+  const std::vector<WorldBox> boxes = GenerateCrossing(*sc->crossing, sc->task.start_base.head<2>());
+  sc->obstacles.insert(sc->obstacles.end(), boxes.begin(), boxes.end());
 }
 
 }  // namespace spatialchain

@@ -48,6 +48,8 @@ struct ControlCommand {
   double max_violation = 0.0;  // of the solved problem
   double cost = 0.0;
   bool overrun = false;  // the step took longer than the control period
+  bool stuck = false;    // the controller finds itself stuck (no progress) at this tick
+  bool recovering = false;  // it is carrying out a recovery manoeuvre
   StepTiming timing;
   int cloud_points = 0;
   // Diagnostics of the spatial-chain controller (zero for others).

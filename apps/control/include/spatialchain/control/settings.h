@@ -55,6 +55,15 @@ struct ControllerSettings {
   double tool_guide_inflation = 0.1;    // clearance the plan keeps from perceived points [m]
   double tool_guide_margin = 0.5;       // grid box beyond tool and goal [m]
   int max_iterations = 100;
+  // Stuck detection (every task): progress along the reference below stuck_progress [m] for
+  // stuck_time [s] while commands are not stops. Recovery (base tasks): the pocket ahead of
+  // the base becomes an obstacle of the guide (radius pocket_radius [m], for guide_memory),
+  // and the base backs off backoff_distance [m] along its own path for recovery_time [s].
+  double stuck_time = 4.0;
+  double stuck_progress = 0.1;
+  double recovery_time = 3.0;
+  double backoff_distance = 1.0;
+  double pocket_radius = 0.4;
   // Periods between computing a command and its taking effect (the robot's known actuation
   // latency; the scenario sets it from simulation.delay_steps).
   int command_delay_steps = 0;

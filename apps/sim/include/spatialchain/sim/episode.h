@@ -35,6 +35,7 @@ struct StepRecord {
   int iterations = 0;
   StepTiming timing;
   bool overrun = false;    // the control step took longer than the period
+  bool stuck = false, recovering = false;
   bool clipped = false;    // the plant clipped the applied command (velocity or position)
   double clearance = 0.0;  // ground-truth minimum over the period
   int stage = 0;           // index of the current task target / goal
@@ -56,6 +57,8 @@ struct EpisodeResult {
   double step_p50_ms = 0.0, step_p99_ms = 0.0, solve_p50_ms = 0.0;
   int steps = 0, solve_failures = 0, stops = 0, stages_reached = 0;
   int overruns = 0;                           // control steps longer than the period
+  int stuck_events = 0;        // the controller found itself stuck (ControlCommand::stuck)
+  double stuck_time = 0.0;     // [s] in stuck windows and recovery manoeuvres
   int velocity_clips = 0, position_clips = 0;  // plant clips of the applied command
   std::string contact_body, contact_obstacle, contact_kind;
   double contact_time = 0.0;

@@ -11,7 +11,7 @@
 namespace spatialchain {
 
 struct ExperimentOptions {
-  std::string protocol = "forest";  // forest | multifaceted
+  std::string protocol = "forest";  // forest | multifaceted | crossing | columns
   int reps = 20;
   std::vector<std::string> controllers = {"spatial-chain"};
   std::vector<std::string> backends = {"alddp"};
@@ -21,6 +21,7 @@ struct ExperimentOptions {
   int jobs = 1;                     // episodes in parallel
   std::string scenario_dir;         // empty: data/scenarios
   std::vector<double> densities = {0.4, 0.7};  // forest only
+  std::vector<int> people = {3, 5};            // crossing only
   int max_steps = -1;               // per episode (< 0: the scenario's time limit)
   bool keep_step_logs = false;      // keep every episode's step log in the report (tests)
   bool IsValid(std::string* why) const;

@@ -33,6 +33,7 @@ struct Scenario {
   std::vector<WorldBox> obstacles;  // explicit + generated
   std::optional<ForestGenerator> forest;
   std::optional<MultifacetedGenerator> multifaceted;
+  std::optional<CrossingGenerator> crossing;
   Task task;
   PerceptionSettings perception;  // what the controller assumes (radius, resolution)
   SensorSettings sensor;          // what the simulator's sensor does
@@ -60,5 +61,9 @@ void SetBaseStartGoal(Scenario* scenario, const Eigen::Vector3d& start_base,
 // facing the goal; −1 keeps the task's), explicit obstacles stay. Throws std::invalid_argument when the scenario has
 // no forest generator or `pair` is out of range.
 void SetForestEpisode(Scenario* scenario, double density, int pair);
+
+// Regenerates the crossing people and cubes after a change of scenario->crossing (they are the
+// tail of the obstacles). Throws std::invalid_argument without a crossing generator.
+void RegenerateCrossing(Scenario* scenario);
 
 }  // namespace spatialchain

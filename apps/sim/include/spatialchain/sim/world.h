@@ -50,9 +50,32 @@ struct MultifacetedGenerator {
   bool IsValid(std::string* why) const;
 };
 
+// People crossing the base's way (issue "moving obstacles"): the base drives `length` m along
+// +x from the start; `people` boxes of `person_size` cross the x axis at random x in
+// [2, length − 1] m, from random sides, at random speeds in [min_speed, max_speed] (below the
+// base's), timed to meet the base ± `timing_jitter` s (the base at `nominal_speed`); `cubes`
+// static floating cubes at arm height (z ∈ arm_z) within ±lateral of the way, none within
+// 1 m of start or goal.
+struct CrossingGenerator {
+  int people = 3;
+  double length = 12.0;
+  Eigen::Vector3d person_size = Eigen::Vector3d(0.45, 0.45, 1.6);
+  double min_speed = 0.15, max_speed = 0.4;
+  double nominal_speed = 0.45;
+  double timing_jitter = 2.0;
+  int cubes = 4;
+  double cube = 0.2;
+  Eigen::Vector2d arm_z = Eigen::Vector2d(0.8, 1.4);
+  double lateral = 1.0;
+  unsigned seed = 1;
+  bool IsValid(std::string* why) const;
+};
+
 // The generators (deterministic for a given seed).
 std::vector<WorldBox> GenerateForest(const ForestGenerator& g, const Eigen::Vector2d& start,
                                      const Eigen::Vector2d& goal);
+// The crossing people and cubes for a base starting at `start` (x, y; driving along +x).
+std::vector<WorldBox> GenerateCrossing(const CrossingGenerator& g, const Eigen::Vector2d& start);
 // Fills obstacles and the tool targets/reference of `task` for the multifaceted protocol.
 std::vector<WorldBox> GenerateMultifaceted(const MultifacetedGenerator& g, Task* task);
 
