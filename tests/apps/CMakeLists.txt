@@ -32,3 +32,4 @@ if(TARGET spatialchain)
   set_tests_properties(cli_simulate_pair_without_forest_message PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "no world\\.forest generator")
 endif()
+sc_add_test(test_rrt SOURCES test_rrt.cc LIBS sc_apps)

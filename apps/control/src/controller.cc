@@ -4,6 +4,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "spatialchain/control/rrt_controller.h"
 #include "spatialchain/control/spatial_chain_controller.h"
 
 namespace spatialchain {
@@ -12,6 +13,10 @@ Controller::Controller(const RobotModel& robot, double dt) : robot_(robot), dt_(
   if (!(dt > 0.0)) throw std::invalid_argument("controller: dt must be > 0, got " + std::to_string(dt));
 }
 Controller::~Controller() = default;
+
+bool Controller::wants_prior_map() const { return false; }
+void Controller::SetPriorMap(const PriorMap&) {}
+PlanningReport Controller::planning() const { return {}; }
 
 void Controller::Reset(const Task& task, const ChainConfiguration& start) {
   start.Validate(robot_);
@@ -59,6 +64,10 @@ struct Registry {
     factories[SpatialChainController::kId] = [](const RobotModel& r, const ControllerSettings& s,
                                                 const PerceptionSettings& p) {
       return std::make_unique<SpatialChainController>(r, s, p);
+    };
+    factories[RrtController::kId] = [](const RobotModel& r, const ControllerSettings& s,
+                                       const PerceptionSettings&) {
+      return std::make_unique<RrtController>(r, s.dt, RrtOptions{});
     };
   }
 };

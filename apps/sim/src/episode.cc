@@ -58,6 +58,17 @@ PlantSettings MakePlantSettings(const SimulationSettings& s) {
   return p;
 }
 
+// The full map an offline controller may ask for: the static obstacles (moving ones are not
+// known in advance).
+PriorMap StaticMap(const std::vector<WorldBox>& obstacles) {
+  PriorMap map;
+  for (const auto& o : obstacles) {
+    if (!o.velocity.isZero()) continue;
+    map.boxes.push_back(PriorBox{o.center, o.half_extents, o.yaw, o.label});
+  }
+  return map;
+}
+
 // The state of one running episode; each phase of a tick is one method.
 class EpisodeRun {
  public:
@@ -81,7 +92,11 @@ class EpisodeRun {
       throw std::invalid_argument(sc.source + ": the start pose is in collision (" + start.body +
                                   " touches obstacle '" + start.obstacle + "')");
     }
+    if (controller_->wants_prior_map()) controller_->SetPriorMap(StaticMap(sc.obstacles));
     controller_->Reset(sc.task, config_);
+    const PlanningReport plan = controller_->planning();
+    r_.planning_ms = plan.ms;
+    if (!plan.success) r_.termination = plan.reason;  // the controller stops from here on
     r_.scenario = sc.name;
     r_.controller = controller_->id();
     r_.backend = settings_.backend;
@@ -266,6 +281,7 @@ void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path) {
                       {"step_p50_ms", r.step_p50_ms},
                       {"step_p99_ms", r.step_p99_ms},
                       {"solve_p50_ms", r.solve_p50_ms},
+                      {"planning_ms", r.planning_ms},
                       {"steps", r.steps},
                       {"solve_failures", r.solve_failures},
                       {"stops", r.stops},

@@ -192,16 +192,18 @@ void WriteEpisodesCsv(const ExperimentReport& report, const std::string& path) {
   std::ofstream out(path);
   if (!out) throw std::runtime_error(path + ": cannot write");
   out << "protocol,controller,backend,density,pair,rep,seed,success,contact,time_s,path_length_m,"
-         "min_clearance_m,step_p50_ms,step_p99_ms,solve_failures,stops,stages_reached,termination,error\n";
+         "min_clearance_m,step_p50_ms,step_p99_ms,solve_failures,stops,stages_reached,termination,error,"
+         "planning_ms\n";
   for (const auto& e : report.episodes) {
     const EpisodeResult& r = e.result;
     std::string term = r.termination, err = e.error;
     std::replace(term.begin(), term.end(), ',', ';');
     std::replace(err.begin(), err.end(), ',', ';');
-    out << fmt::format("{},{},{},{},{},{},{},{},{},{:.2f},{:.3f},{:.4f},{:.3f},{:.3f},{},{},{},\"{}\",\"{}\"\n",
+    out << fmt::format("{},{},{},{},{},{},{},{},{},{:.2f},{:.3f},{:.4f},{:.3f},{:.3f},{},{},{},\"{}\",\"{}\",{:.1f}\n",
                        e.protocol, e.controller, e.backend, e.density, e.pair, e.rep, e.seed, r.success ? 1 : 0,
                        r.contact ? 1 : 0, r.time, r.path_length, r.min_clearance, r.step_p50_ms,
-                       r.step_p99_ms, r.solve_failures, r.stops, r.stages_reached, term, err);
+                       r.step_p99_ms, r.solve_failures, r.stops, r.stages_reached, term, err,
+                       r.planning_ms);
   }
 }
 

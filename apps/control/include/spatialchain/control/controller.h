@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include "spatialchain/control/prior_map.h"
 #include "spatialchain/control/settings.h"
 #include "spatialchain/control/task.h"
 #include "spatialchain/formulation/robot_model.h"
@@ -60,6 +61,15 @@ struct ControlCommand {
   double region_clearance = 0.0;  // min over links of the regions' guaranteed clearance [m]
 };
 
+// Offline planning done at Reset by a planning controller (RRT): its wall time and outcome.
+// Planning is not a control step: it is reported apart from the step times.
+struct PlanningReport {
+  bool planned = false;  // the controller planned at all
+  bool success = true;
+  double ms = 0.0;
+  std::string reason;  // why the plan failed ("plan_fail: ...")
+};
+
 class Controller {
  public:
   virtual ~Controller();
@@ -73,6 +83,13 @@ class Controller {
   // a numerical failure or an exception inside the method is a stop, never a throw.
   ControlCommand Step(const Observation& observation);
   const Task& task() const { return task_; }
+
+  // Offline controllers get the full map before Reset (the paper's RRT setting). Defaults: no
+  // map wanted, SetPriorMap ignores it.
+  virtual bool wants_prior_map() const;
+  virtual void SetPriorMap(const PriorMap& map);
+  // The planning of the last Reset (default: nothing planned).
+  virtual PlanningReport planning() const;
 
  protected:
   Controller(const RobotModel& robot, double dt);

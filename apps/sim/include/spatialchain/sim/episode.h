@@ -54,6 +54,8 @@ struct EpisodeResult {
   double path_length = 0.0;  // base path (base goal) or tool path (tool targets)
   double min_clearance = 0.0;
   double step_p50_ms = 0.0, step_p99_ms = 0.0, solve_p50_ms = 0.0;
+  // Offline planning at Reset (planning controllers; wall time, not a control step).
+  double planning_ms = 0.0;
   int steps = 0, solve_failures = 0, stops = 0, stages_reached = 0;
   int overruns = 0;                           // control steps longer than the period
   int velocity_clips = 0, position_clips = 0;  // plant clips of the applied command
