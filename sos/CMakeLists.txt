@@ -2,7 +2,10 @@
 # collision constraints. Sees sc_formulation (shapes, the ocp API); not regions/ or solvers/.
 find_library(CSDP_LIBRARY NAMES sdp REQUIRED)
 find_path(CSDP_INCLUDE_DIR csdp/declarations.h REQUIRED)
-find_library(DSDP_LIBRARY NAMES dsdp REQUIRED)
+# DSDP exports dAlloc, dFree and dDot, as does ODE (loaded with OMPL by sc_control): whichever
+# comes first in the process would serve both (ODE's exit-time destructor crashed in DSDP's
+# dFree). The static archive with its symbols hidden keeps DSDP's to itself.
+find_library(DSDP_ARCHIVE NAMES libdsdp.a dsdp REQUIRED)
 find_path(DSDP_INCLUDE_DIR dsdp5.h PATH_SUFFIXES dsdp REQUIRED)
 find_package(LAPACK REQUIRED)
 find_package(BLAS REQUIRED)
@@ -21,5 +24,8 @@ target_include_directories(sc_sos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${CSDP_INCLUDE_DIR}
                                           ${DSDP_INCLUDE_DIR})
 target_link_libraries(sc_sos PUBLIC sc_formulation
-                             PRIVATE ${CSDP_LIBRARY} ${DSDP_LIBRARY} LAPACK::LAPACK BLAS::BLAS m
+                             PRIVATE ${CSDP_LIBRARY} ${DSDP_ARCHIVE} LAPACK::LAPACK BLAS::BLAS m
                                      spatialchain_warnings)
+if(DSDP_ARCHIVE MATCHES "\\.a$")
+  target_link_options(sc_sos INTERFACE "LINKER:--exclude-libs,libdsdp.a")
+endif()

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include "spatialchain/control/rrt_controller.h"
@@ -201,6 +202,7 @@ TEST(RrtIk, StageSolutionsReachThePoseAndAreCollisionFree) {
 TEST(RrtController, TracksAFreeSpaceStagePlanWithin1cm) {
   Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
   sc.obstacles.clear();  // free space: the stages' IK goals and the straight plans between them
+  sc.simulation.command_noise = 0.01;  // the feedback has something to correct
   double error = -1.0;
   const EpisodeResult r = RunWith(sc, "rrt-test", &error);
   EXPECT_TRUE(r.success) << r.termination;
@@ -209,6 +211,8 @@ TEST(RrtController, TracksAFreeSpaceStagePlanWithin1cm) {
   ASSERT_GE(error, 0.0);
   EXPECT_LE(error, 0.01);
   EXPECT_EQ(r.velocity_clips, 0);
+  RecordProperty("tracking_error", fmt::format("{:.3g}", error));
+  RecordProperty("episode_time", std::to_string(r.time));
 }
 
 TEST(RrtController, AnUnplannableTaskIsLoggedAsPlanFailAndTheRobotStops) {
@@ -247,19 +251,27 @@ TEST(RrtRegression, ForestPair0Density07) {
   // The experiment's seed of (density 0.7, pair 0, rep 0).
   Scenario sc = LoadScenario(kScenarios + "forest_d07.yaml", 10001u);
   SetForestEpisode(&sc, 0.7, 0);
-  const EpisodeResult r = RunWith(sc, "rrt-test", nullptr);
+  double error = -1.0;
+  const EpisodeResult r = RunWith(sc, "rrt-test", &error);
   EXPECT_TRUE(r.success) << r.termination;
   EXPECT_FALSE(r.contact) << r.contact_body << " / " << r.contact_obstacle;
-  EXPECT_GE(r.min_clearance, 0.0);
+  EXPECT_LE(error, 0.01);
+  RecordProperty("tracking_error", fmt::format("{:.3g}", error));
+  RecordProperty("min_clearance", std::to_string(r.min_clearance));
   RecordProperty("planning_ms", std::to_string(r.planning_ms));
   RecordProperty("path_length", std::to_string(r.path_length));
 }
 
 TEST(RrtRegression, MultifacetedSeed1) {
   const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml", 1u);
-  const EpisodeResult r = RunWith(sc, "rrt-test", nullptr);
+  double error = -1.0;
+  const EpisodeResult r = RunWith(sc, "rrt-test", &error);
   EXPECT_FALSE(r.contact) << r.contact_body << " / " << r.contact_obstacle;
   EXPECT_TRUE(r.success) << r.termination;
+  EXPECT_LE(error, 0.01);
+  RecordProperty("tracking_error", fmt::format("{:.3g}", error));
+  RecordProperty("min_clearance", std::to_string(r.min_clearance));
+  RecordProperty("path_length", std::to_string(r.path_length));
   RecordProperty("planning_ms", std::to_string(r.planning_ms));
 }
 
