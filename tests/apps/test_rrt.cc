@@ -30,7 +30,8 @@ RobotModel Robot(const Scenario& sc) {
 
 PriorMap MapOf(const std::vector<WorldBox>& boxes) {
   PriorMap map;
-  for (const auto& b : boxes) map.boxes.push_back(PriorBox{b.center, b.half_extents, b.yaw, b.label});
+  for (const auto& b : boxes)
+    map.boxes.push_back(PriorBox{b.center, b.half_extents, b.yaw, b.label});
   return map;
 }
 
@@ -54,14 +55,14 @@ ChainConfiguration RandomConfig(const RobotModel& robot, const Eigen::Vector2d& 
 void RegisterTestControllers() {
   static const bool done = [] {
     auto add = [](const std::string& id, double budget, int attempts, double simplify) {
-      RegisterController(id, [=](const RobotModel& r, const ControllerSettings& s,
-                                 const PerceptionSettings&) {
-        RrtOptions o;
-        o.planner.time_budget = budget;
-        o.planner.attempts = attempts;
-        o.planner.simplify_time = simplify;
-        return std::make_unique<RrtController>(r, s.dt, o);
-      });
+      RegisterController(
+          id, [=](const RobotModel& r, const ControllerSettings& s, const PerceptionSettings&) {
+            RrtOptions o;
+            o.planner.time_budget = budget;
+            o.planner.attempts = attempts;
+            o.planner.simplify_time = simplify;
+            return std::make_unique<RrtController>(r, s.dt, o);
+          });
     };
     add("rrt-test", 20.0, 1, 1.0);
     add("rrt-tiny", 0.3, 1, 0.0);

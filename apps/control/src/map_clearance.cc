@@ -92,8 +92,7 @@ MapClearance::MapClearance(const RobotModel& robot, const PriorMap& map)
         // Their bounding box is off-centre: place the box at that centre.
         piece.origin = piece.origin * Eigen::Translation3d(ps.shape.BoundingBox().center());
       }
-      piece.object =
-          std::make_unique<fcl::CollisionObjectd>(MakeGeometry(ps.shape, &piece.radius));
+      piece.object = std::make_unique<fcl::CollisionObjectd>(MakeGeometry(ps.shape, &piece.radius));
       impl_->pieces.push_back(std::move(piece));
     }
   }

@@ -229,7 +229,8 @@ ControlCommand RrtController::DoStep(const Observation& obs) {
   const Eigen::VectorXd z = Stack(q);
   Eigen::VectorXd error = Stack(ref) - z;
   error[2] = std::remainder(error[2], 2.0 * 3.14159265358979323846);
-  const Eigen::VectorXd u_world = (Stack(next) - Stack(ref)) / dt() + m.options.feedback_gain * error;
+  const Eigen::VectorXd u_world =
+      (Stack(next) - Stack(ref)) / dt() + m.options.feedback_gain * error;
   ControlCommand cmd;
   cmd.u = u_world;
   // Base velocities into the body frame of the measured yaw (the plant translates first).

@@ -47,7 +47,8 @@ class SeededUniformSampler final : public ob::StateSampler {
     se2->setYaw(rng_.uniformReal(-kPi, kPi));
     const auto& jb = compound->getSubspace(1)->as<ob::RealVectorStateSpace>()->getBounds();
     auto* q = cs->as<ob::RealVectorStateSpace::StateType>(1);
-    for (std::size_t i = 0; i < jb.low.size(); ++i) q->values[i] = rng_.uniformReal(jb.low[i], jb.high[i]);
+    for (std::size_t i = 0; i < jb.low.size(); ++i)
+      q->values[i] = rng_.uniformReal(jb.low[i], jb.high[i]);
   }
   void sampleUniformNear(ob::State* s, const ob::State* near, double distance) override {
     inner_->sampleUniformNear(s, near, distance);
@@ -218,7 +219,8 @@ PlanResult RrtPlanner::Plan(const ChainConfiguration& start,
     planner.setRange(m.options.range);
     planner.setProblemDefinition(pdef);
     planner.setup();
-    const ob::PlannerStatus status = planner.solve(ob::timedPlannerTerminationCondition(m.options.time_budget));
+    const ob::PlannerStatus status =
+        planner.solve(ob::timedPlannerTerminationCondition(m.options.time_budget));
     if (status == ob::PlannerStatus::EXACT_SOLUTION) {
       path = std::make_shared<og::PathGeometric>(*pdef->getSolutionPath()->as<og::PathGeometric>());
     }

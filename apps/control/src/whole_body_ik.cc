@@ -14,9 +14,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-double WrapNear(double v, double centre) {
-  return centre + std::remainder(v - centre, 2.0 * kPi);
-}
+double WrapNear(double v, double centre) { return centre + std::remainder(v - centre, 2.0 * kPi); }
 
 // Joint limits (finite ones) by projection.
 void ClampJoints(const RobotModel& robot, Eigen::VectorXd* q) {
@@ -99,8 +97,8 @@ Eigen::MatrixXd ToolJacobian(const RobotModel& robot, const ChainConfiguration& 
 }
 
 // Levenberg–Marquardt: accept a step that lowers ‖e‖ (λ shrinks), else grow λ and retry.
-bool SolveIkFrom(const RobotModel& robot, const Eigen::Isometry3d& target,
-                 const IkOptions& options, ChainConfiguration* config) {
+bool SolveIkFrom(const RobotModel& robot, const Eigen::Isometry3d& target, const IkOptions& options,
+                 ChainConfiguration* config) {
   double lambda = options.damping;
   Vector6d e = ToolPoseError(robot, *config, target);
   const int n = robot.num_stages();
@@ -125,13 +123,10 @@ bool SolveIkFrom(const RobotModel& robot, const Eigen::Isometry3d& target,
   return Converged(e, options.tolerance);
 }
 
-std::vector<ChainConfiguration> CollisionFreeIk(const RobotModel& robot,
-                                                const Eigen::Isometry3d& target,
-                                                const MapClearance& map,
-                                                const ChainConfiguration& near,
-                                                const Eigen::Vector2d& base_lower,
-                                                const Eigen::Vector2d& base_upper,
-                                                const IkOptions& options) {
+std::vector<ChainConfiguration> CollisionFreeIk(
+    const RobotModel& robot, const Eigen::Isometry3d& target, const MapClearance& map,
+    const ChainConfiguration& near, const Eigen::Vector2d& base_lower,
+    const Eigen::Vector2d& base_upper, const IkOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("CollisionFreeIk: " + why);
   near.Validate(robot);

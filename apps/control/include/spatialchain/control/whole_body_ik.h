@@ -24,7 +24,7 @@ struct IkOptions {
   double tolerance = 1e-5;   // on ‖position error‖ [m] and the rotation angle [rad]
   double base_radius = 1.0;  // seeds: base xy uniform in this disc about the target's xy [m]
   double min_clearance = 0.01;
-  double distinct = 0.2;     // solutions closer than this (max-norm over coordinates) are one
+  double distinct = 0.2;  // solutions closer than this (max-norm over coordinates) are one
   unsigned seed = 1;
   bool IsValid(std::string* why) const;
 };
@@ -37,18 +37,15 @@ Vector6d ToolPoseError(const RobotModel& robot, const ChainConfiguration& config
 Eigen::MatrixXd ToolJacobian(const RobotModel& robot, const ChainConfiguration& config);
 
 // One DLS descent from `*config` (overwritten). True when both errors are below tolerance.
-bool SolveIkFrom(const RobotModel& robot, const Eigen::Isometry3d& target,
-                 const IkOptions& options, ChainConfiguration* config);
+bool SolveIkFrom(const RobotModel& robot, const Eigen::Isometry3d& target, const IkOptions& options,
+                 ChainConfiguration* config);
 
 // Up to options.solutions distinct solutions with clearance ≥ min_clearance from the map.
 // Continuous joints are wrapped into [near.q_i − π, near.q_i + π]; bases outside
 // [base_lower, base_upper] (xy) are rejected. Throws std::invalid_argument for bad options.
-std::vector<ChainConfiguration> CollisionFreeIk(const RobotModel& robot,
-                                                const Eigen::Isometry3d& target,
-                                                const MapClearance& map,
-                                                const ChainConfiguration& near,
-                                                const Eigen::Vector2d& base_lower,
-                                                const Eigen::Vector2d& base_upper,
-                                                const IkOptions& options);
+std::vector<ChainConfiguration> CollisionFreeIk(
+    const RobotModel& robot, const Eigen::Isometry3d& target, const MapClearance& map,
+    const ChainConfiguration& near, const Eigen::Vector2d& base_lower,
+    const Eigen::Vector2d& base_upper, const IkOptions& options);
 
 }  // namespace spatialchain
