@@ -333,7 +333,11 @@ std::string FormatEpisodeSummary(const EpisodeResult& r) {
       "  steps {}  solve failures {}  stops {}  stages reached {}\n",
       r.scenario, r.controller, r.backend, r.termination, r.success ? "yes" : "no", r.contact ? "YES" : "no",
       r.time, r.path_length, r.min_clearance, r.step_p50_ms, r.step_p99_ms, r.solve_p50_ms, r.steps,
-      r.solve_failures, r.stops, r.stages_reached);
+      r.solve_failures, r.stops, r.stages_reached) +
+         (r.planning_ms > 0.0
+              ? fmt::format("  planning {:.0f} ms (offline at Reset, not a control step)\n",
+                            r.planning_ms)
+              : "");
 }
 
 }  // namespace spatialchain
