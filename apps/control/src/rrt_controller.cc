@@ -145,8 +145,9 @@ std::string RrtController::Impl::Plan(const RobotModel& robot, const Task& task,
       IkOptions ik = options.ik;
       ik.min_clearance = options.planner.min_clearance;
       ik.seed = options.ik.seed + 7919u * static_cast<unsigned>(s);
+      // Continuous joints wrap about the start posture, as the planner's bounds do.
       goals = CollisionFreeIk(robot, task.targets[static_cast<std::size_t>(s)].tool_pose,
-                              planner.clearance(), from, lo, hi, ik);
+                              planner.clearance(), start, lo, hi, ik);
       if (goals.empty()) return "stage " + std::to_string(s) + ": no collision-free IK solution";
     }
     const PlanResult r = planner.Plan(from, goals);
