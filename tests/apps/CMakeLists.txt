@@ -6,6 +6,7 @@ sc_add_test(test_closed_loop_regression SOURCES test_closed_loop_regression.cc L
 sc_add_test(test_tool_guide SOURCES test_tool_guide.cc LIBS sc_apps)
 sc_add_test(test_local_guide SOURCES test_local_guide.cc LIBS sc_apps)
 sc_add_test(test_statistics SOURCES test_statistics.cc LIBS sc_apps)
+sc_add_test(test_rrt SOURCES test_rrt.cc LIBS sc_apps)
 
 # CLI smoke tests (label "unit" like the GoogleTest ones).
 if(TARGET spatialchain)
@@ -32,4 +33,3 @@ if(TARGET spatialchain)
   set_tests_properties(cli_simulate_pair_without_forest_message PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "no world\\.forest generator")
 endif()
-sc_add_test(test_rrt SOURCES test_rrt.cc LIBS sc_apps)
