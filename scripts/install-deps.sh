@@ -22,6 +22,7 @@ PACKAGES=(
   libdsdp-dev
   libcgal-dev
   libfcl-dev
+  libembree-dev
   libnanoflann-dev
   libtbb-dev
 )

@@ -32,11 +32,20 @@ bool SensorSettings::IsValid(std::string* why) const {
     return false;
   };
   if (!(range > 0.0) || !std::isfinite(range)) return fail("range must be finite and > 0");
-  if (!(range_noise >= 0.0)) return fail("range_noise must be >= 0");
+  if (!(range_noise >= 0.0) || !std::isfinite(range_noise))
+    return fail("range_noise must be finite and >= 0");
   if (!(dropout >= 0.0 && dropout < 1.0)) return fail("dropout must be in [0, 1)");
   if (!(horizontal_fov > 0.0) || !(vertical_fov >= 0.0) || !(horizontal_resolution > 0.0) ||
       !(vertical_resolution > 0.0))
     return fail("lidar fields of view and resolutions must be > 0");
+  constexpr double kPi = 3.14159265358979323846;
+  if (horizontal_fov > 2.0 * kPi + 1e-9 || vertical_fov > kPi)
+    return fail("lidar fields of view: expected horizontal <= 2π and vertical <= π, got " +
+                std::to_string(horizontal_fov) + " and " + std::to_string(vertical_fov));
+  if (kind == SensorKind::kLidar &&
+      (horizontal_fov / horizontal_resolution + 1.0) * (vertical_fov / vertical_resolution + 1.0) >
+          4e6)
+    return fail("lidar: more than 4e6 rays per scan (coarser resolutions)");
   if (width < 1 || height < 1 || width * static_cast<long>(height) > 4'000'000)
     return fail("camera width × height must be in [1, 4e6]");
   if (!(camera_fov > 0.0 && camera_fov < 3.1)) return fail("camera_fov must be in (0, 3.1) rad");
@@ -91,11 +100,13 @@ std::unique_ptr<Sensor> MakeSensor(const SensorSettings& settings, const RobotMo
   switch (settings.kind) {
     case SensorKind::kIdeal:
       return std::make_unique<IdealSensor>(robot, radius, resolution);
-    default:
-      break;
+    case SensorKind::kLidar:
+      return std::make_unique<LidarSensor>(settings, robot);
+    case SensorKind::kDepthCamera:
+      return std::make_unique<DepthCameraSensor>(settings, robot);
   }
-  throw std::invalid_argument(std::string("perception.sensor: '") + ToString(settings.kind) +
-                              "' is not built yet");
+  throw std::invalid_argument(std::string("perception.sensor: unknown kind ") +
+                              std::to_string(static_cast<int>(settings.kind)));
 }
 
 }  // namespace spatialchain
