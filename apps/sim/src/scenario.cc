@@ -48,7 +48,11 @@
 //         orientation_tolerance: RAD    # > 0
 //     lookahead: D                      # carrot distance along the reference, > 0
 //     time_limit: T                     # > 0
-//   perception: {radius: R, resolution: D}                     # both > 0
+//   perception: {radius: R, resolution: D,                     # both > 0
+//                sensor: ideal | lidar | depth_camera | {kind, link, origin: {xyz, rpy},
+//                        range, horizontal_fov, horizontal_resolution, vertical_fov,
+//                        vertical_resolution, width, height, camera_fov, range_noise,
+//                        dropout, seed}}                      # README "Sensors"; range: R
 //   controller:
 //     dt: T                             # > 0
 //     backend: alddp | ipopt | ipopt-ss | ceres | nlopt
