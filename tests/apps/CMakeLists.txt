@@ -21,6 +21,12 @@ if(TARGET spatialchain)
                    --scenario ${PROJECT_SOURCE_DIR}/data/scenarios/forest_d04.yaml
                    --pair 1 --seed 1003 --max-steps 20)
   set_tests_properties(cli_simulate_forest_pair PROPERTIES LABELS unit)
+  # The lidar in the closed loop (occlusion, noise, dropout): 40 ticks run and see the forest.
+  add_test(NAME cli_simulate_lidar_forest
+           COMMAND $<TARGET_FILE:spatialchain> simulate
+                   --scenario ${PROJECT_SOURCE_DIR}/tests/data/lidar_forest.yaml --max-steps 40)
+  set_tests_properties(cli_simulate_lidar_forest PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "step limit.*contact no.*steps 40 ")
   # demo_forest has no forest generator: --pair is refused.
   add_test(NAME cli_simulate_pair_without_forest_fails
            COMMAND $<TARGET_FILE:spatialchain> simulate
