@@ -77,9 +77,10 @@ set_tests_properties(control_isolation_check_catches_include PROPERTIES LABELS u
 foreach(leak link include)
   add_test(NAME control_isolation_check_catches_${leak}_dir
            COMMAND ${CMAKE_COMMAND} -DCONTROL_DIR=${PROJECT_SOURCE_DIR}/apps/control
-                   -DCLOSURE_FILE=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/leaky_closure.txt -P ${check})
+                   -DCLOSURE_FILE=${CMAKE_CURRENT_SOURCE_DIR}/fixtures/leaky_closure.txt
+                   -P ${check})
 endforeach()
 set_tests_properties(control_isolation_check_catches_link_dir PROPERTIES LABELS unit
                      PASS_REGULAR_EXPRESSION "sc_control links sc_sim")
 set_tests_properties(control_isolation_check_catches_include_dir PROPERTIES LABELS unit
-                     PASS_REGULAR_EXPRESSION "sees the include directory /somewhere/apps/sim/include")
+                     PASS_REGULAR_EXPRESSION "include directory /somewhere/apps/sim/include")

@@ -37,4 +37,5 @@ endforeach()
 if(offences)
   message(FATAL_ERROR "apps/control reaches the simulator:\n${offences}")
 endif()
-message(STATUS "apps/control: ${count} sources, none include sim/; ${CLOSURE_FILE} names no sim code")
+message(STATUS "apps/control: ${count} sources, none include sim/; "
+               "${CLOSURE_FILE} names no sim code")
