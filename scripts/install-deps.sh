@@ -23,6 +23,7 @@ PACKAGES=(
   libcgal-dev
   libfcl-dev
   libompl-dev
+  libembree-dev
   libnanoflann-dev
   libtbb-dev
 )

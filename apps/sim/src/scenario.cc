@@ -58,7 +58,7 @@
 //     max_obstacle_speed: V             # bound on obstacle speed [m/s], >= 0
 //     sensor: ideal | lidar | depth_camera | {kind, link, origin: {xyz, rpy}, range,
 //              horizontal_fov, horizontal_resolution, vertical_fov, vertical_resolution,
-//              width, height, camera_fov, range_noise, dropout, seed}
+//              width, height, camera_fov, range_noise, dropout, seed}   # README "Sensors"
 //   controller:
 //     dt: T                             # > 0
 //     backend: alddp | ipopt | ipopt-ss | ceres | nlopt
