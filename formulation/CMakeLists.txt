@@ -3,7 +3,8 @@ add_library(sc_ocp
   src/so3.cc
   src/state_space.cc
   src/models.cc
-  src/problem.cc)
+  src/problem.cc
+  src/numdiff_check.cc)
 target_include_directories(sc_ocp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sc_ocp PUBLIC Eigen3::Eigen PRIVATE spatialchain_warnings)
 

@@ -23,3 +23,16 @@ target_include_directories(sc_sos PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(sc_sos PUBLIC sc_formulation
                              PRIVATE ${CSDP_LIBRARY} ${DSDP_LIBRARY} LAPACK::LAPACK BLAS::BLAS m
                                      spatialchain_warnings)
+
+# sc_gradcheck: every model of a stage-wise problem (with the SOS variants of its collision
+# constraints) checked against finite differences (`spatialchain gradcheck`, the tests).
+add_library(sc_gradcheck src/gradcheck.cc)
+target_link_libraries(sc_gradcheck PUBLIC sc_sos PRIVATE spatialchain_warnings)
+# apps/ is configured after sos/: link sc_gradcheck into the CLI (apps/cli/cmd_gradcheck.cc)
+# once its target exists.
+function(sc_link_gradcheck_into_cli)
+  if(TARGET spatialchain)
+    target_link_libraries(spatialchain PRIVATE sc_gradcheck)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL sc_link_gradcheck_into_cli)
