@@ -1,59 +1,37 @@
-// Central finite differences on manifolds, for the numdiff-twin tests of formulation/.
+// Random points and assertions for the derivative tests. The finite differences and the error
+// measure are the library's (spatialchain/ocp/numdiff_check.h, the one implementation behind
+// `spatialchain gradcheck`).
 #pragma once
 
-#include <functional>
 #include <random>
+#include <string>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <gtest/gtest.h>
 
-#include "spatialchain/ocp/state_space.h"
+#include "spatialchain/ocp/numdiff_check.h"
 
 namespace spatialchain::testing {
 
-// d f(x ⊕ δ) / dδ at δ = 0 for a vector-valued f.
-inline Eigen::MatrixXd NumDiffState(const StateSpace& space, const Eigen::VectorXd& x,
-                                    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                                    double h = 1e-6) {
-  const Eigen::VectorXd f0 = f(x);
-  Eigen::MatrixXd J(f0.size(), space.ndx());
-  Eigen::VectorXd xp(space.nx()), xm(space.nx()), d = Eigen::VectorXd::Zero(space.ndx());
-  for (int i = 0; i < space.ndx(); ++i) {
-    d.setZero();
-    d[i] = h;
-    space.Integrate(x, d, xp);
-    d[i] = -h;
-    space.Integrate(x, d, xm);
-    J.col(i) = (f(xp) - f(xm)) / (2 * h);
-  }
-  return J;
+// Options with the given relative tolerance (the rest as the library's defaults).
+inline NumDiffOptions Tolerance(double tol) {
+  NumDiffOptions o;
+  o.tolerance = tol;
+  return o;
 }
 
-// Same for a manifold-valued g: columns are (g(x ⊕ hδ) ⊖ g(x ⊕ −hδ)) / 2h measured at g(x).
-inline Eigen::MatrixXd NumDiffStateToState(
-    const StateSpace& in, const StateSpace& out, const Eigen::VectorXd& x,
-    const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& g, double h = 1e-6) {
-  const Eigen::VectorXd g0 = g(x);
-  Eigen::MatrixXd J(out.ndx(), in.ndx());
-  Eigen::VectorXd xp(in.nx()), xm(in.nx()), d = Eigen::VectorXd::Zero(in.ndx());
-  Eigen::VectorXd dp(out.ndx()), dm(out.ndx());
-  for (int i = 0; i < in.ndx(); ++i) {
-    d.setZero();
-    d[i] = h;
-    in.Integrate(x, d, xp);
-    d[i] = -h;
-    in.Integrate(x, d, xm);
-    out.Difference(g0, g(xp), dp);
-    out.Difference(g0, g(xm), dm);
-    J.col(i) = (dp - dm) / (2 * h);
+// Passes when every entry is within the tolerance and, unless allowed, no entry needed the kink
+// exemption (smooth models must match everywhere).
+inline ::testing::AssertionResult Matches(const JacobianCheck& c, bool allow_kinks = false) {
+  if (!c.pass) {
+    return ::testing::AssertionFailure()
+           << "worst entry " << c.worst << ": relative error " << c.max_rel_error;
   }
-  return J;
-}
-
-// Relative error ‖A − B‖∞ / max(1, ‖B‖∞).
-inline double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
-  const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
-  return (a - b).cwiseAbs().maxCoeff() / scale;
+  if (!allow_kinks && c.kinks > 0) {
+    return ::testing::AssertionFailure() << c.kinks << " entries only match at a kink";
+  }
+  return ::testing::AssertionSuccess();
 }
 
 // Random unit quaternion; every fourth one has w ≈ 0 (rotations near π), the hard case.

@@ -31,10 +31,9 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace spatialchain {
 namespace {
 
-using testing::NumDiffState;
-using testing::NumDiffStateToState;
+using testing::Matches;
 using testing::RandomPose;
-using testing::RelativeError;
+using testing::Tolerance;
 
 constexpr int kPoints = 120;
 constexpr double kTol = 1e-6;
@@ -46,57 +45,26 @@ Eigen::Isometry3d RandomIsometry(std::mt19937& rng, int i) {
 TEST(JointPropagation, JacobiansMatchFiniteDifferences) {
   std::mt19937 rng(31);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const PoseSpace space;
   for (int i = 0; i < kPoints; ++i) {
     const Eigen::Vector3d axis(u(rng), u(rng), u(rng));
     const bool prismatic = i % 2 == 0;
     const JointPropagation model(RandomIsometry(rng, i), axis, prismatic, 0.05 + 0.1 * std::abs(u(rng)));
-    auto data = model.CreateData();
     const Eigen::VectorXd x = RandomPose(rng, i);
     Eigen::VectorXd uu(1);
     uu << 3 * u(rng);
-    model.Calc(data.get(), x, uu);
-    model.CalcDiff(data.get(), x, uu);
-    auto f = [&](const Eigen::VectorXd& xx) {
-      auto d = model.CreateData();
-      model.Calc(d.get(), xx, uu);
-      return Eigen::VectorXd(d->xnext);
-    };
-    EXPECT_LT(RelativeError(data->Fx, NumDiffStateToState(space, space, x, f)), kTol) << i;
-    Eigen::MatrixXd fu(6, 1);
-    auto g = [&](double v) {
-      auto d = model.CreateData();
-      Eigen::VectorXd w(1);
-      w << v;
-      model.Calc(d.get(), x, w);
-      return Eigen::VectorXd(d->xnext);
-    };
-    Eigen::VectorXd dp(6), dm(6);
-    space.Difference(data->xnext, g(uu[0] + 1e-6), dp);
-    space.Difference(data->xnext, g(uu[0] - 1e-6), dm);
-    fu.col(0) = (dp - dm) / 2e-6;
-    EXPECT_LT(RelativeError(data->Fu, fu), kTol) << i;
+    EXPECT_TRUE(Matches(CheckDynamics(model, x, uu, Tolerance(kTol)))) << i;
   }
 }
 
 TEST(PoseResidual, JacobiansMatchFiniteDifferences) {
   std::mt19937 rng(32);
-  const PoseSpace space;
   for (int i = 0; i < kPoints; ++i) {
     for (PoseComponents c :
          {PoseComponents::kPosition, PoseComponents::kOrientation, PoseComponents::kBoth}) {
       const PoseResidual model(RandomIsometry(rng, i), c, i % 2, RandomIsometry(rng, i + 5));
-      auto data = model.CreateData();
       const Eigen::VectorXd x = RandomPose(rng, i);
       const Eigen::VectorXd uu = Eigen::VectorXd::Zero(model.nu());
-      model.Calc(data.get(), x, uu);
-      model.CalcDiff(data.get(), x, uu);
-      auto f = [&](const Eigen::VectorXd& xx) {
-        auto d = model.CreateData();
-        model.Calc(d.get(), xx, uu);
-        return Eigen::VectorXd(d->r);
-      };
-      EXPECT_LT(RelativeError(data->Rx, NumDiffState(space, x, f)), kTol)
+      EXPECT_TRUE(Matches(CheckResidual(model, x, uu, Tolerance(kTol))))
           << i << " " << PoseComponentsName(c);
     }
   }
@@ -125,7 +93,6 @@ TEST(PoseResidual, QuaternionErrorIsThePapersAndVanishesAtTarget) {
 TEST(HalfSpaceConstraint, JacobianMatchesFiniteDifferences) {
   std::mt19937 rng(34);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  const PoseSpace space;
   for (int i = 0; i < kPoints; ++i) {
     const HalfSpaceConstraint model(Eigen::Vector3d(u(rng), u(rng), u(rng)), u(rng),
                                     Eigen::Vector3d(u(rng), u(rng), u(rng)), 1);
@@ -134,12 +101,7 @@ TEST(HalfSpaceConstraint, JacobianMatchesFiniteDifferences) {
     const Eigen::VectorXd uu = Eigen::VectorXd::Zero(1);
     model.Calc(data.get(), x, uu);
     model.CalcDiff(data.get(), x, uu);
-    auto f = [&](const Eigen::VectorXd& xx) {
-      auto d = model.CreateData();
-      model.Calc(d.get(), xx, uu);
-      return Eigen::VectorXd(d->c);
-    };
-    EXPECT_LT(RelativeError(data->Cx, NumDiffState(space, x, f)), kTol) << i;
+    EXPECT_TRUE(Matches(CheckConstraint(model, x, uu, Tolerance(kTol)))) << i;
     EXPECT_EQ(data->Cu.norm(), 0.0);
   }
 }
@@ -205,21 +167,7 @@ Eigen::VectorXd RandomControls(const StagewiseProblem& p, std::mt19937& rng, int
   return us;
 }
 
-// Stacked weighted residual vector sqrt(w) r over all stages (for the GN check).
-Eigen::VectorXd StackedResiduals(const StagewiseProblem& p, const ProblemData& d) {
-  std::vector<double> out;
-  for (int k = 0; k <= p.num_stages(); ++k) {
-    const auto& costs = k < p.num_stages() ? p.stage(k).costs : p.terminal().costs;
-    for (std::size_t t = 0; t < costs.size(); ++t) {
-      for (int r = 0; r < costs[t].weights.size(); ++r) {
-        out.push_back(std::sqrt(costs[t].weights[r]) * d.stages[k].residuals[t]->r[r]);
-      }
-    }
-  }
-  return Eigen::Map<Eigen::VectorXd>(out.data(), static_cast<Eigen::Index>(out.size()));
-}
-
-void CheckCondensed(const std::string& path, int seed) {
+void CheckCondensedDerivatives(const std::string& path, int seed) {
   std::mt19937 rng(seed);
   for (int i = 0; i < kPoints; ++i) {
     const ChainCase cc = MakeCase(path, rng, i);
@@ -228,42 +176,29 @@ void CheckCondensed(const std::string& path, int seed) {
     const Eigen::VectorXd us = RandomControls(problem, rng, i);
     const double cost = Evaluate(problem, us, &data, true, true);
     EXPECT_TRUE(std::isfinite(cost));
-    const int nu = problem.nu_total();
-    Eigen::VectorXd grad(nu);
-    Eigen::MatrixXd jr(StackedResiduals(problem, data).size(), nu), jc(problem.nc_total(), nu);
-    ProblemData tmp = CreateProblemData(problem);
-    const double h = 1e-6;
-    for (int c = 0; c < nu; ++c) {
-      Eigen::VectorXd p = us, m = us;
-      p[c] += h;
-      m[c] -= h;
-      const double fp = Evaluate(problem, p, &tmp, false);
-      const Eigen::VectorXd rp = StackedResiduals(problem, tmp), cp = tmp.constraints;
-      const double fm = Evaluate(problem, m, &tmp, false);
-      const Eigen::VectorXd rm = StackedResiduals(problem, tmp), cm = tmp.constraints;
-      grad[c] = (fp - fm) / (2 * h);
-      jr.col(c) = (rp - rm) / (2 * h);
-      jc.col(c) = (cp - cm) / (2 * h);
-    }
-    EXPECT_LT(RelativeError(data.gradient, grad), kTol) << path << " point " << i;
-    EXPECT_LT(RelativeError(data.hessian_gn, 2.0 * jr.transpose() * jr), kTol) << i;
-    EXPECT_LT(RelativeError(data.constraint_jacobian, jc), kTol) << i;
+    const CondensedCheck check = CheckCondensed(problem, us, Tolerance(kTol));
+    EXPECT_TRUE(Matches(check.gradient)) << path << " point " << i;
+    EXPECT_TRUE(Matches(check.hessian_gn)) << i;
+    EXPECT_TRUE(Matches(check.constraint_jacobian)) << i;
     // Stage-wise gradients agree with the condensed one through the sensitivities.
+    const int nu = problem.nu_total();
     Eigen::VectorXd g = Eigen::VectorXd::Zero(nu);
     for (int k = 0; k <= problem.num_stages(); ++k) {
       g += data.sensitivity[k].transpose() * data.stages[k].Lx;
       if (k < problem.num_stages()) g[k] += data.stages[k].Lu[0];
     }
-    EXPECT_LT(RelativeError(g, data.gradient), 1e-12);
+    EXPECT_LT((g - data.gradient).cwiseAbs().maxCoeff() /
+                  std::max(1.0, data.gradient.cwiseAbs().maxCoeff()),
+              1e-12);
   }
 }
 
 TEST(SpatialChainProblem, CondensedDerivativesMatchFiniteDifferencesDefaultRobot) {
-  CheckCondensed(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", 41);
+  CheckCondensedDerivatives(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", 41);
 }
 
 TEST(SpatialChainProblem, CondensedDerivativesMatchFiniteDifferencesTestArm) {
-  CheckCondensed(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", 42);
+  CheckCondensedDerivatives(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", 42);
 }
 
 TEST(SpatialChainProblem, StageDerivativesMatchFiniteDifferences) {
@@ -278,19 +213,21 @@ TEST(SpatialChainProblem, StageDerivativesMatchFiniteDifferences) {
     const int k = 1 + i % problem.num_stages();  // a knot with a target
     const auto& costs = k < problem.num_stages() ? problem.stage(k).costs : problem.terminal().costs;
     const Eigen::VectorXd uk = k < problem.num_stages() ? us.segment(k, 1) : Eigen::VectorXd();
-    auto cost_of = [&](const Eigen::VectorXd& x) {
-      double c = 0;
-      for (const auto& t : costs) {
-        auto d = t.residual->CreateData();
-        t.residual->Calc(d.get(), x, uk);
-        c += (t.weights.array() * d->r.array().square()).sum();
-      }
-      Eigen::VectorXd v(1);
-      v << c;
-      return v;
-    };
-    const Eigen::MatrixXd fd = NumDiffState(space, data.xs[k], cost_of);
-    EXPECT_LT(RelativeError(data.stages[k].Lx.transpose(), fd), kTol) << "knot " << k;
+    const NumDiffOptions o = Tolerance(kTol);
+    const FiniteDifferences fd = NumDiff(
+        space, nullptr, data.xs[k], 1,
+        [&](const Eigen::VectorXd& x, Eigen::VectorXd* v) {
+          double c = 0;
+          for (const auto& t : costs) {
+            auto d = t.residual->CreateData();
+            t.residual->Calc(d.get(), x, uk);
+            c += (t.weights.array() * d->r.array().square()).sum();
+          }
+          (*v)[0] = c;
+        },
+        o.step);
+    EXPECT_TRUE(Matches(CompareJacobian(data.stages[k].Lx.transpose(), fd, o, "Lx")))
+        << "knot " << k;
   }
 }
 

@@ -9,9 +9,9 @@
 namespace spatialchain {
 namespace {
 
-using testing::NumDiffState;
+using testing::Matches;
 using testing::RandomPose;
-using testing::RelativeError;
+using testing::Tolerance;
 
 constexpr int kPoints = 120;
 
@@ -31,16 +31,15 @@ TEST(So3, RightJacobianMatchesFiniteDifferences) {
   for (int i = 0; i < kPoints; ++i) {
     const Eigen::Vector3d phi(u(rng), u(rng), u(rng));
     // Exp(φ + δ) = Exp(φ) Exp(Jr δ)  ⇒  Jr = d Log(Exp(φ)⁻¹ Exp(φ + δ)) / dδ.
-    Eigen::Matrix3d fd;
-    const double h = 1e-6;
-    for (int c = 0; c < 3; ++c) {
-      Eigen::Vector3d d = Eigen::Vector3d::Zero();
-      d[c] = h;
-      const auto qp = so3::ExpQuat(phi).conjugate() * so3::ExpQuat(phi + d);
-      const auto qm = so3::ExpQuat(phi).conjugate() * so3::ExpQuat(phi - d);
-      fd.col(c) = (so3::LogQuat(qp) - so3::LogQuat(qm)) / (2 * h);
-    }
-    EXPECT_LT(RelativeError(so3::RightJacobian(phi), fd), 1e-6);
+    const EuclideanSpace r3(3);
+    const NumDiffOptions o = Tolerance(1e-6);
+    const FiniteDifferences fd = NumDiff(
+        r3, nullptr, phi, 3,
+        [&](const Eigen::VectorXd& p, Eigen::VectorXd* v) {
+          *v = so3::LogQuat(so3::ExpQuat(phi).conjugate() * so3::ExpQuat(p));
+        },
+        o.step);
+    EXPECT_TRUE(Matches(CompareJacobian(so3::RightJacobian(phi), fd, o, "Jr")));
     EXPECT_LT((so3::RightJacobian(phi) * so3::RightJacobianInverse(phi) -
                Eigen::Matrix3d::Identity()).norm(), 1e-10);
   }
@@ -71,44 +70,40 @@ TEST(PoseSpace, JacobiansMatchFiniteDifferences) {
     dx << u(rng), u(rng), u(rng), u(rng), u(rng), u(rng);
     Eigen::MatrixXd Jx(6, 6), Jdx(6, 6), J0(6, 6), J1(6, 6);
     space.JacobiansIntegrate(x, dx, Jx, Jdx);
-    auto integrate = [&](const Eigen::VectorXd& xx) {
-      Eigen::VectorXd out(7);
-      space.Integrate(xx, dx, out);
-      return out;
-    };
-    EXPECT_LT(RelativeError(Jx, testing::NumDiffStateToState(space, space, x, integrate)), 1e-6);
-    // d/d(dx) through a Euclidean perturbation of dx.
-    Eigen::MatrixXd fd(6, 6);
-    Eigen::VectorXd base(7);
-    space.Integrate(x, dx, base);
-    for (int c = 0; c < 6; ++c) {
-      Eigen::VectorXd p = dx, m = dx, op(7), om(7), dp(6), dm(6);
-      p[c] += 1e-6;
-      m[c] -= 1e-6;
-      space.Integrate(x, p, op);
-      space.Integrate(x, m, om);
-      space.Difference(base, op, dp);
-      space.Difference(base, om, dm);
-      fd.col(c) = (dp - dm) / 2e-6;
-    }
-    EXPECT_LT(RelativeError(Jdx, fd), 1e-6);
+    const NumDiffOptions o = Tolerance(1e-6);
+    const EuclideanSpace r6(6);
+    EXPECT_TRUE(Matches(CompareJacobian(
+        Jx,
+        NumDiff(space, &space, x, 7,
+                [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) { space.Integrate(xx, dx, *v); },
+                o.step),
+        o, "Jx")));
+    // d/d(dx) through a Euclidean perturbation of dx, measured in the tangent at x ⊕ dx.
+    EXPECT_TRUE(Matches(CompareJacobian(
+        Jdx,
+        NumDiff(r6, &space, dx, 7,
+                [&](const Eigen::VectorXd& d, Eigen::VectorXd* v) { space.Integrate(x, d, *v); },
+                o.step),
+        o, "Jdx")));
     space.JacobiansDifference(x, x1, J0, J1);
-    auto diff0 = [&](const Eigen::VectorXd& xx) {
-      Eigen::VectorXd out(6);
-      space.Difference(xx, x1, out);
-      return out;
-    };
-    auto diff1 = [&](const Eigen::VectorXd& xx) {
-      Eigen::VectorXd out(6);
-      space.Difference(x, xx, out);
-      return out;
-    };
     // Skip the Log's cut at π where the difference jumps.
     Eigen::VectorXd d(6);
     space.Difference(x, x1, d);
     if (d.tail<3>().norm() > 3.0) continue;
-    EXPECT_LT(RelativeError(J0, NumDiffState(space, x, diff0)), 1e-6) << "point " << i;
-    EXPECT_LT(RelativeError(J1, NumDiffState(space, x1, diff1)), 1e-6) << "point " << i;
+    EXPECT_TRUE(Matches(CompareJacobian(
+        J0,
+        NumDiff(space, nullptr, x, 6,
+                [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) { space.Difference(xx, x1, *v); },
+                o.step),
+        o, "J0")))
+        << "point " << i;
+    EXPECT_TRUE(Matches(CompareJacobian(
+        J1,
+        NumDiff(space, nullptr, x1, 6,
+                [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) { space.Difference(x, xx, *v); },
+                o.step),
+        o, "J1")))
+        << "point " << i;
   }
 }
 
