@@ -21,17 +21,6 @@ void RequireSize(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const std::
   }
 }
 
-// Rows [start, start + n) of every stencil.
-FiniteDifferences Rows(const FiniteDifferences& fd, int start, int n) {
-  FiniteDifferences out;
-  out.step = fd.step;
-  out.plus = fd.plus.middleRows(start, n);
-  out.minus = fd.minus.middleRows(start, n);
-  out.plus_half = fd.plus_half.middleRows(start, n);
-  out.minus_half = fd.minus_half.middleRows(start, n);
-  return out;
-}
-
 // True when the stencil of entry (i, j) is not smooth (see the header).
 bool NotSmooth(const FiniteDifferences& fd, int i, int j, double central, double tol_abs) {
   const double h = fd.step;
@@ -79,6 +68,16 @@ bool NumDiffOptions::IsValid(std::string* why) const {
 }
 
 Eigen::MatrixXd FiniteDifferences::Central() const { return (plus - minus) / (2.0 * step); }
+
+FiniteDifferences FiniteDifferences::Rows(int start, int n) const {
+  FiniteDifferences out;
+  out.step = step;
+  out.plus = plus.middleRows(start, n);
+  out.minus = minus.middleRows(start, n);
+  out.plus_half = plus_half.middleRows(start, n);
+  out.minus_half = minus_half.middleRows(start, n);
+  return out;
+}
 
 FiniteDifferences NumDiff(const StateSpace& in, const StateSpace* out, const Eigen::VectorXd& x,
                           int value_size, const PointFunction& f, double step) {
@@ -290,11 +289,11 @@ CondensedCheck CheckCondensed(const StagewiseProblem& problem, const Eigen::Vect
       },
       options.step);
   CondensedCheck out;
-  out.gradient = CompareJacobian(data.gradient.transpose(), Rows(fd, 0, 1), options, "dJ/dU");
-  const Eigen::MatrixXd jr = Rows(fd, 1, nr).Central();
+  out.gradient = CompareJacobian(data.gradient.transpose(), fd.Rows(0, 1), options, "dJ/dU");
+  const Eigen::MatrixXd jr = fd.Rows(1, nr).Central();
   out.hessian_gn = CompareMatrices(data.hessian_gn, 2.0 * jr.transpose() * jr, options, "H_gn");
   out.constraint_jacobian =
-      CompareJacobian(data.constraint_jacobian, Rows(fd, 1 + nr, nc), options, "dc/dU");
+      CompareJacobian(data.constraint_jacobian, fd.Rows(1 + nr, nc), options, "dc/dU");
   return out;
 }
 

@@ -59,36 +59,38 @@ void KnotPoint(const StagewiseProblem& p, int stage, std::mt19937& rng, int samp
   }
 }
 
-// Moves x along a random tangent direction onto max_i c_i(x) = 0 when a sign change is found
-// within 2 tangent units (bisection); leaves x as it is otherwise.
+// Moves x along a random tangent direction onto max_i c_i(x) = 0 (bisection) when the sign
+// changes within 4 tangent units; up to 8 directions are tried, else x stays as it is.
 void Touch(const ConstraintModel& model, const Eigen::VectorXd& u, std::mt19937& rng,
            Eigen::VectorXd* x) {
   if (model.nc() == 0) return;
   const StateSpace& space = model.state();
-  const Eigen::VectorXd d = RandomTangent(space.ndx(), 1.0, rng);
   auto data = model.CreateData();
-  Eigen::VectorXd xt(space.nx());
+  Eigen::VectorXd xt(space.nx()), d;
   auto g = [&](double t) {
     space.Integrate(*x, t * d, xt);
     model.Calc(data.get(), xt, u);
     return data->c.maxCoeff();
   };
-  const bool inside = g(0.0) <= 0.0;
-  for (double sign : {1.0, -1.0}) {
-    double prev = 0.0;
-    for (double t = 0.005; t <= 2.0; t *= 2.0) {
-      if ((g(sign * t) <= 0.0) == inside) {
-        prev = t;
-        continue;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    d = RandomTangent(space.ndx(), 1.0, rng);
+    const bool inside = g(0.0) <= 0.0;
+    for (double sign : {1.0, -1.0}) {
+      double prev = 0.0;
+      for (double t = 0.005; t <= 4.0; t *= 2.0) {
+        if ((g(sign * t) <= 0.0) == inside) {
+          prev = t;
+          continue;
+        }
+        double a = prev, b = t;  // g(sign a) on the side of g(0), g(sign b) across
+        for (int it = 0; it < 48; ++it) {
+          const double m = 0.5 * (a + b);
+          ((g(sign * m) <= 0.0) == inside ? a : b) = m;
+        }
+        space.Integrate(*x, sign * 0.5 * (a + b) * d, xt);
+        *x = xt;
+        return;
       }
-      double a = prev, b = t;  // g(sign a) on the side of g(0), g(sign b) across
-      for (int it = 0; it < 40; ++it) {
-        const double m = 0.5 * (a + b);
-        ((g(sign * m) <= 0.0) == inside ? a : b) = m;
-      }
-      space.Integrate(*x, sign * 0.5 * (a + b) * d, xt);
-      *x = xt;
-      return;
     }
   }
 }

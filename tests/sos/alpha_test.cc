@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "spatialchain/ocp/numdiff_check.h"
 #include "test_util.h"
 
 namespace spatialchain {
@@ -73,19 +74,24 @@ std::vector<Eigen::Vector3d> BodyPoints(const PlacedShape& ps, int n, std::mt199
   return pts;
 }
 
-// FD of α along the tangent, or false when a step changes the active face/shape (a tie).
-bool AlphaGradientFd(const AlphaModel& m, const ConvexRegion& region, const Eigen::VectorXd& x,
-                     double eps, Eigen::Matrix<double, 6, 1>* g) {
+// α's gradient against the library checker (numdiff_check.h). The tests state `rel` on the
+// 2-norm, relative to max(floor, ‖fd‖); entries are checked at rel/√6 relative to
+// max(floor, ‖fd‖∞), which implies it. At a tie (kinks > 0) the gradient must be a one-sided
+// slope.
+JacobianCheck AlphaGradientCheck(const AlphaModel& m, const ConvexRegion& region,
+                                 const Eigen::VectorXd& x, double eps, double rel, double floor) {
   const AlphaResult r0 = m.Evaluate(region, x);
-  bool same = true;
-  *g = test::PoseGradientFd(
-      [&](const Eigen::VectorXd& xi) {
-        const AlphaResult r = m.Evaluate(region, xi);
-        same = same && r.active_face == r0.active_face && r.active_shape == r0.active_shape;
-        return r.alpha;
-      },
-      x, eps);
-  return same;
+  NumDiffOptions o;
+  o.step = eps;
+  o.tolerance = rel / std::sqrt(6.0);
+  o.kink_tolerance = 100 * rel;
+  o.scale_floor = floor;
+  const PoseSpace space;
+  const FiniteDifferences fd = NumDiff(
+      space, nullptr, x, 1,
+      [&](const Eigen::VectorXd& xi, Eigen::VectorXd* v) { (*v)[0] = m.Evaluate(region, xi).alpha; },
+      eps);
+  return CompareJacobian(r0.gradient.transpose(), fd, o, "dalpha");
 }
 
 TEST(ClosedFormAlpha, MatchesSampledPointsAndTouchesTheScaledRegion) {
@@ -127,13 +133,9 @@ TEST(ClosedFormAlpha, GradientMatchesFiniteDifferences) {
       for (int t = 0; t < 8; ++t) {
         const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d(-1, 0, 1), 5);
         const Eigen::VectorXd x = RandomPoseNear(rng, region.center, 0.2);
-        const AlphaResult r = m.Evaluate(region, x);
-        Eigen::Matrix<double, 6, 1> fd;
-        if (!AlphaGradientFd(m, region, x, 1e-6, &fd)) continue;
-        ++checked;
-        EXPECT_LT((r.gradient - fd).norm(), 1e-5 * std::max(1.0, fd.norm()))
-            << r.gradient.transpose() << "\n"
-            << fd.transpose();
+        const JacobianCheck c = AlphaGradientCheck(m, region, x, 1e-6, 1e-5, 1.0);
+        EXPECT_TRUE(c.pass) << c.worst << " " << c.max_rel_error;
+        if (c.kinks == 0) ++checked;
       }
     }
   }
@@ -160,10 +162,8 @@ TEST(ClosedFormAlpha, SeveralShapesTakeTheMaximum) {
     }
     EXPECT_DOUBLE_EQ(r.alpha, best);
     EXPECT_EQ(r.active_shape, best_shape);
-    Eigen::Matrix<double, 6, 1> fd;
-    if (AlphaGradientFd(all, region, x, 1e-6, &fd)) {
-      EXPECT_LT((r.gradient - fd).norm(), 1e-5 * std::max(1.0, fd.norm()));
-    }
+    const JacobianCheck c = AlphaGradientCheck(all, region, x, 1e-6, 1e-5, 1.0);
+    EXPECT_TRUE(c.pass) << c.worst << " " << c.max_rel_error;
     // The bounding boxes contain the shapes: their α is an upper bound.
     Eigen::Matrix3d R;
     Eigen::Vector3d p;
@@ -246,11 +246,9 @@ TEST_P(SosAlpha, GradientMatchesFiniteDifferences) {
       const Eigen::VectorXd x = RandomPoseNear(rng, region.center, 0.15);
       const AlphaResult r = m.Evaluate(region, x);
       ASSERT_NE(r.status, AlphaStatus::kSdpFailed) << r.message;
-      Eigen::Matrix<double, 6, 1> fd;
-      if (!AlphaGradientFd(m, region, x, 1e-4, &fd)) continue;
-      ++checked;
-      EXPECT_LT((r.gradient - fd).norm(), 1e-3 * fd.norm()) << r.gradient.transpose() << "\n"
-                                                            << fd.transpose();
+      const JacobianCheck c = AlphaGradientCheck(m, region, x, 1e-4, 1e-3, 0.0);
+      EXPECT_TRUE(c.pass) << c.worst << " " << c.max_rel_error;
+      if (c.kinks == 0) ++checked;
     }
   }
   EXPECT_GE(checked, poses + 1);

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include "spatialchain/ocp/numdiff_check.h"
 #include "spatialchain/sos/support.h"
 #include "test_util.h"
 
@@ -35,29 +36,11 @@ Eigen::VectorXd RandomPose(std::mt19937& rng, const Eigen::Vector3d& c, double s
   return test::PoseVector(c + Eigen::Vector3d(u(rng), u(rng), u(rng)), test::RandomQuat(rng));
 }
 
-// Central differences of c(x) along the pose tangent.
-Eigen::MatrixXd JacobianFd(const ConstraintModel& m, const Eigen::VectorXd& x,
-                           const Eigen::VectorXd& u, double eps) {
-  const PoseSpace space;
-  auto data = m.CreateData();
-  Eigen::MatrixXd J(m.nc(), 6);
-  Eigen::VectorXd xp(7), xm(7);
-  for (int i = 0; i < 6; ++i) {
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
-    d[i] = eps;
-    space.Integrate(x, d, xp);
-    space.Integrate(x, -d, xm);
-    m.Calc(data.get(), xp, u);
-    const Eigen::VectorXd cp = data->c;
-    m.Calc(data.get(), xm, u);
-    J.col(i) = (cp - data->c) / (2 * eps);
-  }
-  return J;
-}
-
-// Per-row relative check; a row whose FD is off because a step crossed a kink (an active-face
-// switch in the alpha form, a vertex switch of the exact polytope support) is skipped when the
-// one-sided differences disagree.
+// Rows of Cx that match the library checker's central differences (numdiff_check.h) without a
+// kink exemption; every row must match, a row at a kink (an active-face switch in the alpha form,
+// a vertex switch of the exact polytope support) its one-sided slope. The tests state `rel` on
+// the row's 2-norm; entries are checked at rel/√6 relative to the row's largest entry, which
+// implies it. Cu must be exactly zero.
 int CheckJacobian(const ConstraintModel& m, const Eigen::VectorXd& x, double eps, double rel) {
   const Eigen::VectorXd u = Eigen::VectorXd::Zero(m.nu());
   auto data = m.CreateData();
@@ -66,16 +49,26 @@ int CheckJacobian(const ConstraintModel& m, const Eigen::VectorXd& x, double eps
   EXPECT_EQ(data->Cu.rows(), m.nc());
   EXPECT_EQ(data->Cu.cols(), m.nu());
   EXPECT_EQ(data->Cu.norm(), 0.0);
-  const Eigen::MatrixXd fd = JacobianFd(m, x, u, eps);
-  const Eigen::MatrixXd fd_half = JacobianFd(m, x, u, eps / 2);
+  NumDiffOptions o;
+  o.step = eps;
+  o.tolerance = rel / std::sqrt(6.0);
+  o.kink_tolerance = 100 * rel;
+  auto probe = m.CreateData();
+  const FiniteDifferences fd = NumDiff(
+      m.state(), nullptr, x, m.nc(),
+      [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
+        m.Calc(probe.get(), xx, u);
+        *v = probe->c;
+      },
+      eps);
   int checked = 0;
   for (int r = 0; r < m.nc(); ++r) {
-    if ((fd.row(r) - fd_half.row(r)).norm() > 10 * rel * std::max(1.0, fd.row(r).norm())) continue;
-    ++checked;
-    EXPECT_LT((data->Cx.row(r) - fd.row(r)).norm(), rel * std::max(1.0, fd.row(r).norm()))
-        << m.name() << " row " << r << "\n"
-        << data->Cx.row(r) << "\n"
-        << fd.row(r);
+    const JacobianCheck c = CompareJacobian(data->Cx.row(r), fd.Rows(r, 1), o, "Cx");
+    EXPECT_TRUE(c.pass) << m.name() << " row " << r << ": " << c.worst << " " << c.max_rel_error
+                        << "\n"
+                        << data->Cx.row(r) << "\n"
+                        << fd.Rows(r, 1).Central();
+    if (c.pass && c.kinks == 0) ++checked;
   }
   return checked;
 }

@@ -1,4 +1,4 @@
-// Helpers shared by the sos/ tests: random poses, random regions, finite differences on poses.
+// Helpers shared by the sos/ tests: random poses, random regions, test shapes.
 #pragma once
 
 #include <functional>
@@ -58,22 +58,6 @@ inline ConvexRegion RandomRegion(std::mt19937& rng, const Eigen::Vector3d& cente
     b[6 + k] = scale * (n.dot(center) + ud(rng));
   }
   return ConvexRegion{A, b, center};
-}
-
-// Central differences of a scalar function of a pose along the 6 tangent directions.
-inline Eigen::Matrix<double, 6, 1> PoseGradientFd(
-    const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x, double eps) {
-  const PoseSpace space;
-  Eigen::Matrix<double, 6, 1> g;
-  Eigen::VectorXd xp(7), xm(7);
-  for (int i = 0; i < 6; ++i) {
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
-    d[i] = eps;
-    space.Integrate(x, d, xp);
-    space.Integrate(x, -d, xm);
-    g[i] = (f(xp) - f(xm)) / (2 * eps);
-  }
-  return g;
 }
 
 // A non-convex quartic link set: X⁴ + Y⁴ + Z⁴ − 1.5 X²Y² ≤ 1 (X = x/a_x, …; bulges along the

@@ -41,6 +41,7 @@ struct FiniteDifferences {
   double step = 0.0;
   Eigen::MatrixXd plus, minus, plus_half, minus_half;  // f(x ⊕ ±s e_j) ⊖ f(x)
   Eigen::MatrixXd Central() const;                     // (plus − minus) / 2h
+  FiniteDifferences Rows(int start, int n) const;      // rows [start, start + n) of each
 };
 
 // Throws std::invalid_argument for a point of the wrong size or a step ≤ 0.
