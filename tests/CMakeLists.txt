@@ -28,3 +28,6 @@ foreach(dir common formulation solvers sos regions apps)
     add_subdirectory(${dir})
   endif()
 endforeach()
+
+# CLI tests of `spatialchain gradcheck` (apps/cli/cmd_gradcheck.cc).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli_gradcheck.cmake)

@@ -24,6 +24,7 @@ struct GradcheckArgs {
   std::string robot, sidecar, problems = "all", scenario;
   int samples = GradcheckOptions{}.samples;
   int sos_samples = GradcheckOptions{}.sos_samples;
+  double tolerance = NumDiffOptions{}.tolerance;
   unsigned seed = 1;
   int sample = -1;
   bool no_sos = false;
@@ -126,6 +127,7 @@ void Run(const GradcheckArgs& a) {
   o.seed = a.seed;
   o.sample = a.sample;
   o.sos = !a.no_sos;
+  o.numdiff.tolerance = a.tolerance;
   std::string why;
   if (!o.IsValid(&why)) throw UsageError(why);
   std::vector<CheckableModel> models;
@@ -157,6 +159,10 @@ void Setup(CLI::App& top) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--sos-samples", a->sos_samples, "at most this many points per SOS model")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--tolerance", a->tolerance,
+                  "pass threshold of the closed-form models' relative error")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   cmd->add_option("--seed", a->seed, "seed of the points")->capture_default_str();

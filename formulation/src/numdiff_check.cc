@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -21,14 +22,19 @@ void RequireSize(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b, const std::
   }
 }
 
-// True when the stencil of entry (i, j) is not smooth (see the header).
-bool NotSmooth(const FiniteDifferences& fd, int i, int j, double central, double tol_abs) {
+// True when the stencil of entry (i, j) is not smooth (see the header) and its slope jump
+// explains the discrepancy |a − central| (a kink within the stencil leaves |a − central| at
+// half the jump). Thresholds never go below the rounding noise of the differences.
+bool KinkExplains(const FiniteDifferences& fd, int i, int j, double a, double central,
+                  double tol_abs) {
   const double h = fd.step;
-  const double jump = std::abs(fd.plus(i, j) / h + fd.minus(i, j) / h);
+  const double jump = std::abs(fd.plus(i, j) + fd.minus(i, j)) / h;
   const double jump_half = std::abs(fd.plus_half(i, j) + fd.minus_half(i, j)) / (0.5 * h);
   const double central_half = (fd.plus_half(i, j) - fd.minus_half(i, j)) / h;
-  return (jump > tol_abs && jump_half > 0.75 * jump) ||
-         std::abs(central - central_half) > 0.25 * tol_abs;
+  const double spread = std::abs(central - central_half);
+  const bool kinked = (jump > std::max(tol_abs, fd.noise) && jump_half > 0.75 * jump) ||
+                      spread > std::max(0.25 * tol_abs, fd.noise);
+  return kinked && std::abs(a - central) <= std::max(jump, 2.0 * spread) + fd.noise;
 }
 
 // Distance of a to the nearest one-sided slope of entry (i, j).
@@ -72,6 +78,7 @@ Eigen::MatrixXd FiniteDifferences::Central() const { return (plus - minus) / (2.
 FiniteDifferences FiniteDifferences::Rows(int start, int n) const {
   FiniteDifferences out;
   out.step = step;
+  out.noise = noise;
   out.plus = plus.middleRows(start, n);
   out.minus = minus.middleRows(start, n);
   out.plus_half = plus_half.middleRows(start, n);
@@ -95,12 +102,14 @@ FiniteDifferences NumDiff(const StateSpace& in, const StateSpace* out, const Eig
   Eigen::VectorXd f0(value_size), v(value_size), xs(in.nx()), d = Eigen::VectorXd::Zero(in.ndx());
   Eigen::VectorXd diff(rows);
   f(x, &f0);
+  double magnitude = f0.size() ? f0.cwiseAbs().maxCoeff() : 0.0;
   for (int j = 0; j < in.ndx(); ++j) {
     for (int s = 0; s < 4; ++s) {
       d.setZero();
       d[j] = steps[s];
       in.Integrate(x, d, xs);
       f(xs, &v);
+      if (v.size()) magnitude = std::max(magnitude, v.cwiseAbs().maxCoeff());
       if (out) {
         out->Difference(f0, v, diff);
       } else {
@@ -109,6 +118,8 @@ FiniteDifferences NumDiff(const StateSpace& in, const StateSpace* out, const Eig
       cols[s]->col(j) = diff;
     }
   }
+  // Rounding of the values, amplified by 1/h (generously: evaluations lose a few digits).
+  fd.noise = 64.0 * std::numeric_limits<double>::epsilon() * std::max(1.0, magnitude) / step;
   return fd;
 }
 
@@ -135,7 +146,7 @@ JacobianCheck CompareJacobian(const Eigen::MatrixXd& analytic, const FiniteDiffe
     for (int j = 0; j < analytic.cols(); ++j) {
       const double err = std::abs(analytic(i, j) - central(i, j)) / s;
       if (err > options.tolerance && std::isfinite(analytic(i, j)) &&
-          NotSmooth(fd, i, j, central(i, j), options.tolerance * s) &&
+          KinkExplains(fd, i, j, analytic(i, j), central(i, j), options.tolerance * s) &&
           OneSidedDistance(fd, i, j, analytic(i, j)) / s <= options.kink_tolerance) {
         ++c.kinks;
         continue;

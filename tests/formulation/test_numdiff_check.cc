@@ -84,6 +84,18 @@ TEST(NumDiffCheck, KinkInsideTheStencilIsAKink) {
   }
 }
 
+TEST(NumDiffCheck, RoundingIsNeverTakenForAKink) {
+  // Below the finite differences' accuracy exact derivatives fail: nothing hides as a kink.
+  KinkedFunction f{10.0};
+  const Eigen::VectorXd x = Eigen::Vector2d(0.3, -0.7);
+  const EuclideanSpace space(2);
+  NumDiffOptions o;
+  o.tolerance = 1e-15;
+  const JacobianCheck c = CompareJacobian(f.Jacobian(x), NumDiff(space, nullptr, x, 2, f, o.step), o);
+  EXPECT_FALSE(c.pass);
+  EXPECT_EQ(c.kinks, 0);
+}
+
 TEST(NumDiffCheck, ManifoldValuedJacobiansUseTheTangentAtTheValue) {
   const PoseSpace space;
   std::mt19937 rng(2);

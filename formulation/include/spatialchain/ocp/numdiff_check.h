@@ -7,10 +7,11 @@
 // central difference with step h, ‖C_i‖∞ the largest entry of its row. An entry above the
 // tolerance is a kink, not a failure, when its stencil is not smooth and the analytic value is
 // one of the one-sided slopes (what an envelope-theorem derivative at the active face or support
-// point gives). "Not smooth": the one-sided slopes jump and the jump does not shrink with the
-// step (a kink at the point: a tie between faces, a support point switching), or the central
-// differences with steps h and h/2 disagree (a kink inside the stencil). At a smooth point the
-// jump is h f'' (halves with h) and the two central differences agree to O(h²).
+// point gives) and the slope jump is large enough to explain the discrepancy. "Not smooth": the
+// one-sided slopes jump and the jump does not shrink with the step (a kink at the point: a tie
+// between faces, a support point switching), or the central differences with steps h and h/2
+// disagree (a kink inside the stencil). At a smooth point the jump is h f'' (halves with h) and
+// the two central differences agree to O(h²) up to rounding, below which nothing is a kink.
 #pragma once
 
 #include <functional>
@@ -39,6 +40,7 @@ using PointFunction = std::function<void(const Eigen::VectorXd& x, Eigen::Vector
 // tangent of `out` at f(x) when `out` is given (manifold-valued f), else as plain differences.
 struct FiniteDifferences {
   double step = 0.0;
+  double noise = 0.0;  // rounding level of the slopes: 64 ε max(1, max |f|) / h
   Eigen::MatrixXd plus, minus, plus_half, minus_half;  // f(x ⊕ ±s e_j) ⊖ f(x)
   Eigen::MatrixXd Central() const;                     // (plus − minus) / 2h
   FiniteDifferences Rows(int start, int n) const;      // rows [start, start + n) of each
