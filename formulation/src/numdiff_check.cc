@@ -140,10 +140,12 @@ JacobianCheck CompareJacobian(const Eigen::MatrixXd& analytic, const FiniteDiffe
   JacobianCheck c;
   c.entries = static_cast<int>(analytic.size());
   for (int i = 0; i < analytic.rows(); ++i) {
-    const double scale =
+    const double row_scale =
         std::max(options.scale_floor, central.cols() ? central.row(i).cwiseAbs().maxCoeff() : 0.0);
-    const double s = scale > 0.0 ? scale : 1.0;
     for (int j = 0; j < analytic.cols(); ++j) {
+      const double scale =
+          options.entry_scale ? std::max(options.scale_floor, std::abs(central(i, j))) : row_scale;
+      const double s = scale > 0.0 ? scale : 1.0;
       const double err = std::abs(analytic(i, j) - central(i, j)) / s;
       if (err > options.tolerance && std::isfinite(analytic(i, j)) &&
           KinkExplains(fd, i, j, analytic(i, j), central(i, j), options.tolerance * s) &&
@@ -163,10 +165,12 @@ JacobianCheck CompareMatrices(const Eigen::MatrixXd& analytic, const Eigen::Matr
   JacobianCheck c;
   c.entries = static_cast<int>(analytic.size());
   for (int i = 0; i < analytic.rows(); ++i) {
-    const double scale = std::max(
+    const double row_scale = std::max(
         options.scale_floor, reference.cols() ? reference.row(i).cwiseAbs().maxCoeff() : 0.0);
-    const double s = scale > 0.0 ? scale : 1.0;
     for (int j = 0; j < analytic.cols(); ++j) {
+      const double scale =
+          options.entry_scale ? std::max(options.scale_floor, std::abs(reference(i, j))) : row_scale;
+      const double s = scale > 0.0 ? scale : 1.0;
       const double err = std::abs(analytic(i, j) - reference(i, j)) / s;
       Record(&c, std::isnan(err) ? INFINITY : err, what, i, j, options.tolerance);
     }

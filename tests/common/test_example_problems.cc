@@ -5,6 +5,7 @@
 #include <set>
 
 #include "common/example_problems.h"
+#include "spatialchain/ocp/numdiff_check.h"
 
 namespace spatialchain::examples {
 namespace {
@@ -61,73 +62,21 @@ TEST_P(ExampleModels, JacobiansMatchFiniteDifferences) {
       const Eigen::VectorXd u = k < p.num_stages()
                                     ? Eigen::VectorXd(us.segment(p.control_offset(k), nu))
                                     : Eigen::VectorXd();
-      // Generic FD of a function g(x, u) with values in space `out` (or R^m when null).
-      auto check = [&](auto eval, const StateSpace* out, const Eigen::MatrixXd& jx,
-                       const Eigen::MatrixXd& ju, const std::string& what) {
-        const Eigen::VectorXd g0 = eval(x, u);
-        auto diff = [&](const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-          if (!out) return Eigen::VectorXd(b - a);
-          Eigen::VectorXd d(out->ndx());
-          out->Difference(a, b, d);
-          return d;
-        };
-        for (int j = 0; j < s.ndx(); ++j) {
-          Eigen::VectorXd e = Eigen::VectorXd::Zero(s.ndx());
-          e[j] = kStep;
-          Eigen::VectorXd xp(s.nx()), xm(s.nx());
-          s.Integrate(x, e, xp);
-          s.Integrate(x, -e, xm);
-          const Eigen::VectorXd fd = (diff(g0, eval(xp, u)) - diff(g0, eval(xm, u))) / (2 * kStep);
-          EXPECT_LT((fd - jx.col(j)).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + fd.norm()))
-              << ex.name << " knot " << k << " " << what << " d/dx col " << j << "\nfd "
-              << fd.transpose() << "\nan " << jx.col(j).transpose();
-        }
-        for (int j = 0; j < nu; ++j) {
-          Eigen::VectorXd up = u, um = u;
-          up[j] += kStep;
-          um[j] -= kStep;
-          const Eigen::VectorXd fd = (diff(g0, eval(x, up)) - diff(g0, eval(x, um))) / (2 * kStep);
-          EXPECT_LT((fd - ju.col(j)).lpNorm<Eigen::Infinity>(), 1e-6 * (1 + fd.norm()))
-              << ex.name << " knot " << k << " " << what << " d/du col " << j << "\nfd "
-              << fd.transpose() << "\nan " << ju.col(j).transpose();
-        }
+      // The library checker (numdiff_check.h); every entry within 1e-6 of max(1, |entry|).
+      NumDiffOptions o;
+      o.step = kStep;
+      o.tolerance = 1e-6;
+      o.entry_scale = true;
+      auto expect = [&](const JacobianCheck& c, const std::string& what) {
+        EXPECT_TRUE(c.pass) << ex.name << " knot " << k << " " << what << ": " << c.worst << " "
+                            << c.max_rel_error;
+        EXPECT_EQ(c.kinks, 0) << ex.name << " knot " << k << " " << what;
       };
-      if (k < p.num_stages()) {
-        const auto& f = *p.stage(k).dynamics;
-        auto d = f.CreateData();
-        auto eval = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) {
-          f.Calc(d.get(), xx, uu);
-          return Eigen::VectorXd(d->xnext);
-        };
-        f.Calc(d.get(), x, u);
-        f.CalcDiff(d.get(), x, u);
-        const Eigen::MatrixXd fx = d->Fx, fu = d->Fu;
-        check(eval, &p.state_space(k + 1), fx, fu, "dynamics");
-      }
+      if (k < p.num_stages()) expect(CheckDynamics(*p.stage(k).dynamics, x, u, o), "dynamics");
       const auto& cons = k < p.num_stages() ? p.stage(k).constraints : p.terminal().constraints;
-      for (const auto& c : cons) {
-        auto d = c->CreateData();
-        auto eval = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) {
-          c->Calc(d.get(), xx, uu);
-          return Eigen::VectorXd(d->c);
-        };
-        c->Calc(d.get(), x, u);
-        c->CalcDiff(d.get(), x, u);
-        const Eigen::MatrixXd cx = d->Cx, cu = d->Cu;
-        check(eval, nullptr, cx, cu, "constraint " + c->name());
-      }
+      for (const auto& c : cons) expect(CheckConstraint(*c, x, u, o), "constraint " + c->name());
       const auto& costs = k < p.num_stages() ? p.stage(k).costs : p.terminal().costs;
-      for (const auto& t : costs) {
-        auto d = t.residual->CreateData();
-        auto eval = [&](const Eigen::VectorXd& xx, const Eigen::VectorXd& uu) {
-          t.residual->Calc(d.get(), xx, uu);
-          return Eigen::VectorXd(d->r);
-        };
-        t.residual->Calc(d.get(), x, u);
-        t.residual->CalcDiff(d.get(), x, u);
-        const Eigen::MatrixXd rx = d->Rx, ru = d->Ru;
-        check(eval, nullptr, rx, ru, "residual " + t.name);
-      }
+      for (const auto& t : costs) expect(CheckResidual(*t.residual, x, u, o), "residual " + t.name);
     }
   }
 }

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 namespace spatialchain {
 namespace {
 
@@ -86,13 +88,8 @@ TEST(Polynomial, GradientMatchesFiniteDifferences) {
   for (int trial = 0; trial < 10; ++trial) {
     const Polynomial p = RandomPolynomial(rng, 4, 7);
     const Eigen::Vector3d x = RandomPoint(rng);
-    const Eigen::Vector3d g = p.Gradient(x);
-    for (int i = 0; i < 3; ++i) {
-      Eigen::Vector3d e = Eigen::Vector3d::Zero();
-      e[i] = 1e-6;
-      const double fd = (p.Evaluate(x + e) - p.Evaluate(x - e)) / 2e-6;
-      EXPECT_NEAR(g[i], fd, 1e-5 * (1.0 + std::abs(fd)));
-    }
+    EXPECT_TRUE(test::GradientMatches([&](const Eigen::Vector3d& y) { return p.Evaluate(y); }, x,
+                                      p.Gradient(x), 1e-6, 1e-5));
   }
 }
 

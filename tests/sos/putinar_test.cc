@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include "spatialchain/ocp/numdiff_check.h"
 #include "test_util.h"
 
 namespace spatialchain {
@@ -92,15 +93,21 @@ TEST_P(PutinarBackends, NonConvexBoundIsSafeTightAndDifferentiable) {
     for (const auto& p : pts) best = std::max(best, w.dot(p));
     EXPECT_GE(b.value, best - 1e-7);
     EXPECT_LE(b.value, best + 1e-2);
-    // Envelope theorem: ∂t/∂w = the linear moments.
-    for (int i = 0; i < 3; ++i) {
-      Eigen::Vector3d e = Eigen::Vector3d::Zero();
-      e[i] = 1e-4;
-      const double fd = (prog.UpperBound(Polynomial::Linear(w + e)).value -
-                         prog.UpperBound(Polynomial::Linear(w - e)).value) /
-                        2e-4;
-      EXPECT_NEAR(b.argmax[i], fd, 1e-3 * b.argmax.norm());
-    }
+    // Envelope theorem: ∂t/∂w = the linear moments. Relative to the largest entry (no floor);
+    // 9.9e-4 of ‖fd‖∞ stays within 1e-3 of ‖argmax‖ as the check passing makes them agree.
+    NumDiffOptions o;
+    o.step = 1e-4;
+    o.tolerance = 9.9e-4;
+    o.scale_floor = 0.0;
+    const FiniteDifferences fd = NumDiff(
+        EuclideanSpace(3), nullptr, w, 1,
+        [&](const Eigen::VectorXd& v, Eigen::VectorXd* t) {
+          (*t)[0] = prog.UpperBound(Polynomial::Linear(Eigen::Vector3d(v))).value;
+        },
+        o.step);
+    const JacobianCheck c = CompareJacobian(b.argmax.transpose(), fd, o, "dt/dw");
+    EXPECT_TRUE(c.pass) << c.worst << " " << c.max_rel_error;
+    EXPECT_EQ(c.kinks, 0);
   }
 }
 

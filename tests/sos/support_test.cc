@@ -60,13 +60,9 @@ TEST(Support, MaximiserIsTheGradient) {
       const Eigen::Vector3d u = test::RandomUnit(rng);
       Eigen::Vector3d x;
       s.Support(u, &x);
-      for (int i = 0; i < 3; ++i) {
-        Eigen::Vector3d e = Eigen::Vector3d::Zero();
-        e[i] = 1e-6;
-        const double fd = (s.Support(u + e) - s.Support(u - e)) / 2e-6;
-        // Away from kinks (random directions hit none of the polytope/box ties).
-        EXPECT_NEAR(x[i], fd, 1e-5 * (1.0 + std::abs(fd)));
-      }
+      // Away from kinks (random directions hit none of the polytope/box ties).
+      EXPECT_TRUE(test::GradientMatches(
+          [&](const Eigen::Vector3d& w) { return s.Support(w); }, u, x, 1e-6, 1e-5));
     }
   }
 }
@@ -103,14 +99,9 @@ TEST(SmoothSupport, OverApproximatesWithinDeltaAndHasTheRightGradient) {
         const double h = s.Support(u);
         EXPECT_GE(hs, h - 1e-12);
         EXPECT_LE(hs, h + delta * u.norm() + 1e-12);
-        for (int i = 0; i < 3; ++i) {
-          Eigen::Vector3d e = Eigen::Vector3d::Zero();
-          e[i] = 1e-6;
-          const double fd =
-              (SmoothSupport(s, u + e, delta, nullptr) - SmoothSupport(s, u - e, delta, nullptr)) /
-              2e-6;
-          EXPECT_NEAR(g[i], fd, 1e-5 * (1.0 + std::abs(fd)));
-        }
+        EXPECT_TRUE(test::GradientMatches(
+            [&](const Eigen::Vector3d& w) { return SmoothSupport(s, w, delta, nullptr); }, u, g,
+            1e-6, 1e-5));
       }
     }
   }

@@ -7,7 +7,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <gtest/gtest.h>
+
 #include "spatialchain/formulation/shape.h"
+#include "spatialchain/ocp/numdiff_check.h"
 #include "spatialchain/ocp/state_space.h"
 #include "spatialchain/sos/polynomial.h"
 #include "spatialchain/sos/region.h"
@@ -58,6 +61,27 @@ inline ConvexRegion RandomRegion(std::mt19937& rng, const Eigen::Vector3d& cente
     b[6 + k] = scale * (n.dot(center) + ud(rng));
   }
   return ConvexRegion{A, b, center};
+}
+
+// ∇f(x) of a scalar function on R³ against the library checker (numdiff_check.h): every entry
+// within `tol` of max(1, |entry|), no kink.
+inline ::testing::AssertionResult GradientMatches(
+    const std::function<double(const Eigen::Vector3d&)>& f, const Eigen::Vector3d& x,
+    const Eigen::Vector3d& gradient, double step, double tol) {
+  NumDiffOptions o;
+  o.step = step;
+  o.tolerance = tol;
+  o.entry_scale = true;
+  const FiniteDifferences fd = NumDiff(
+      EuclideanSpace(3), nullptr, x, 1,
+      [&](const Eigen::VectorXd& y, Eigen::VectorXd* v) { (*v)[0] = f(Eigen::Vector3d(y)); },
+      step);
+  const JacobianCheck c = CompareJacobian(gradient.transpose(), fd, o, "grad");
+  if (!c.pass || c.kinks > 0) {
+    return ::testing::AssertionFailure() << c.worst << " relative error " << c.max_rel_error
+                                         << ", kinks " << c.kinks;
+  }
+  return ::testing::AssertionSuccess();
 }
 
 // A non-convex quartic link set: X⁴ + Y⁴ + Z⁴ − 1.5 X²Y² ≤ 1 (X = x/a_x, …; bulges along the

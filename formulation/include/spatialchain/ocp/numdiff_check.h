@@ -30,6 +30,7 @@ struct NumDiffOptions {
   double tolerance = 1e-5;       // an entry passes at relative error ≤ tolerance
   double kink_tolerance = 1e-3;  // at a kink: analytic vs the nearer one-sided slope
   double scale_floor = 1.0;      // errors are relative to max(scale_floor, ‖row‖∞)
+  bool entry_scale = false;      // … or to max(scale_floor, |entry|) (stricter)
   bool IsValid(std::string* why) const;
 };
 
