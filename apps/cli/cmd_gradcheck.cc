@@ -5,8 +5,8 @@
 #include <iostream>
 #include <sstream>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "spatialchain/apps/closed_loop_problems.h"
 #include "spatialchain/apps/command.h"
@@ -35,7 +35,8 @@ struct GradcheckArgs {
 std::vector<NamedProblem> Problems(const GradcheckArgs& a) {
   if (!a.scenario.empty()) {
     if (!a.robot.empty() || !a.sidecar.empty()) {
-      throw UsageError("--scenario: the problems use the scenario's robot (drop --robot/--sidecar)");
+      throw UsageError(
+          "--scenario: the problems use the scenario's robot (drop --robot/--sidecar)");
     }
     try {
       SnapOptions so;
@@ -66,7 +67,9 @@ std::string StageText(const ModelReport& m) {
   return m.stage < 0 ? std::string("all") : std::to_string(m.stage);
 }
 
-nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json Num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 void PrintJson(const GradcheckReport& report, const GradcheckOptions& o) {
   nlohmann::json j;
@@ -74,19 +77,20 @@ void PrintJson(const GradcheckReport& report, const GradcheckOptions& o) {
   j["tolerance"] = {{"closed_form", o.numdiff.tolerance}, {"sos", o.sos_numdiff.tolerance}};
   j["models"] = nlohmann::json::array();
   for (const ModelReport& m : report.models) {
-    j["models"].push_back({{"name", m.problem + "/" + m.name},
-                           {"problem", m.problem},
-                           {"model", m.name},
-                           {"stage", m.stage < 0 ? nlohmann::json(nullptr) : nlohmann::json(m.stage)},
-                           {"samples", m.samples},
-                           {"max_rel_error", Num(m.max_rel_error)},
-                           {"kinks", m.kinks},
-                           {"pass", m.pass},
-                           {"worst",
-                            {{"sample", m.worst_sample},
-                             {"entry", m.worst_entry},
-                             {"x", json_io::ToJson(m.worst_x)},
-                             {"u", json_io::ToJson(m.worst_u)}}}});
+    j["models"].push_back(
+        {{"name", m.problem + "/" + m.name},
+         {"problem", m.problem},
+         {"model", m.name},
+         {"stage", m.stage < 0 ? nlohmann::json(nullptr) : nlohmann::json(m.stage)},
+         {"samples", m.samples},
+         {"max_rel_error", Num(m.max_rel_error)},
+         {"kinks", m.kinks},
+         {"pass", m.pass},
+         {"worst",
+          {{"sample", m.worst_sample},
+           {"entry", m.worst_entry},
+           {"x", json_io::ToJson(m.worst_x)},
+           {"u", json_io::ToJson(m.worst_u)}}}});
   }
   j["pass"] = report.pass;
   std::cout << j.dump(2) << "\n";
@@ -102,19 +106,19 @@ void PrintText(const GradcheckReport& report, const GradcheckOptions& o, bool ve
   std::cout << fmt::format(
       "gradcheck: seed {}, pass at relative error <= {:g} (closed form) / {:g} (SOS)\n", o.seed,
       o.numdiff.tolerance, o.sos_numdiff.tolerance);
-  std::cout << fmt::format("{:<5} {:<20} {:>5}  {:<40} {:>7} {:>10}  {:<14} {:>6} {:>5}\n",
-                           "", "problem", "stage", "model", "samples", "max rel", "at", "sample",
+  std::cout << fmt::format("{:<5} {:<20} {:>5}  {:<40} {:>7} {:>10}  {:<14} {:>6} {:>5}\n", "",
+                           "problem", "stage", "model", "samples", "max rel", "at", "sample",
                            "kinks");
   int failed = 0;
   for (const ModelReport& m : report.models) {
     failed += m.pass ? 0 : 1;
     std::cout << fmt::format("{:<5} {:<20} {:>5}  {:<40} {:>7} {:>10.3g}  {:<14} {:>6} {:>5}\n",
                              m.pass ? "ok" : "FAIL", m.problem, StageText(m), m.name, m.samples,
-                             m.max_rel_error, m.worst_entry.substr(0, 60), m.worst_sample,
-                             m.kinks);
+                             m.max_rel_error, m.worst_entry.substr(0, 60), m.worst_sample, m.kinks);
     if (!m.pass || verbose) {
-      std::cout << fmt::format("      replay: --seed {} --sample {}   x = [{}]   u = [{}]\n", o.seed,
-                               m.worst_sample, VectorText(m.worst_x), VectorText(m.worst_u));
+      std::cout << fmt::format("      replay: --seed {} --sample {}   x = [{}]   u = [{}]\n",
+                               o.seed, m.worst_sample, VectorText(m.worst_x),
+                               VectorText(m.worst_u));
     }
   }
   std::cout << fmt::format("{} models, {} failed\n", report.models.size(), failed);
@@ -146,12 +150,14 @@ void Run(const GradcheckArgs& a) {
 void Setup(CLI::App& top) {
   auto a = std::make_shared<GradcheckArgs>();
   CLI::App* cmd = top.add_subcommand(
-      "gradcheck", "Check every model's derivatives against finite differences (exit 1 on failure)");
+      "gradcheck",
+      "Check every model's derivatives against finite differences (exit 1 on failure)");
   cmd->add_option("--robot", a->robot, "URDF file (default: data/robots/gen3_mobile.urdf)");
   cmd->add_option("--sidecar", a->sidecar,
                   "sidecar YAML (default: <urdf>.sidecar.yaml if present; 'none' to skip)");
-  auto* problems = cmd->add_option("--problems", a->problems, "problem set: default, collision or all")
-                       ->capture_default_str();
+  auto* problems =
+      cmd->add_option("--problems", a->problems, "problem set: default, collision or all")
+          ->capture_default_str();
   cmd->add_option("--scenario", a->scenario,
                   "scenario file: check the problems of two snapped closed-loop ticks instead")
       ->excludes(problems);

@@ -168,8 +168,9 @@ JacobianCheck CompareMatrices(const Eigen::MatrixXd& analytic, const Eigen::Matr
     const double row_scale = std::max(
         options.scale_floor, reference.cols() ? reference.row(i).cwiseAbs().maxCoeff() : 0.0);
     for (int j = 0; j < analytic.cols(); ++j) {
-      const double scale =
-          options.entry_scale ? std::max(options.scale_floor, std::abs(reference(i, j))) : row_scale;
+      const double scale = options.entry_scale
+                               ? std::max(options.scale_floor, std::abs(reference(i, j)))
+                               : row_scale;
       const double s = scale > 0.0 ? scale : 1.0;
       const double err = std::abs(analytic(i, j) - reference(i, j)) / s;
       Record(&c, std::isnan(err) ? INFINITY : err, what, i, j, options.tolerance);
@@ -185,24 +186,25 @@ JacobianCheck CheckDynamics(const DynamicsModel& model, const Eigen::VectorXd& x
   model.Calc(data.get(), x, u);
   model.CalcDiff(data.get(), x, u);
   const int nx = model.next_state().nx();
-  JacobianCheck c = CompareJacobian(
-      data->Fx,
-      NumDiff(model.state(), &model.next_state(), x, nx,
-              [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
-                model.Calc(probe.get(), xx, u);
-                *v = probe->xnext;
-              },
-              options.step),
-      options, "Fx");
+  JacobianCheck c = CompareJacobian(data->Fx,
+                                    NumDiff(
+                                        model.state(), &model.next_state(), x, nx,
+                                        [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
+                                          model.Calc(probe.get(), xx, u);
+                                          *v = probe->xnext;
+                                        },
+                                        options.step),
+                                    options, "Fx");
   if (model.nu() > 0) {
     const EuclideanSpace controls(model.nu());
     c.Merge(CompareJacobian(data->Fu,
-                            NumDiff(controls, &model.next_state(), u, nx,
-                                    [&](const Eigen::VectorXd& uu, Eigen::VectorXd* v) {
-                                      model.Calc(probe.get(), x, uu);
-                                      *v = probe->xnext;
-                                    },
-                                    options.step),
+                            NumDiff(
+                                controls, &model.next_state(), u, nx,
+                                [&](const Eigen::VectorXd& uu, Eigen::VectorXd* v) {
+                                  model.Calc(probe.get(), x, uu);
+                                  *v = probe->xnext;
+                                },
+                                options.step),
                             options, "Fu"));
   }
   return c;
@@ -215,22 +217,24 @@ JacobianCheck CheckResidual(const ResidualModel& model, const Eigen::VectorXd& x
   model.Calc(data.get(), x, u);
   model.CalcDiff(data.get(), x, u);
   JacobianCheck c = CompareJacobian(data->Rx,
-                                    NumDiff(model.state(), nullptr, x, model.nr(),
-                                            [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
-                                              model.Calc(probe.get(), xx, u);
-                                              *v = probe->r;
-                                            },
-                                            options.step),
+                                    NumDiff(
+                                        model.state(), nullptr, x, model.nr(),
+                                        [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
+                                          model.Calc(probe.get(), xx, u);
+                                          *v = probe->r;
+                                        },
+                                        options.step),
                                     options, "Rx");
   if (model.nu() > 0) {
     const EuclideanSpace controls(model.nu());
     c.Merge(CompareJacobian(data->Ru,
-                            NumDiff(controls, nullptr, u, model.nr(),
-                                    [&](const Eigen::VectorXd& uu, Eigen::VectorXd* v) {
-                                      model.Calc(probe.get(), x, uu);
-                                      *v = probe->r;
-                                    },
-                                    options.step),
+                            NumDiff(
+                                controls, nullptr, u, model.nr(),
+                                [&](const Eigen::VectorXd& uu, Eigen::VectorXd* v) {
+                                  model.Calc(probe.get(), x, uu);
+                                  *v = probe->r;
+                                },
+                                options.step),
                             options, "Ru"));
   }
   return c;
@@ -243,22 +247,24 @@ JacobianCheck CheckConstraint(const ConstraintModel& model, const Eigen::VectorX
   model.Calc(data.get(), x, u);
   model.CalcDiff(data.get(), x, u);
   JacobianCheck c = CompareJacobian(data->Cx,
-                                    NumDiff(model.state(), nullptr, x, model.nc(),
-                                            [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
-                                              model.Calc(probe.get(), xx, u);
-                                              *v = probe->c;
-                                            },
-                                            options.step),
+                                    NumDiff(
+                                        model.state(), nullptr, x, model.nc(),
+                                        [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
+                                          model.Calc(probe.get(), xx, u);
+                                          *v = probe->c;
+                                        },
+                                        options.step),
                                     options, "Cx");
   if (model.nu() > 0) {
     const EuclideanSpace controls(model.nu());
     c.Merge(CompareJacobian(data->Cu,
-                            NumDiff(controls, nullptr, u, model.nc(),
-                                    [&](const Eigen::VectorXd& uu, Eigen::VectorXd* v) {
-                                      model.Calc(probe.get(), x, uu);
-                                      *v = probe->c;
-                                    },
-                                    options.step),
+                            NumDiff(
+                                controls, nullptr, u, model.nc(),
+                                [&](const Eigen::VectorXd& uu, Eigen::VectorXd* v) {
+                                  model.Calc(probe.get(), x, uu);
+                                  *v = probe->c;
+                                },
+                                options.step),
                             options, "Cu"));
   }
   return c;

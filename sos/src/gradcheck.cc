@@ -115,7 +115,8 @@ std::vector<std::pair<std::string, std::shared_ptr<const ConstraintModel>>> SosV
     relax = f->relaxation();
   }
   std::vector<std::pair<std::string, std::shared_ptr<const ConstraintModel>>> out;
-  if (!alpha || alpha->options().method != AlphaMethod::kClosedForm || o.smoothing > 0.0) return out;
+  if (!alpha || alpha->options().method != AlphaMethod::kClosedForm || o.smoothing > 0.0)
+    return out;
   for (const PlacedShape& s : alpha->shapes()) {
     if (s.shape.polynomial_inequalities().empty()) return out;
   }
@@ -127,11 +128,12 @@ std::vector<std::pair<std::string, std::shared_ptr<const ConstraintModel>>> SosV
   return out;
 }
 
-CheckableModel StageCheck(const std::string& problem, const std::string& name, int stage,
-                          std::shared_ptr<const StagewiseProblem> p,
-                          std::function<JacobianCheck(const Eigen::VectorXd&, const Eigen::VectorXd&,
-                                                      const NumDiffOptions&)>
-                              check) {
+CheckableModel StageCheck(
+    const std::string& problem, const std::string& name, int stage,
+    std::shared_ptr<const StagewiseProblem> p,
+    std::function<JacobianCheck(const Eigen::VectorXd&, const Eigen::VectorXd&,
+                                const NumDiffOptions&)>
+        check) {
   CheckableModel m;
   m.problem = problem;
   m.name = name;
@@ -167,7 +169,8 @@ bool GradcheckOptions::IsValid(std::string* why) const {
     return false;
   };
   if (samples < 1) return fail("samples: expected >= 1, got " + std::to_string(samples));
-  if (sos_samples < 1) return fail("sos samples: expected >= 1, got " + std::to_string(sos_samples));
+  if (sos_samples < 1)
+    return fail("sos samples: expected >= 1, got " + std::to_string(sos_samples));
   if (sample >= samples) {
     return fail("sample: expected < samples (" + std::to_string(samples) + "), got " +
                 std::to_string(sample));
@@ -180,7 +183,8 @@ bool GradcheckOptions::IsValid(std::string* why) const {
 
 std::mt19937 SampleRng(unsigned seed, const CheckableModel& model, int sample) {
   std::seed_seq seq{seed, Fnv1a(model.problem), Fnv1a(model.name),
-                    static_cast<std::uint32_t>(model.stage + 1), static_cast<std::uint32_t>(sample)};
+                    static_cast<std::uint32_t>(model.stage + 1),
+                    static_cast<std::uint32_t>(sample)};
   return std::mt19937(seq);
 }
 
@@ -223,15 +227,17 @@ std::vector<CheckableModel> ProblemModels(const std::string& problem_name,
   for (int k = 0; k <= n; ++k) {
     if (k < n) {
       auto dyn = p->stage(k).dynamics;
-      out.push_back(StageCheck(problem_name, "propagation", k, p,
-                               [dyn](const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                                     const NumDiffOptions& o) { return CheckDynamics(*dyn, x, u, o); }));
+      out.push_back(
+          StageCheck(problem_name, "propagation", k, p,
+                     [dyn](const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                           const NumDiffOptions& o) { return CheckDynamics(*dyn, x, u, o); }));
     }
     for (const CostTerm& t : k < n ? p->stage(k).costs : p->terminal().costs) {
       auto res = t.residual;
-      out.push_back(StageCheck(problem_name, "residual/" + t.name, k, p,
-                               [res](const Eigen::VectorXd& x, const Eigen::VectorXd& u,
-                                     const NumDiffOptions& o) { return CheckResidual(*res, x, u, o); }));
+      out.push_back(
+          StageCheck(problem_name, "residual/" + t.name, k, p,
+                     [res](const Eigen::VectorXd& x, const Eigen::VectorXd& u,
+                           const NumDiffOptions& o) { return CheckResidual(*res, x, u, o); }));
     }
     for (const auto& c : k < n ? p->stage(k).constraints : p->terminal().constraints) {
       std::vector<std::pair<std::string, std::shared_ptr<const ConstraintModel>>> variants = {

@@ -6,9 +6,9 @@
 #include <random>
 #include <string>
 
+#include <gtest/gtest.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <gtest/gtest.h>
 
 #include "spatialchain/ocp/numdiff_check.h"
 

@@ -91,7 +91,8 @@ TEST(NumDiffCheck, RoundingIsNeverTakenForAKink) {
   const EuclideanSpace space(2);
   NumDiffOptions o;
   o.tolerance = 1e-15;
-  const JacobianCheck c = CompareJacobian(f.Jacobian(x), NumDiff(space, nullptr, x, 2, f, o.step), o);
+  const JacobianCheck c =
+      CompareJacobian(f.Jacobian(x), NumDiff(space, nullptr, x, 2, f, o.step), o);
   EXPECT_FALSE(c.pass);
   EXPECT_EQ(c.kinks, 0);
 }
@@ -137,8 +138,8 @@ class FlippedPropagation final : public DynamicsModel {
 
 TEST(NumDiffCheck, ModelChecksNameTheWrongJacobian) {
   std::mt19937 rng(3);
-  auto joint = std::make_shared<const JointPropagation>(
-      ToIsometry(testing::RandomPose(rng, 1)), Eigen::Vector3d(0.2, 0.3, 0.9), false, 0.1);
+  auto joint = std::make_shared<const JointPropagation>(ToIsometry(testing::RandomPose(rng, 1)),
+                                                        Eigen::Vector3d(0.2, 0.3, 0.9), false, 0.1);
   const Eigen::VectorXd x = testing::RandomPose(rng, 2);
   const Eigen::VectorXd u = Eigen::VectorXd::Constant(1, 0.7);
   const NumDiffOptions o;

@@ -89,7 +89,9 @@ JacobianCheck AlphaGradientCheck(const AlphaModel& m, const ConvexRegion& region
   const PoseSpace space;
   const FiniteDifferences fd = NumDiff(
       space, nullptr, x, 1,
-      [&](const Eigen::VectorXd& xi, Eigen::VectorXd* v) { (*v)[0] = m.Evaluate(region, xi).alpha; },
+      [&](const Eigen::VectorXd& xi, Eigen::VectorXd* v) {
+        (*v)[0] = m.Evaluate(region, xi).alpha;
+      },
       eps);
   return CompareJacobian(r0.gradient.transpose(), fd, o, "dalpha");
 }

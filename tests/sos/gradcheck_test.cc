@@ -32,8 +32,8 @@ std::string Failures(const GradcheckReport& r) {
   std::string out;
   for (const auto& m : r.models) {
     if (!m.pass) {
-      out += m.problem + "/" + m.name + " stage " + std::to_string(m.stage) + " " +
-             m.worst_entry + " " + std::to_string(m.max_rel_error) + "\n";
+      out += m.problem + "/" + m.name + " stage " + std::to_string(m.stage) + " " + m.worst_entry +
+             " " + std::to_string(m.max_rel_error) + "\n";
     }
   }
   return out;
@@ -91,7 +91,8 @@ class SignFlipped final : public ConstraintModel {
   void Calc(ConstraintData* d, const ConstVectorRef& x, const ConstVectorRef& u) const override {
     inner_->Calc(d, x, u);
   }
-  void CalcDiff(ConstraintData* d, const ConstVectorRef& x, const ConstVectorRef& u) const override {
+  void CalcDiff(ConstraintData* d, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override {
     inner_->CalcDiff(d, x, u);
     d->Cx = -d->Cx;
   }
@@ -118,8 +119,8 @@ TEST(Gradcheck, SignFlipInOneModelIsFoundAndNamed) {
     }
   }
   ASSERT_GE(flipped_stage, 0);
-  auto broken = std::make_shared<const StagewiseProblem>(halfspaces->x0(), stages,
-                                                         halfspaces->terminal());
+  auto broken =
+      std::make_shared<const StagewiseProblem>(halfspaces->x0(), stages, halfspaces->terminal());
   GradcheckOptions o;
   o.samples = 6;
   const GradcheckReport r = RunGradcheck(ProblemModels("broken", broken, o), o);
@@ -137,8 +138,8 @@ TEST(Gradcheck, SignFlipInOneModelIsFoundAndNamed) {
     }
   }
   // The model itself, and the condensed constraint Jacobian built from it; nothing else.
-  EXPECT_EQ(failed, (std::set<std::string>{"constraint/flipped_link_behind_plane",
-                                           "constraint_jacobian"}));
+  EXPECT_EQ(failed,
+            (std::set<std::string>{"constraint/flipped_link_behind_plane", "constraint_jacobian"}));
 }
 
 TEST(Gradcheck, SamplesReplayFromTheSeed) {

@@ -28,10 +28,11 @@ namespace spatialchain {
 struct GradcheckOptions {
   int samples = 12;
   unsigned seed = 1;
-  int sample = -1;       // ≥ 0: only this sample of every model (replay)
-  bool sos = true;       // also the SOS α (CSDP, DSDP) of collision constraints that allow it
-  int sos_samples = 4;   // SDPs are slow: at most this many samples per SOS model (0-3: one per kind)
-  NumDiffOptions numdiff;                               // closed-form models
+  int sample = -1;  // ≥ 0: only this sample of every model (replay)
+  bool sos = true;  // also the SOS α (CSDP, DSDP) of collision constraints that allow it
+  int sos_samples =
+      4;  // SDPs are slow: at most this many samples per SOS model (0-3: one per kind)
+  NumDiffOptions numdiff;                                // closed-form models
   NumDiffOptions sos_numdiff = {1e-4, 1e-3, 1e-2, 1.0};  // SOS: SDP values are ~1e-8 accurate
   bool IsValid(std::string* why) const;
 };
