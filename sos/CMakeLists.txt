@@ -29,3 +29,8 @@ target_link_libraries(sc_sos PUBLIC sc_formulation
 if(DSDP_ARCHIVE MATCHES "\\.a$")
   target_link_options(sc_sos INTERFACE "LINKER:--exclude-libs,libdsdp.a")
 endif()
+
+# sc_gradcheck: every model of a stage-wise problem (with the SOS variants of its collision
+# constraints) checked against finite differences (`spatialchain gradcheck`, the tests).
+add_library(sc_gradcheck src/gradcheck.cc)
+target_link_libraries(sc_gradcheck PUBLIC sc_sos PRIVATE spatialchain_warnings)

@@ -1,4 +1,4 @@
-// Helpers shared by the sos/ tests: random poses, random regions, finite differences on poses.
+// Helpers shared by the sos/ tests: random poses, random regions, test shapes.
 #pragma once
 
 #include <functional>
@@ -7,7 +7,10 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include <gtest/gtest.h>
+
 #include "spatialchain/formulation/shape.h"
+#include "spatialchain/ocp/numdiff_check.h"
 #include "spatialchain/ocp/state_space.h"
 #include "spatialchain/sos/polynomial.h"
 #include "spatialchain/sos/region.h"
@@ -60,20 +63,25 @@ inline ConvexRegion RandomRegion(std::mt19937& rng, const Eigen::Vector3d& cente
   return ConvexRegion{A, b, center};
 }
 
-// Central differences of a scalar function of a pose along the 6 tangent directions.
-inline Eigen::Matrix<double, 6, 1> PoseGradientFd(
-    const std::function<double(const Eigen::VectorXd&)>& f, const Eigen::VectorXd& x, double eps) {
-  const PoseSpace space;
-  Eigen::Matrix<double, 6, 1> g;
-  Eigen::VectorXd xp(7), xm(7);
-  for (int i = 0; i < 6; ++i) {
-    Eigen::VectorXd d = Eigen::VectorXd::Zero(6);
-    d[i] = eps;
-    space.Integrate(x, d, xp);
-    space.Integrate(x, -d, xm);
-    g[i] = (f(xp) - f(xm)) / (2 * eps);
+// ∇f(x) of a scalar function on R³ against the library checker (numdiff_check.h): every entry
+// within `tol` of max(1, |entry|), no kink.
+inline ::testing::AssertionResult GradientMatches(
+    const std::function<double(const Eigen::Vector3d&)>& f, const Eigen::Vector3d& x,
+    const Eigen::Vector3d& gradient, double step, double tol) {
+  NumDiffOptions o;
+  o.step = step;
+  o.tolerance = tol;
+  o.entry_scale = true;
+  const FiniteDifferences fd = NumDiff(
+      EuclideanSpace(3), nullptr, x, 1,
+      [&](const Eigen::VectorXd& y, Eigen::VectorXd* v) { (*v)[0] = f(Eigen::Vector3d(y)); },
+      step);
+  const JacobianCheck c = CompareJacobian(gradient.transpose(), fd, o, "grad");
+  if (!c.pass || c.kinks > 0) {
+    return ::testing::AssertionFailure() << c.worst << " relative error " << c.max_rel_error
+                                         << ", kinks " << c.kinks;
   }
-  return g;
+  return ::testing::AssertionSuccess();
 }
 
 // A non-convex quartic link set: X⁴ + Y⁴ + Z⁴ − 1.5 X²Y² ≤ 1 (X = x/a_x, …; bulges along the
