@@ -26,3 +26,6 @@ endif()
 add_executable(spatialchain ${SC_CLI_SOURCES})
 target_link_libraries(spatialchain PRIVATE sc_apps CLI11::CLI11 spatialchain_warnings)
 target_compile_definitions(spatialchain PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Report pages (spatialchain report) and the replay writer: reads files only.
+add_subdirectory(report)

@@ -23,7 +23,7 @@ function(sc_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 120)
 endfunction()
 
-foreach(dir common formulation solvers sos regions apps)
+foreach(dir common formulation solvers sos regions apps report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST SC_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()
