@@ -1,6 +1,7 @@
 // The episode page: summary table, 3-D replay (three.js r111, world z up) and plots over time.
 (function () {
   'use strict';
+  var scriptStart = performance.now();
   var D = SC.data, S = D.steps, R = D.replay, opts = SC.hash();
   var hidden = (opts.hide || '').split(',').filter(Boolean);
   if (opts.view === 'plots') document.body.classList.add('view-plots');
@@ -311,10 +312,13 @@
     var cfg = {type: 'line', data: {datasets: [{label: label, data: points, borderColor: color,
                                                 borderWidth: 1.2, pointRadius: 0, stepped: extra.stepped || false}]},
                options: {parsing: false, normalized: true, interaction: {mode: 'nearest', intersect: false, axis: 'x'},
-                         scales: {x: {type: 'linear', title: {display: true, text: 't [s]'}},
-                                  y: {title: {display: true, text: extra.y}, min: extra.min}},
-                         plugins: {legend: {display: true, position: 'top', align: 'end', labels: {boxWidth: 10}},
-                                   title: {display: true, text: extra.title, align: 'start'},
+                         layout: {padding: {top: 0, bottom: 0}},
+                         scales: {x: {type: 'linear', min: S.t[0], max: S.t[S.t.length - 1],
+                                      ticks: {maxTicksLimit: 12}},
+                                  y: {title: {display: !!extra.y, text: extra.y}, min: extra.min,
+                                      ticks: {maxTicksLimit: 5}}},
+                         plugins: {legend: {display: false},
+                                   title: {display: true, text: extra.title, align: 'start', padding: {top: 0, bottom: 4}},
                                    decimation: {enabled: true, algorithm: 'min-max'}, sc: {h: extra.h || []}}}};
     (extra.more || []).forEach(function (d) { cfg.data.datasets.push(d); });
     return cfg;
@@ -331,11 +335,17 @@
     var h = [{y: 0, color: '#d62728', label: 'contact'}];
     if (margin !== undefined && margin !== null) h.push({y: margin, color: '#9467bd', label: 'margin ' + margin + ' m'});
     charts.push(SC.chart('plot-clearance', lineConfig('ground-truth clearance', '#1f77b4', series(S.clearance),
-                                                      {y: 'm', title: 'clearance', h: h, more: [red]})));
-    charts.push(SC.chart('plot-step', lineConfig('step time', '#ff7f0e', series(S.step_ms),
-        {y: 'ms', title: 'step time', min: 0, h: period ? [{y: period, color: '#d62728', label: 'period ' + period.toFixed(0) + ' ms'}] : []})));
+                                                      {y: 'm', title: 'ground-truth clearance [m] (red: closest approach, contacts)', min: Math.min(0, S.clearance[minI] || 0), h: h, more: [red]})));
+    // Log scale: sub-millisecond steps and the (much longer) period line on one plot.
+    var stepCfg = lineConfig('step time', '#ff7f0e', series(S.step_ms),
+        {y: 'ms (log)', title: 'step time [ms] against the control period (red)',
+         h: period ? [{y: period, color: '#d62728', label: 'period ' + period.toFixed(0) + ' ms'}] : []});
+    var maxStep = Math.max.apply(null, S.step_ms.filter(function (v) { return v > 0; }).concat([1e-3]));
+    stepCfg.options.scales.y.type = 'logarithmic';
+    stepCfg.options.scales.y.max = Math.pow(10, Math.ceil(Math.log10(Math.max(maxStep, 1.2 * (period || 0)))));
+    charts.push(SC.chart('plot-step', stepCfg));
     charts.push(SC.chart('plot-iterations', lineConfig('solver iterations', '#2ca02c', series(S.iterations),
-                                                       {y: 'iterations', title: 'solver iterations', min: 0})));
+                                                       {y: '', title: 'solver iterations', min: 0})));
     var names = S.statuses;
     var statusCfg = lineConfig('solver status', '#9467bd', series(S.status), {y: '', title: 'solver status', stepped: true});
     statusCfg.options.scales.y = {min: -0.5, max: names.length - 0.5, ticks: {stepSize: 1, callback: function (v) { return names[v] || ''; }}};
@@ -343,7 +353,7 @@
     var more = S.scale ? [{label: 'speed scale', data: series(S.scale), borderColor: '#7f7f7f', borderWidth: 1,
                            pointRadius: 0, yAxisID: 'y'}] : [];
     charts.push(SC.chart('plot-stage', lineConfig('stage', '#8c564b', series(S.stage),
-                                                  {y: 'stage / scale', title: 'stage progress', stepped: true, min: 0, more: more})));
+                                                  {y: '', title: 'stage progress (brown: stage index, grey: speed scale) — t [s]', stepped: true, min: 0, more: more})));
     return charts;
   }
 
@@ -427,10 +437,12 @@
     var start = opts.tick !== undefined ? +opts.tick : (opts.t !== undefined ? tickAt(+opts.t) : 0);
     show(start);
     var fields = {page: 'episode', ticks: n, tick: +slider.value, replay: !!R,
-                  first_frame_ms: performance.now().toFixed(0)};
+                  scripts_ms: scriptStart.toFixed(0), first_frame_ms: performance.now().toFixed(0)};
     var problems = [];
     if (viewer) {
       fields.canvas_variance = viewer.pixelVariance().toFixed(1);
+      var r = viewer.renderer.domElement.getBoundingClientRect();
+      fields.viewer_rect = [r.left, r.top, r.width, r.height].map(Math.round).join(',');
       fields.cloud_points = rep.cloud_count[+slider.value];
       fields.region_sets = rep.region_ticks.length;
     }

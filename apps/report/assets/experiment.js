@@ -64,10 +64,15 @@
       return {label: name(g), data: pts, borderColor: SC.palette[i % SC.palette.length], borderWidth: 1.5,
               pointRadius: 0, showLine: true};
     });
+    // The axis reaches past the period so the real-time line is always in view.
+    var xmax = 0;
+    datasets.forEach(function (d) { d.data.forEach(function (p) { xmax = Math.max(xmax, p.x); }); });
+    periods.forEach(function (p) { xmax = Math.max(xmax, 1.5 * p); });
+    xmax = Math.pow(10, Math.ceil(Math.log10(xmax || 1)));
     return SC.chart('chart-cdf', {
       type: 'scatter', data: {datasets: datasets},
       options: {parsing: false,
-                scales: {x: {type: 'logarithmic', title: {display: true, text: 'step time [ms] (log)'}},
+                scales: {x: {type: 'logarithmic', max: xmax, title: {display: true, text: 'step time [ms] (log)'}},
                          y: {min: 0, max: 1, title: {display: true, text: 'fraction of steps'}}},
                 plugins: {title: {display: true, text: 'step-time distribution (CDF)', align: 'start'},
                           legend: {position: 'bottom', labels: {boxWidth: 10}},
