@@ -24,6 +24,9 @@ PACKAGES=(
   libfcl-dev
   libnanoflann-dev
   libtbb-dev
+  libjs-three
+  libjs-chart.js
+  chromium
 )
 
 missing=()

@@ -17,6 +17,10 @@ target_include_directories(sc_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
 target_link_libraries(sc_report PRIVATE nlohmann_json::nlohmann_json fmt::fmt
                       spatialchain_warnings)
 
+# The robot side of the replay from a RobotModel (formulation only; no simulator).
+add_library(sc_report_robot robot/replay_robot.cc)
+target_link_libraries(sc_report_robot PUBLIC sc_report sc_formulation PRIVATE spatialchain_warnings)
+
 # `spatialchain report` (apps/cli/cmd_report.cc) is compiled into the CLI, which is defined
 # before this folder is added.
 if(TARGET spatialchain)

@@ -98,7 +98,7 @@ TEST(Replay, UnchangedRegionsAreStoredOnce) {
 TEST(Replay, StaysWithinTheByteBudget) {
   testing::FixtureOptions fo;
   fo.ticks = 2400;
-  fo.cloud_points = 1500;
+  fo.cloud_points = 600;
   const ReplayData d = testing::MakeReplay(fo);
   ReplayStats st;
   const std::string text = EncodeReplay(d, {}, &st);

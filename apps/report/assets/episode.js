@@ -359,13 +359,18 @@
 
   // ---- wiring ------------------------------------------------------------------------
   function main() {
+    var marks = {}, t0 = performance.now();
+    function mark(name) { var now = performance.now(); marks[name] = (now - t0).toFixed(0); t0 = now; }
     summaryTable();
     var charts = buildPlots(), viewer = null, rep = null;
+    mark('plots_ms');
     var slider = document.getElementById('slider'), label = document.getElementById('tlabel');
     var times = R ? null : S.t;
     if (R) {
       rep = new Replay(R);
+      mark('decode_ms');
       viewer = new Viewer(rep);
+      mark('scene_ms');
       times = rep.t;
       buildToggles(viewer);
     } else {
@@ -436,8 +441,10 @@
     }
     var start = opts.tick !== undefined ? +opts.tick : (opts.t !== undefined ? tickAt(+opts.t) : 0);
     show(start);
+    mark('first_render_ms');
     var fields = {page: 'episode', ticks: n, tick: +slider.value, replay: !!R,
                   scripts_ms: scriptStart.toFixed(0), first_frame_ms: performance.now().toFixed(0)};
+    Object.keys(marks).forEach(function (k) { fields[k] = marks[k]; });
     var problems = [];
     if (viewer) {
       fields.canvas_variance = viewer.pixelVariance().toFixed(1);
