@@ -31,9 +31,10 @@ void Run(const ReportArgs& a) {
 
 void Setup(CLI::App& top) {
   auto args = std::make_shared<ReportArgs>();
-  CLI::App* cmd = top.add_subcommand(
-      "report", "Write an offline HTML page for an episode folder (simulate --out) or an "
-                "experiment folder (experiment --out)");
+  CLI::App* cmd =
+      top.add_subcommand("report",
+                         "Write an offline HTML page for an episode folder (simulate --out) or an "
+                         "experiment folder (experiment --out)");
   cmd->add_option("PATH", args->path, "episode or experiment folder")->required();
   cmd->add_option("--out", args->out, "HTML file to write (default PATH/report.html)");
   cmd->add_option("--js-dir", args->options.javascript_dir,

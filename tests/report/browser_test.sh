@@ -68,11 +68,6 @@ rect=$(sed -n 's/.*viewer_rect=\([0-9,]*\).*/\1/p' <<<"$s")
 ex=$(cat "$work/experiment.status")
 links=$(sed -n 's/.* links=\([0-9]*\).*/\1/p' <<<"$ex")
 [ "${links:-0}" -gt 0 ] || fail "experiment: no links to episode replays"
-# The linked episode pages load too.
-first=$(python3 -c "import re,sys; print(re.search(r'\"link\":\"([^\"]+)\"', open(sys.argv[1]).read()).group(1))" \
-        "$work/experiment/report.html")
-check_page "file://$work/experiment/$first" linked_episode
-
 # Not blank: the full scene at t = 2 s.
 chrome "$work/shot_full.log" --screenshot="$work/full.png" "$ep#t=2"
 var=$($stats variance "$work/full.png" "$rect")

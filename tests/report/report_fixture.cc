@@ -32,8 +32,11 @@ std::vector<ReplayLink> Links() {
   ReplayShape fore{"box", {0.04, 0.04, 0.18}, 0, 0, {}, Pose(0, 0, 0.18, 0)};
   ReplayShape tool{"polytope", {}, 0, 0, {{0, 0, 0}, {0.06, 0, 0}, {0, 0.06, 0}, {0, 0, 0.08}}, {}};
   ReplayShape hand{"sphere", {}, 0.05, 0, {}, Pose(0, 0, 0, 0)};
-  return {{"base_link", {base}}, {"torso", {column}}, {"upper_arm", {upper}},
-          {"forearm", {fore}}, {"tool", {hand, tool}}};
+  return {{"base_link", {base}},
+          {"torso", {column}},
+          {"upper_arm", {upper}},
+          {"forearm", {fore}},
+          {"tool", {hand, tool}}};
 }
 
 std::vector<ReplayObstacle> Boxes() {
@@ -41,7 +44,10 @@ std::vector<ReplayObstacle> Boxes() {
   for (int k = 0; k < 12; ++k) {
     const double side = k % 2 ? 1.0 : -1.0;
     out.push_back({{1.0 + 0.9 * k, side * (0.65 + 0.1 * (k % 3)), 0.5 + 0.4 * (k % 3)},
-                   {0.15, 0.15, 0.15 + 0.1 * (k % 2)}, 0.3 * k, {0, 0, 0}, "cube"});
+                   {0.15, 0.15, 0.15 + 0.1 * (k % 2)},
+                   0.3 * k,
+                   {0, 0, 0},
+                   "cube"});
   }
   out.push_back({{6.0, 0.0, 1.9}, {0.1, 0.8, 0.05}, 0.0, {0.0, 0.05, 0.0}, "bar"});
   return out;
@@ -91,7 +97,8 @@ ReplayData MakeReplay(const FixtureOptions& o) {
   for (int i = 0; i < o.ticks; ++i) {
     ReplayFrame f;
     f.t = i * o.dt;
-    const double x = Speed(o) * f.t, wave = 0.6 * std::sin(0.8 * f.t), yaw = 0.1 * std::sin(0.3 * f.t);
+    const double x = Speed(o) * f.t, wave = 0.6 * std::sin(0.8 * f.t),
+                 yaw = 0.1 * std::sin(0.3 * f.t);
     f.link_poses = {Pose(x, 0, 0, yaw), Pose(x, 0, 0.24, yaw), Pose(x, 0, 0.74, yaw, wave),
                     Pose(x + 0.45 * std::sin(wave), 0, 0.74 + 0.45 * std::cos(wave), yaw, 2 * wave),
                     Pose(x + 0.45 * std::sin(wave) + 0.36 * std::sin(2 * wave), 0,
@@ -122,8 +129,8 @@ ReplayData MakeReplay(const FixtureOptions& o) {
       p[k % 3] = p[k % 3] > 0 ? 1.0 : -1.0;
       const double cs = std::cos(b.yaw), sn = std::sin(b.yaw);
       const double lx = p[0] * b.half_extents[0], ly = p[1] * b.half_extents[1];
-      f.cloud.push_back({c[0] + cs * lx - sn * ly, c[1] + sn * lx + cs * ly,
-                         c[2] + p[2] * b.half_extents[2]});
+      f.cloud.push_back(
+          {c[0] + cs * lx - sn * ly, c[1] + sn * lx + cs * ly, c[2] + p[2] * b.half_extents[2]});
     }
     for (const ReplayPose& p : f.link_poses) f.regions.push_back(BoxRegion(p.p, f.clearance));
     d.frames.push_back(std::move(f));
@@ -158,13 +165,20 @@ void WriteEpisodeFolder(const std::string& dir, const FixtureOptions& o) {
         f.t > 0.5 * d.frames.back().t ? 1 : 0, f.cloud.size());
   }
   std::sort(step_ms.begin(), step_ms.end());
-  nlohmann::json s = {{"scenario", d.scenario}, {"backend", "alddp"}, {"success", true},
-                      {"contact", false}, {"termination", "goal reached"},
-                      {"time_s", d.frames.back().t}, {"path_length_m", Speed(o) * d.frames.back().t},
+  nlohmann::json s = {{"scenario", d.scenario},
+                      {"backend", "alddp"},
+                      {"success", true},
+                      {"contact", false},
+                      {"termination", "goal reached"},
+                      {"time_s", d.frames.back().t},
+                      {"path_length_m", Speed(o) * d.frames.back().t},
                       {"min_clearance_m", min_clearance},
                       {"step_p50_ms", step_ms[step_ms.size() / 2]},
-                      {"step_p99_ms", step_ms[step_ms.size() * 99 / 100]}, {"solve_p50_ms", 0.4},
-                      {"steps", d.frames.size()}, {"solve_failures", 0}, {"stops", 0},
+                      {"step_p99_ms", step_ms[step_ms.size() * 99 / 100]},
+                      {"solve_p50_ms", 0.4},
+                      {"steps", d.frames.size()},
+                      {"solve_failures", 0},
+                      {"stops", 0},
                       {"stages_reached", 1}};
   std::ofstream(dir + "/summary.json") << s.dump(2) << "\n";
 }
@@ -187,19 +201,21 @@ void WriteExperimentFolder(const std::string& dir, unsigned seed) {
           const bool contact = u(rng) < 0.3 * hard, success = !contact && u(rng) > hard;
           const double length = 20.0 + 2.0 * u(rng) + 3 * density;
           const double p50 = (backend == "ipopt" ? 6.0 : 0.8) * (0.8 + 0.4 * u(rng));
-          for (int k = 0; k < 200; ++k) row.step_ms.push_back(p50 * (0.5 + std::pow(u(rng), 3) * 4));
-          csv << fmt::format("forest,{},{},{},{},{},{},{},{:.2f},{:.3f},{:.4f},{:.3f},{:.3f},0,0,0,"
-                             "\"{}\",\"\"\n",
-                             backend, density, pair, rep, 1 + 1000 * pair + rep, success ? 1 : 0,
-                             contact ? 1 : 0, 40 + 10 * u(rng), length,
-                             contact ? 0.0 : 0.01 + 0.1 * u(rng), p50, 3 * p50,
-                             contact ? "contact base_link / cube" : (success ? "goal reached" : "time limit"));
+          for (int k = 0; k < 200; ++k)
+            row.step_ms.push_back(p50 * (0.5 + std::pow(u(rng), 3) * 4));
+          csv << fmt::format(
+              "forest,{},{},{},{},{},{},{},{:.2f},{:.3f},{:.4f},{:.3f},{:.3f},0,0,0,"
+              "\"{}\",\"\"\n",
+              backend, density, pair, rep, 1 + 1000 * pair + rep, success ? 1 : 0, contact ? 1 : 0,
+              40 + 10 * u(rng), length, contact ? 0.0 : 0.01 + 0.1 * u(rng), p50, 3 * p50,
+              contact ? "contact base_link / cube" : (success ? "goal reached" : "time limit"));
           // Episode folders for the first repetition of every pair (the others have none).
           if (rep == 0) {
             FixtureOptions fo;
             fo.ticks = 80;
             fo.seed = 100 + pair;
-            WriteEpisodeFolder(dir + "/" + EpisodeFolderName("ours", backend, density, pair, rep), fo);
+            WriteEpisodeFolder(dir + "/" + EpisodeFolderName("ours", backend, density, pair, rep),
+                               fo);
           }
         }
       }

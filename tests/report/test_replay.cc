@@ -129,12 +129,15 @@ TEST(Replay, RejectsInconsistentData) {
   ReplayData d = testing::MakeReplay(fo);
   ReplayData missing = d;
   missing.frames[3].link_poses.pop_back();
-  EXPECT_NE(testing_util::ErrorOf([&] { EncodeReplay(missing); }).find("frame 3: expected 5 link poses, got 4"),
+  EXPECT_NE(testing_util::ErrorOf([&] {
+              EncodeReplay(missing);
+            }).find("frame 3: expected 5 link poses, got 4"),
             std::string::npos);
   ReplayData bad_face = d;
   bad_face.frames[2].regions[1].faces[0][0] = 8;
-  EXPECT_NE(testing_util::ErrorOf([&] { EncodeReplay(bad_face); }).find("index 8 out of range [0, 8)"),
-            std::string::npos);
+  EXPECT_NE(
+      testing_util::ErrorOf([&] { EncodeReplay(bad_face); }).find("index 8 out of range [0, 8)"),
+      std::string::npos);
   ReplayData bad_closest = d;
   bad_closest.frames[0].closest_obstacle = 99;
   EXPECT_THROW(EncodeReplay(bad_closest), std::invalid_argument);

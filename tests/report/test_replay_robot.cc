@@ -11,7 +11,8 @@ namespace spatialchain::report {
 namespace {
 
 TEST(ReplayRobot, LinksAndPosesFollowTheBodies) {
-  const RobotModel robot = LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
+  const RobotModel robot =
+      LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
   const std::vector<ReplayLink> links = ReplayLinks(robot);
   ASSERT_EQ(links.size(), robot.bodies.size());
   int shapes = 0;

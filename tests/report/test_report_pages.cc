@@ -88,7 +88,8 @@ TEST(EpisodeReport, InlinesLibrariesSummaryStepsAndReplay) {
   EXPECT_EQ(data["replay"]["links"].size(), 5u);
   // Without replay.json the page still has the plots.
   fs::remove(dir / "replay.json");
-  const nlohmann::json plots_only = PageData(Slurp(WriteEpisodeReport(dir.string(), (dir / "b.html").string())));
+  const nlohmann::json plots_only =
+      PageData(Slurp(WriteEpisodeReport(dir.string(), (dir / "b.html").string())));
   EXPECT_TRUE(plots_only["replay"].is_null());
   EXPECT_NEAR(plots_only["period_ms"].get<double>(), 50.0, 1e-6);  // from the steps' times
 }
@@ -106,13 +107,16 @@ TEST(EpisodeReport, NamesWhatIsMissing) {
     WriteEpisodeReport(dir.string(), "", no_js);
     ADD_FAILURE() << "no error for a missing library";
   } catch (const std::runtime_error& e) {
-    EXPECT_NE(std::string(e.what()).find("install the Debian package libjs-three"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("install the Debian package libjs-three"),
+              std::string::npos);
   }
   std::ofstream(dir / "replay.json") << "{\"format\": \"spatialchain-replay\", \"version\": 1}";
   EXPECT_NE(testing_util::ErrorOf([&] { WriteEpisodeReport(dir.string()); }).find("replay.json"),
             std::string::npos);
   fs::remove(dir / "steps.csv");
-  EXPECT_NE(testing_util::ErrorOf([&] { WriteEpisodeReport(dir.string()); }).find("steps.csv: cannot read"),
+  EXPECT_NE(testing_util::ErrorOf([&] {
+              WriteEpisodeReport(dir.string());
+            }).find("steps.csv: cannot read"),
             std::string::npos);
 }
 
@@ -128,7 +132,8 @@ TEST(ExperimentReport, AggregatesWithIntervalsAndLinksFailuresFirst) {
   for (const auto& g : data["groups"]) {
     int n = 0, s = 0;
     for (const auto& row : csv.rows) {
-      if (row[1] != g["backend"] || std::abs(ToNumber(row[2]) - g["density"].get<double>()) > 1e-9) continue;
+      if (row[1] != g["backend"] || std::abs(ToNumber(row[2]) - g["density"].get<double>()) > 1e-9)
+        continue;
       ++n;
       s += row[6] == "1";
     }
@@ -145,8 +150,10 @@ TEST(ExperimentReport, AggregatesWithIntervalsAndLinksFailuresFirst) {
   bool seen_success = false;
   int links = 0;
   for (const auto& e : data["episodes"]) {
-    if (e["success"].get<bool>()) seen_success = true;
-    else EXPECT_FALSE(seen_success);
+    if (e["success"].get<bool>())
+      seen_success = true;
+    else
+      EXPECT_FALSE(seen_success);
     if (!e["link"].is_null()) {
       ++links;
       EXPECT_TRUE(fs::exists(dir / e["link"].get<std::string>())) << e["link"];
@@ -166,7 +173,8 @@ TEST(ExperimentRows, FolderNamesAndQuantiles) {
   const fs::path dir = TempDir("rows");
   std::vector<double> steps;
   for (int k = 1; k <= 1000; ++k) steps.push_back(k * 0.01);
-  WriteExperimentRows({{"forest", "ours", "alddp", 0.4, 50.0, steps}}, (dir / "rows.json").string());
+  WriteExperimentRows({{"forest", "ours", "alddp", 0.4, 50.0, steps}},
+                      (dir / "rows.json").string());
   const auto j = nlohmann::json::parse(Slurp((dir / "rows.json").string()));
   const auto& q = j["rows"][0]["step_ms_quantiles"];
   ASSERT_EQ(q.size(), 101u);
@@ -181,7 +189,9 @@ TEST(Csv, QuotesAndFieldCounts) {
   EXPECT_EQ(t.rows[0][1], "x, \"y\"");
   EXPECT_EQ(t.Column("c"), 2);
   EXPECT_EQ(t.Column("z"), -1);
-  EXPECT_NE(testing_util::ErrorOf([] { ParseCsv("a,b\n1\n", "t.csv"); }).find("t.csv:2: expected 2 fields, got 1"),
+  EXPECT_NE(testing_util::ErrorOf([] {
+              ParseCsv("a,b\n1\n", "t.csv");
+            }).find("t.csv:2: expected 2 fields, got 1"),
             std::string::npos);
   EXPECT_TRUE(std::isnan(ToNumber("1.5x")));
   EXPECT_EQ(ToNumber("-2.5"), -2.5);

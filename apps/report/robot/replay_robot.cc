@@ -18,11 +18,21 @@ ReplayShape ToReplayShape(const PlacedShape& placed) {
   r.length = s.length();
   r.size = {s.size().x(), s.size().y(), s.size().z()};
   switch (s.kind()) {
-    case ShapeKind::kBox: r.kind = "box"; break;
-    case ShapeKind::kSphere: r.kind = "sphere"; break;
-    case ShapeKind::kCylinder: r.kind = "cylinder"; break;
-    case ShapeKind::kCapsule: r.kind = "capsule"; break;
-    case ShapeKind::kEllipsoid: r.kind = "ellipsoid"; break;
+    case ShapeKind::kBox:
+      r.kind = "box";
+      break;
+    case ShapeKind::kSphere:
+      r.kind = "sphere";
+      break;
+    case ShapeKind::kCylinder:
+      r.kind = "cylinder";
+      break;
+    case ShapeKind::kCapsule:
+      r.kind = "capsule";
+      break;
+    case ShapeKind::kEllipsoid:
+      r.kind = "ellipsoid";
+      break;
     case ShapeKind::kPolytope:
       r.kind = "polytope";
       for (int i = 0; i < s.vertices().cols(); ++i) {

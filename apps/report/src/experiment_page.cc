@@ -47,7 +47,8 @@ std::vector<Episode> ReadEpisodes(const std::string& dir) {
   const std::string path = dir + "/episodes.csv";
   const CsvTable t = ReadCsv(path);
   for (const char* required : {"backend", "success", "contact", "path_length_m"}) {
-    if (t.Column(required) < 0) throw std::invalid_argument(path + ": no column '" + required + "'");
+    if (t.Column(required) < 0)
+      throw std::invalid_argument(path + ": no column '" + required + "'");
   }
   std::vector<Episode> out;
   for (const auto& row : t.rows) {
@@ -68,7 +69,8 @@ std::vector<Episode> ReadEpisodes(const std::string& dir) {
     e.termination = Field(t, row, "termination");
     e.error = Field(t, row, "error");
     e.folder = Field(t, row, "folder");
-    if (e.folder.empty()) e.folder = EpisodeFolderName(e.controller, e.backend, e.density, e.pair, e.rep);
+    if (e.folder.empty())
+      e.folder = EpisodeFolderName(e.controller, e.backend, e.density, e.pair, e.rep);
     out.push_back(std::move(e));
   }
   return out;
@@ -84,7 +86,8 @@ void ReadEpisodeFolder(const std::string& dir, const std::string& out_dir, const
   std::vector<double> dt;
   for (std::size_t i = 0; i < steps.rows.size(); ++i) {
     if (c >= 0) e->step_ms.push_back(1e-3 * ToNumber(steps.rows[i][c]));
-    if (ct >= 0 && i > 0) dt.push_back(ToNumber(steps.rows[i][ct]) - ToNumber(steps.rows[i - 1][ct]));
+    if (ct >= 0 && i > 0)
+      dt.push_back(ToNumber(steps.rows[i][ct]) - ToNumber(steps.rows[i - 1][ct]));
   }
   e->period_ms = 1e3 * QuantileOf(dt, 0.5);
   const fs::path page = folder / "report.html";
@@ -126,7 +129,8 @@ json GroupJson(const Group& g) {
   std::string source;
   double period = QuantileOf(periods, 0.5);
   if (!g.rows_entry.is_null()) {
-    for (const auto& v : g.rows_entry.at("step_ms_quantiles")) q.push_back(v.is_number() ? v.get<double>() : NAN);
+    for (const auto& v : g.rows_entry.at("step_ms_quantiles"))
+      q.push_back(v.is_number() ? v.get<double>() : NAN);
     period = g.rows_entry.value("period_ms", period);
     source = "rows.json (every step)";
   } else if (all_steps && !steps.empty()) {
@@ -204,24 +208,32 @@ std::string WriteExperimentReport(const std::string& dir, const std::string& out
   std::vector<const Episode*> order;
   for (const Episode& e : episodes) order.push_back(&e);
   std::stable_sort(order.begin(), order.end(), [](const Episode* a, const Episode* b) {
-    const int ra = a->contact ? 0 : (a->success ? 2 : 1), rb = b->contact ? 0 : (b->success ? 2 : 1);
+    const int ra = a->contact ? 0 : (a->success ? 2 : 1),
+              rb = b->contact ? 0 : (b->success ? 2 : 1);
     if (ra != rb) return ra < rb;
     const double ca = std::isfinite(a->min_clearance) ? a->min_clearance : INFINITY;
     const double cb = std::isfinite(b->min_clearance) ? b->min_clearance : INFINITY;
     return ca < cb;
   });
   for (const Episode* e : order) {
-    data["episodes"].push_back({{"controller", e->controller}, {"backend", e->backend},
-                                {"density", e->density}, {"pair", e->pair}, {"rep", e->rep},
-                                {"success", e->success}, {"contact", e->contact},
+    data["episodes"].push_back({{"controller", e->controller},
+                                {"backend", e->backend},
+                                {"density", e->density},
+                                {"pair", e->pair},
+                                {"rep", e->rep},
+                                {"success", e->success},
+                                {"contact", e->contact},
                                 {"path_length", Finite(e->path_length)},
                                 {"min_clearance", Finite(e->min_clearance)},
-                                {"time", Finite(e->time)}, {"termination", e->termination},
+                                {"time", Finite(e->time)},
+                                {"termination", e->termination},
                                 {"error", e->error},
                                 {"link", e->link.empty() ? json(nullptr) : json(e->link)}});
   }
   data["table_md"] = fs::exists(dir + "/table.md") ? ReadFile(dir + "/table.md") : "";
-  data["title"] = "experiment " + fs::absolute(dir).filename().string();
+  fs::path name = fs::absolute(dir).lexically_normal();
+  if (name.filename().empty()) name = name.parent_path();
+  data["title"] = "experiment " + name.filename().string();
 
   PageParts parts;
   parts.template_asset = "experiment.html";

@@ -16,7 +16,8 @@ void WriteExperimentRows(const std::vector<ExperimentRowRecord>& rows, const std
   j["rows"] = nlohmann::json::array();
   for (const auto& r : rows) {
     nlohmann::json q = nlohmann::json::array();
-    for (int k = 0; k <= 100 && !r.step_ms.empty(); ++k) q.push_back(QuantileOf(r.step_ms, k / 100.0));
+    for (int k = 0; k <= 100 && !r.step_ms.empty(); ++k)
+      q.push_back(QuantileOf(r.step_ms, k / 100.0));
     j["rows"].push_back({{"protocol", r.protocol},
                          {"controller", r.controller},
                          {"backend", r.backend},

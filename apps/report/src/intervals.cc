@@ -19,7 +19,8 @@ Interval WilsonInterval(int successes, int n, double z) {
 }
 
 double StudentT975(int dof) {
-  if (dof < 1) throw std::invalid_argument("StudentT975: dof must be >= 1, got " + std::to_string(dof));
+  if (dof < 1)
+    throw std::invalid_argument("StudentT975: dof must be >= 1, got " + std::to_string(dof));
   static const double kTable[30] = {12.706, 4.303, 3.182, 2.776, 2.571, 2.447, 2.365, 2.306,
                                     2.262,  2.228, 2.201, 2.179, 2.160, 2.145, 2.131, 2.120,
                                     2.110,  2.101, 2.093, 2.086, 2.080, 2.074, 2.069, 2.064,
@@ -51,8 +52,9 @@ Interval MeanInterval(const std::vector<double>& values) {
 }
 
 double QuantileOf(std::vector<double> values, double q) {
-  values.erase(std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
-               values.end());
+  values.erase(
+      std::remove_if(values.begin(), values.end(), [](double x) { return !std::isfinite(x); }),
+      values.end());
   if (values.empty()) return NAN;
   std::sort(values.begin(), values.end());
   const double pos = std::clamp(q, 0.0, 1.0) * (values.size() - 1);

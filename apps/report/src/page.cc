@@ -57,7 +57,8 @@ const std::string& Asset(const std::string& name) {
 
 std::string BuildPage(const PageParts& parts, const ReportOptions& options) {
   std::string scripts;
-  for (const auto& s : parts.scripts) scripts += "<script>\n" + ScriptSafe(Asset(s)) + "\n</script>\n";
+  for (const auto& s : parts.scripts)
+    scripts += "<script>\n" + ScriptSafe(Asset(s)) + "\n</script>\n";
   const std::map<std::string, std::string> values = {
       {"TITLE", HtmlEscape(parts.title)},
       {"STYLE", Asset("report.css")},
@@ -75,7 +76,8 @@ std::string BuildPage(const PageParts& parts, const ReportOptions& options) {
     const std::size_t b = a == std::string::npos ? a : t.find('@', a + 4);
     if (b == std::string::npos) break;
     auto it = values.find(t.substr(a + 4, b - a - 4));
-    if (it == values.end()) throw std::logic_error("report: unknown placeholder in " + parts.template_asset);
+    if (it == values.end())
+      throw std::logic_error("report: unknown placeholder in " + parts.template_asset);
     out.append(t, pos, a - pos);
     out += it->second;
     pos = b + 1;
@@ -105,11 +107,20 @@ std::string HtmlEscape(const std::string& text) {
   std::string out;
   for (char c : text) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;

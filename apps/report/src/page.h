@@ -15,14 +15,14 @@ const std::string& Asset(const std::string& name);
 struct PageParts {
   std::string template_asset;  // e.g. "episode.html"
   std::string title;
-  std::string data_json;       // inlined as <script type="application/json" id="sc-data">
+  std::string data_json;             // inlined as <script type="application/json" id="sc-data">
   std::vector<std::string> scripts;  // assets run after the libraries, in order
 };
 
 // Throws std::runtime_error naming the Debian package when a library file is missing.
 std::string BuildPage(const PageParts& parts, const ReportOptions& options);
 
-std::string ReadFile(const std::string& path);  // throws std::invalid_argument
+std::string ReadFile(const std::string& path);                     // throws std::invalid_argument
 void WriteFile(const std::string& path, const std::string& text);  // throws std::runtime_error
 std::string HtmlEscape(const std::string& text);
 // Makes text safe inside a <script> element ("</" → "<\/", valid in JSON and JS strings).

@@ -19,7 +19,7 @@ using nlohmann::json;
 
 // One link's region on the int16 grid, as triangles (fans of the facets).
 struct QuantRegion {
-  std::vector<std::int16_t> vertices;   // 3 per vertex
+  std::vector<std::int16_t> vertices;    // 3 per vertex
   std::vector<std::uint16_t> triangles;  // 3 per triangle
   bool operator==(const QuantRegion& o) const {
     return vertices == o.vertices && triangles == o.triangles;
@@ -49,9 +49,9 @@ void Validate(const ReplayData& d) {
     Check(std::isfinite(f.t), at + "t is not finite");
     Check(f.link_poses.size() == nl, at + "expected " + std::to_string(nl) + " link poses, got " +
                                          std::to_string(f.link_poses.size()));
-    Check(f.regions.empty() || f.regions.size() == nl,
-          at + "expected 0 or " + std::to_string(nl) + " regions, got " +
-              std::to_string(f.regions.size()));
+    Check(f.regions.empty() || f.regions.size() == nl, at + "expected 0 or " + std::to_string(nl) +
+                                                           " regions, got " +
+                                                           std::to_string(f.regions.size()));
     Check(f.closest_link >= -1 && f.closest_link < static_cast<int>(nl),
           at + "closest_link out of range: " + std::to_string(f.closest_link));
     Check(f.closest_obstacle >= -1 && f.closest_obstacle < static_cast<int>(d.obstacles.size()),
@@ -140,32 +140,41 @@ std::size_t EstimateBytes(const ReplayData& d, const std::vector<QuantRegionSet>
       tris += r.triangles.size();
     }
   }
-  return header + B64(4 * n) + B64(28 * n * nl) + B64(12 * n) + B64(4 * n) + B64(n) +
-         B64(4 * n) + B64(2 * n) + B64(2 * 3 * cloud) + B64(4 * ticks.size()) +
-         B64(4 * ticks.size() * nl) + B64(2 * verts) + B64(2 * tris);
+  return header + B64(4 * n) + B64(28 * n * nl) + B64(12 * n) + B64(4 * n) + B64(n) + B64(4 * n) +
+         B64(2 * n) + B64(2 * 3 * cloud) + B64(4 * ticks.size()) + B64(4 * ticks.size() * nl) +
+         B64(2 * verts) + B64(2 * tris);
 }
 
 json PoseJson(const ReplayPose& p) { return {{"p", p.p}, {"q", p.q}}; }
 
 json HeaderJson(const ReplayData& d) {
-  json j = {{"format", "spatialchain-replay"}, {"version", 1},
-            {"scenario", d.scenario},          {"robot", d.robot},
-            {"dt", d.dt},                      {"margin", d.margin},
+  json j = {{"format", "spatialchain-replay"},
+            {"version", 1},
+            {"scenario", d.scenario},
+            {"robot", d.robot},
+            {"dt", d.dt},
+            {"margin", d.margin},
             {"ticks", d.frames.size()}};
   j["links"] = json::array();
   for (const auto& l : d.links) {
     json shapes = json::array();
     for (const auto& s : l.shapes) {
-      shapes.push_back({{"kind", s.kind}, {"size", s.size}, {"radius", s.radius},
-                        {"length", s.length}, {"vertices", s.vertices},
+      shapes.push_back({{"kind", s.kind},
+                        {"size", s.size},
+                        {"radius", s.radius},
+                        {"length", s.length},
+                        {"vertices", s.vertices},
                         {"origin", PoseJson(s.origin)}});
     }
     j["links"].push_back({{"name", l.name}, {"shapes", shapes}});
   }
   j["obstacles"] = json::array();
   for (const auto& o : d.obstacles) {
-    j["obstacles"].push_back({{"center", o.center}, {"half_extents", o.half_extents},
-                              {"yaw", o.yaw}, {"velocity", o.velocity}, {"label", o.label}});
+    j["obstacles"].push_back({{"center", o.center},
+                              {"half_extents", o.half_extents},
+                              {"yaw", o.yaw},
+                              {"velocity", o.velocity},
+                              {"label", o.label}});
   }
   j["reference"] = d.reference;
   return j;
@@ -188,7 +197,8 @@ bool ReplayOptions::IsValid(std::string* why) const {
   if (max_cloud_points < 0 || max_cloud_points > 65535) {
     return fail("max_cloud_points must be in [0, 65535], got " + std::to_string(max_cloud_points));
   }
-  if (region_every < 1) return fail("region_every must be >= 1, got " + std::to_string(region_every));
+  if (region_every < 1)
+    return fail("region_every must be >= 1, got " + std::to_string(region_every));
   if (!(quantum > 0) || !std::isfinite(quantum)) {
     return fail("quantum must be finite and > 0, got " + std::to_string(quantum));
   }

@@ -57,6 +57,36 @@ void ReadStatic(const json& j, ReplayData* d) {
   d->reference = j.at("reference").get<std::vector<Vec3>>();
 }
 
+// The stored region sets, placed on their ticks (the other ticks get none).
+void ReadRegions(StreamSet* s, std::size_t nl, const Vec3& origin, double q, ReplayData* d) {
+  const auto& ticks = s->u32("region_ticks");
+  const auto& counts = Sized(s->u16("region_counts"), 2 * ticks.size() * nl, "region_counts");
+  const auto& rv = s->i16("region_vertices");
+  const auto& rt = s->u16("region_triangles");
+  std::size_t v = 0, tr = 0;
+  for (std::size_t r = 0; r < ticks.size(); ++r) {
+    Need(ticks[r] < d->frames.size(), "region tick out of range");
+    auto& regions = d->frames[ticks[r]].regions;
+    regions.resize(nl);
+    for (std::size_t l = 0; l < nl; ++l) {
+      const std::size_t nv = counts[2 * (r * nl + l)], nt = counts[2 * (r * nl + l) + 1];
+      Need(3 * (v + nv) <= rv.size() && 3 * (tr + nt) <= rt.size(), "region streams too short");
+      for (std::size_t k = 0; k < nv; ++k) {
+        const std::size_t b = 3 * (v + k);
+        regions[l].vertices.push_back(
+            {origin[0] + q * rv[b], origin[1] + q * rv[b + 1], origin[2] + q * rv[b + 2]});
+      }
+      for (std::size_t k = 0; k < nt; ++k) {
+        const std::size_t b = 3 * (tr + k);
+        Need(rt[b] < nv && rt[b + 1] < nv && rt[b + 2] < nv, "region triangle out of range");
+        regions[l].faces.push_back({rt[b], rt[b + 1], rt[b + 2]});
+      }
+      v += nv;
+      tr += nt;
+    }
+  }
+}
+
 }  // namespace
 
 ReplayData DecodeReplay(const std::string& text, ReplayStats* stats) {
@@ -105,32 +135,11 @@ ReplayData DecodeReplay(const std::string& text, ReplayStats* stats) {
       for (int k = 0; k < cloud_count[i]; ++k, ++c) f.cloud.push_back(world(cloud, 3 * c));
     }
     Need(3 * c == cloud.size(), "stream cloud is too long");
-    const auto& ticks = s.u32("region_ticks");
-    const auto& counts = Sized(s.u16("region_counts"), 2 * ticks.size() * nl, "region_counts");
-    const auto& rv = s.i16("region_vertices");
-    const auto& rt = s.u16("region_triangles");
-    std::size_t v = 0, tr = 0;
-    for (std::size_t r = 0; r < ticks.size(); ++r) {
-      Need(ticks[r] < n, "region tick out of range");
-      auto& regions = d.frames[ticks[r]].regions;
-      regions.resize(nl);
-      for (std::size_t l = 0; l < nl; ++l) {
-        const std::size_t nv = counts[2 * (r * nl + l)], nt = counts[2 * (r * nl + l) + 1];
-        Need(3 * (v + nv) <= rv.size() && 3 * (tr + nt) <= rt.size(), "region streams too short");
-        for (std::size_t k = 0; k < nv; ++k) regions[l].vertices.push_back(world(rv, 3 * (v + k)));
-        for (std::size_t k = 0; k < nt; ++k) {
-          const std::size_t b = 3 * (tr + k);
-          Need(rt[b] < nv && rt[b + 1] < nv && rt[b + 2] < nv, "region triangle out of range");
-          regions[l].faces.push_back({rt[b], rt[b + 1], rt[b + 2]});
-        }
-        v += nv;
-        tr += nt;
-      }
-    }
+    ReadRegions(&s, nl, origin, q, &d);
     st.bytes = text.size();
     st.region_stride = j.at("region_stride").get<int>();
     st.cloud_bound = j.at("cloud_bound").get<int>();
-    st.region_frames = static_cast<int>(ticks.size());
+    st.region_frames = static_cast<int>(s.u32("region_ticks").size());
     st.quantum = q;
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("replay.json: ") + e.what());

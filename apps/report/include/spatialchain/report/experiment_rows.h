@@ -19,7 +19,7 @@ struct ExperimentRowRecord {
 void WriteExperimentRows(const std::vector<ExperimentRowRecord>& rows, const std::string& path);
 
 // The folder (relative to the experiment folder) where an episode's simulate-style output goes,
-// e.g. "episodes/ours-alddp-d0.7-p1-r03". Density is ignored (omitted) for non-forest rows < 0.
+// e.g. "episodes/ours-alddp-d0.7-p1-r03"; a density <= 0 (multifaceted) is left out.
 std::string EpisodeFolderName(const std::string& controller, const std::string& backend,
                               double density, int pair, int rep);
 

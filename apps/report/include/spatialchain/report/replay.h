@@ -66,8 +66,8 @@ struct ReplayFrame {
 
 struct ReplayData {
   std::string scenario, robot;
-  double dt = 0.05;       // control period [s]
-  double margin = 0.0;    // region margin [m] (the clearance plot's margin line)
+  double dt = 0.05;     // control period [s]
+  double margin = 0.0;  // region margin [m] (the clearance plot's margin line)
   std::vector<ReplayLink> links;
   std::vector<ReplayObstacle> obstacles;
   std::vector<Vec3> reference;  // the reference path (polyline)
@@ -84,10 +84,10 @@ struct ReplayOptions {
 
 struct ReplayStats {
   std::size_t bytes = 0;
-  int region_stride = 1;       // regions stored every this many ticks (or fewer, when unchanged)
-  int cloud_bound = 0;         // points per tick actually kept at most
-  int region_frames = 0;       // region sets stored
-  double quantum = 0.0;        // grid actually used (coarser than asked for a huge scene)
+  int region_stride = 1;  // regions stored every this many ticks (or fewer, when unchanged)
+  int cloud_bound = 0;    // points per tick actually kept at most
+  int region_frames = 0;  // region sets stored
+  double quantum = 0.0;   // grid actually used (coarser than asked for a huge scene)
 };
 
 // Encodes the replay (JSON with base64 typed-array streams). Throws std::invalid_argument on
