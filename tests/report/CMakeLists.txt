@@ -28,3 +28,11 @@ add_test(NAME report_browser
 set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 180)
 
 sc_add_test(test_replay_robot SOURCES test_replay_robot.cc LIBS sc_report_robot)
+
+# The command's error for a folder that is neither kind (exit code 2, message naming it).
+if(TARGET spatialchain)
+  add_test(NAME cli_report_not_a_folder
+           COMMAND $<TARGET_FILE:spatialchain> report ${CMAKE_CURRENT_BINARY_DIR}/no_such_folder)
+  set_tests_properties(cli_report_not_a_folder PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "no_such_folder: not a folder")
+endif()
