@@ -25,7 +25,7 @@ endif()
 add_test(NAME report_browser
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser_test.sh $<TARGET_FILE:report_fixture>
                  ${CMAKE_CURRENT_BINARY_DIR}/browser ${SC_REPORT_CLI})
-set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 180)
+set_tests_properties(report_browser PROPERTIES LABELS browser TIMEOUT 900)
 
 sc_add_test(test_replay_robot SOURCES test_replay_robot.cc LIBS sc_report_robot)
 

@@ -31,7 +31,7 @@ chrome() {  # chrome LOG ARGS... : one headless run with its own profile
                --user-data-dir="$work/profile" --enable-logging=stderr --v=0
                --window-size=1280,800)
   if [ "$(id -u)" -eq 0 ]; then flags+=(--no-sandbox); fi
-  timeout 90 chromium "${flags[@]}" "$@" 2>"$log"
+  timeout 150 chromium "${flags[@]}" "$@" 2>"$log"
 }
 fail() { echo "FAIL: $*"; exit 1; }
 

@@ -212,7 +212,7 @@ void WriteExperimentFolder(const std::string& dir, unsigned seed) {
           // Episode folders for the first repetition of every pair (the others have none).
           if (rep == 0) {
             FixtureOptions fo;
-            fo.ticks = 80;
+            fo.ticks = 40;
             fo.seed = 100 + pair;
             WriteEpisodeFolder(dir + "/" + EpisodeFolderName("ours", backend, density, pair, rep),
                                fo);

@@ -387,6 +387,7 @@
       return lo;
     }
     function show(i, fromPlay) {
+      if (!n) return;  // an episode without steps: nothing to show
       i = Math.max(0, Math.min(n - 1, i | 0));
       slider.value = i;
       label.textContent = 't = ' + (n ? times[i].toFixed(2) : '0') + ' s  (tick ' + i + ')';
