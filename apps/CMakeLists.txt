@@ -9,6 +9,8 @@ add_subdirectory(control)
 add_subdirectory(sim)
 add_subdirectory(compare)
 add_subdirectory(cli)
+# Report pages (spatialchain report) and the replay writer: reads files only.
+add_subdirectory(report)
 
 # Everything above, for tests and benchmarks that use the whole closed loop.
 add_library(sc_apps INTERFACE)

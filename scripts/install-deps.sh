@@ -26,6 +26,9 @@ PACKAGES=(
   libembree-dev
   libnanoflann-dev
   libtbb-dev
+  libjs-three
+  libjs-chart.js
+  chromium
 )
 
 missing=()
