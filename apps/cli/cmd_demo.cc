@@ -37,13 +37,20 @@ void Run(const DemoArgs& a) {
   const std::string scenario =
       a.compare.scenario.empty() ? DataPath("scenarios/demo_forest.yaml") : a.compare.scenario;
   std::cout << "\n== closed-loop episode (" << scenario << ") ==\n";
-  const EpisodeResult r = RunEpisode(LoadScenario(scenario));
+  EpisodeOptions options;
+  options.record_replay = true;
+  const EpisodeResult r = RunEpisode(LoadScenario(scenario), options);
   const std::string summary = FormatEpisodeSummary(r);
   std::cout << summary;
-  WriteEpisodeSummaryJson(r, a.out + "/episode_summary.json");
-  WriteEpisodeStepsCsv(r, a.out + "/episode_steps.csv");
-  md << "## Closed-loop episode\n\n```\n" << summary << "```\n";
-  std::cout << "\nreport written to " << path << " (+ episode_summary.json, episode_steps.csv)\n";
+  std::string warning;
+  const std::string page = WriteEpisodeFolder(r, a.out + "/episode", &warning);
+  md << "## Closed-loop episode\n\n```\n" << summary << "```\n\nReplay: `episode/report.html`\n";
+  std::cout << "\nreport written to " << path << " (+ episode/summary.json, steps.csv, replay.json)\n";
+  if (page.empty()) {
+    std::cerr << "warning: no report page: " << warning << "\n";
+  } else {
+    std::cout << "open " << page << "\n";
+  }
 }
 
 void Setup(CLI::App& top) {

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "spatialchain/report/report.h"
 #include "spatialchain/sim/experiment.h"
 
 namespace spatialchain::cli {
@@ -44,6 +45,12 @@ void Run(ExperimentArgs a) {
   WriteEpisodesCsv(report, a.out + "/episodes.csv");
   const std::string md = ExperimentMarkdown(report);
   std::ofstream(a.out + "/table.md") << md;
+  std::string page;
+  try {
+    page = report::WriteExperimentReport(a.out);
+  } catch (const std::exception& e) {
+    std::cerr << "warning: no report page: " << e.what() << "\n";
+  }
   if (a.json) {
     nlohmann::json j;
     j["rows"] = nlohmann::json::array();
@@ -63,6 +70,7 @@ void Run(ExperimentArgs a) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << md << "\nwrote " << a.out << "/episodes.csv and " << a.out << "/table.md\n";
+    if (!page.empty()) std::cout << "open " << page << "\n";
   }
 }
 

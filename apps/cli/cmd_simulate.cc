@@ -36,13 +36,18 @@ void Run(const SimulateArgs& a) {
   if (!a.controller.empty()) options.controller = a.controller;
   if (!a.backend.empty()) options.backend = a.backend;
   options.max_steps = a.max_steps;
+  options.record_replay = !a.out.empty();
   const EpisodeResult r = RunEpisode(sc, options);
   std::cout << FormatEpisodeSummary(r);
   if (!a.out.empty()) {
-    std::filesystem::create_directories(a.out);
-    WriteEpisodeSummaryJson(r, a.out + "/summary.json");
-    WriteEpisodeStepsCsv(r, a.out + "/steps.csv");
-    std::cout << "wrote " << a.out << "/summary.json and " << a.out << "/steps.csv\n";
+    std::string warning;
+    const std::string page = WriteEpisodeFolder(r, a.out, &warning);
+    std::cout << "wrote " << a.out << "/summary.json, steps.csv, replay.json\n";
+    if (page.empty()) {
+      std::cerr << "warning: no report page: " << warning << "\n";
+    } else {
+      std::cout << "open " << page << "\n";
+    }
   }
 }
 
@@ -54,7 +59,7 @@ void Setup(CLI::App& top) {
                   "controller id (default: the scenario's controller.id, spatial-chain)");
   cmd->add_option("--backend", args->backend, "backend id (default: the scenario's)");
   cmd->add_option("--seed", args->seed, "replaces every generator and simulation seed");
-  cmd->add_option("--out", args->out, "folder for summary.json and steps.csv");
+  cmd->add_option("--out", args->out, "folder for summary.json, steps.csv, replay.json and report.html");
   cmd->add_option("--pair", args->pair,
                   "forest scenarios: start-goal pair 0-2 of the forest protocol (base facing the goal)");
   cmd->add_option("--density", args->density,

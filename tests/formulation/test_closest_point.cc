@@ -1,5 +1,7 @@
 // Point-to-shape distances: numdiff twins of the pose derivative, surface/normal consistency,
 // sampling bounds for the iterative kinds, and FCL as the reference for the exact kinds.
+#include <functional>
+
 #include <gtest/gtest.h>
 
 #include <fcl/narrowphase/distance.h>
@@ -18,9 +20,25 @@
 namespace spatialchain {
 namespace {
 
-using testing::NumDiffState;
 using testing::RandomPose;
-using testing::RelativeError;
+
+// Central differences of a scalar function of a pose in the pose's tangent space, through the
+// shared checker (spatialchain/ocp/numdiff_check.h).
+Eigen::MatrixXd NumDiffState(const StateSpace& space, const Eigen::VectorXd& x,
+                             const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f) {
+  const FiniteDifferences fd = NumDiff(space, nullptr, x, static_cast<int>(f(x).size()),
+                                       [&](const Eigen::VectorXd& xx, Eigen::VectorXd* v) {
+                                         *v = f(xx);
+                                       },
+                                       1e-6);
+  return fd.Central();
+}
+
+double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  NumDiffOptions o;
+  o.tolerance = 1.0;
+  return CompareMatrices(a, b, o).max_rel_error;
+}
 
 double U(std::mt19937& rng, double lo, double hi) {
   return std::uniform_real_distribution<double>(lo, hi)(rng);

@@ -209,6 +209,10 @@ const StagewiseProblem* SpatialChainController::last_problem() const {
   return impl_->problem ? &*impl_->problem : nullptr;
 }
 const Eigen::VectorXd& SpatialChainController::last_guess() const { return impl_->guess; }
+const std::vector<Region>& SpatialChainController::last_regions() const { return impl_->regions; }
+const std::vector<int>& SpatialChainController::last_region_bodies() const {
+  return impl_->seed_body;
+}
 
 void SpatialChainController::DoReset(const Task& task, const ChainConfiguration& start) {
   Impl& m = *impl_;

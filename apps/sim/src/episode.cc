@@ -1,6 +1,7 @@
 #include "spatialchain/sim/episode.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -12,6 +13,9 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialchain/control/spatial_chain_controller.h"
+#include "spatialchain/report/replay.h"
+#include "spatialchain/report/replay_robot.h"
+#include "spatialchain/report/report.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
 #include "spatialchain/sim/ground_truth.h"
@@ -102,6 +106,7 @@ class EpisodeRun {
     r_.backend = settings_.backend;
     r_.min_clearance = start.min_clearance;
     tool_ = ToolPose(config_);
+    if (options.record_replay) StartReplay();
   }
 
   EpisodeResult Run();
@@ -114,6 +119,8 @@ class EpisodeRun {
   }
   bool TaskDone();
   Observation Observe();
+  void StartReplay();
+  void RecordReplay(const Observation& obs, const ControlCommand& cmd, double clearance);
   void Act(int step, const ControlCommand& cmd);
   void Finish();
 
@@ -133,7 +140,61 @@ class EpisodeRun {
   double t_ = 0.0;
   EpisodeResult r_;
   std::vector<double> step_ms_, solve_ms_;
+  Observation last_obs_;
 };
+
+void EpisodeRun::StartReplay() {
+  auto replay = std::make_shared<report::ReplayData>();
+  replay->scenario = sc_.name;
+  replay->robot = robot_.name;
+  replay->dt = settings_.dt;
+  replay->margin = settings_.region_margin;
+  replay->links = report::ReplayLinks(robot_);
+  for (const WorldBox& b : sc_.obstacles) {
+    report::ReplayObstacle o;
+    o.center = {b.center.x(), b.center.y(), b.center.z()};
+    o.half_extents = {b.half_extents.x(), b.half_extents.y(), b.half_extents.z()};
+    o.yaw = b.yaw;
+    o.velocity = {b.velocity.x(), b.velocity.y(), b.velocity.z()};
+    o.label = b.label;
+    replay->obstacles.push_back(o);
+  }
+  for (const Eigen::Vector3d& p : sc_.task.reference) replay->reference.push_back({p.x(), p.y(), p.z()});
+  r_.replay = std::move(replay);
+}
+
+// One replay frame of the tick that just ran (before the plant moved the robot).
+void EpisodeRun::RecordReplay(const Observation& obs, const ControlCommand& cmd,
+                              double clearance) {
+  report::ReplayFrame f;
+  f.t = obs.time;
+  f.link_poses = report::ReplayLinkPoses(robot_, obs.measured);
+  const Eigen::Vector3d carrot = sc_.task.base_task()
+                                     ? Eigen::Vector3d(cmd.carrot.x(), cmd.carrot.y(), 0.0)
+                                     : cmd.tool_carrot;
+  f.carrot = {carrot.x(), carrot.y(), carrot.z()};
+  const Eigen::Index n = obs.cloud.cols();
+  const Eigen::Index stride = std::max<Eigen::Index>(1, n / std::max(1, options_.replay_cloud_points));
+  for (Eigen::Index i = 0; i < n; i += stride) {
+    f.cloud.push_back({obs.cloud(0, i), obs.cloud(1, i), obs.cloud(2, i)});
+  }
+  if (const auto* ours = dynamic_cast<const SpatialChainController*>(controller_.get())) {
+    f.regions.resize(robot_.bodies.size());
+    const auto& regions = ours->last_regions();
+    const auto& bodies = ours->last_region_bodies();
+    for (std::size_t k = 0; k < regions.size() && k < bodies.size(); ++k) {
+      report::ReplayPolytope& poly = f.regions[bodies[k]];
+      for (int c = 0; c < regions[k].vertices.cols(); ++c) {
+        const Eigen::Vector3d v = regions[k].vertices.col(c);
+        poly.vertices.push_back({v.x(), v.y(), v.z()});
+      }
+      poly.faces = regions[k].faces;
+    }
+  }
+  f.clearance = clearance;
+  f.contact = r_.contact;
+  r_.replay->frames.push_back(std::move(f));
+}
 
 // Goal / stage checks at the start of a step (the simulator's, on the true configuration).
 bool EpisodeRun::TaskDone() {
@@ -190,6 +251,7 @@ void EpisodeRun::Act(int step, const ControlCommand& cmd) {
     }
   }
   r_.min_clearance = std::min(r_.min_clearance, clearance);
+  if (r_.replay) RecordReplay(last_obs_, cmd, clearance);
   if (options_.record_steps) {
     StepRecord rec;
     rec.t = t_;
@@ -246,7 +308,8 @@ EpisodeResult EpisodeRun::Run() {
       break;
     }
     if (TaskDone()) break;
-    const ControlCommand cmd = controller_->Step(Observe());
+    last_obs_ = Observe();
+    const ControlCommand cmd = controller_->Step(last_obs_);
     if (options_.on_step) options_.on_step(step, *controller_, cmd);
     r_.stops += cmd.stopped ? 1 : 0;
     r_.solve_failures += cmd.status != SolveStatus::kSolved ? 1 : 0;
@@ -332,6 +395,20 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
         s.timing.solve_us, s.timing.regions_us, s.timing.perception_us, s.overrun ? 1 : 0,
         s.clipped ? 1 : 0, s.stuck ? 1 : 0, s.recovering ? 1 : 0, s.clearance, s.stage, s.relaxed_links, s.cloud_points,
         s.clamped_planes, s.region_clearance, s.detour_deg);
+  }
+}
+
+std::string WriteEpisodeFolder(const EpisodeResult& r, const std::string& dir,
+                               std::string* warning) {
+  std::filesystem::create_directories(dir);
+  WriteEpisodeSummaryJson(r, dir + "/summary.json");
+  WriteEpisodeStepsCsv(r, dir + "/steps.csv");
+  if (r.replay) report::WriteReplay(*r.replay, dir + "/replay.json");
+  try {
+    return report::WriteEpisodeReport(dir);
+  } catch (const std::exception& e) {
+    if (warning) *warning = e.what();
+    return "";
   }
 }
 

@@ -6,12 +6,14 @@
 #include <chrono>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "spatialchain/control/controller.h"
 #include "spatialchain/control/reference_tracker.h"
 #include "spatialchain/ocp/problem.h"
+#include "spatialchain/regions/region.h"
 
 namespace spatialchain {
 
@@ -32,6 +34,9 @@ class SpatialChainController final : public Controller {
   // closed-loop run for the backend comparison.
   const StagewiseProblem* last_problem() const;
   const Eigen::VectorXd& last_guess() const;
+  // The free regions of the last tick and the robot body of each (for replays).
+  const std::vector<Region>& last_regions() const;
+  const std::vector<int>& last_region_bodies() const;
 
  private:
   void DoReset(const Task& task, const ChainConfiguration& start) override;

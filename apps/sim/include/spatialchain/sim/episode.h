@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -13,11 +14,18 @@
 #include "spatialchain/sim/scenario.h"
 
 namespace spatialchain {
+namespace report {
+struct ReplayData;
+}
 
 struct EpisodeOptions {
   std::optional<std::string> controller;  // overrides the scenario's controller.id
   std::optional<std::string> backend;     // overrides the scenario's controller.backend
   bool record_steps = true;
+  // Record what the report's 3-D replay needs (EpisodeResult::replay): link poses, the cloud
+  // (at most replay_cloud_points per tick), the regions (spatial-chain controller), clearance.
+  bool record_replay = false;
+  int replay_cloud_points = 400;
   bool force_solver_failure = false;  // test hook (spatial-chain controller): every solve fails
   int max_steps = -1;                 // < 0: until the time limit
   // Called after every control tick with the step index (e.g. to snap the tick's problem).
@@ -65,6 +73,7 @@ struct EpisodeResult {
   std::string contact_body, contact_obstacle, contact_kind;
   double contact_time = 0.0;
   std::vector<StepRecord> log;
+  std::shared_ptr<report::ReplayData> replay;  // with EpisodeOptions::record_replay
 };
 
 // Throws std::invalid_argument when the start pose is in collision (naming link and obstacle)
@@ -73,6 +82,10 @@ EpisodeResult RunEpisode(const Scenario& scenario, const EpisodeOptions& options
 
 void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path);
 void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path);
+// summary.json, steps.csv, replay.json (when recorded) and report.html into `dir`; returns the
+// report's path ("" when the report could not be written: the reason goes to *warning).
+std::string WriteEpisodeFolder(const EpisodeResult& r, const std::string& dir,
+                               std::string* warning = nullptr);
 std::string FormatEpisodeSummary(const EpisodeResult& r);
 
 }  // namespace spatialchain
