@@ -1,5 +1,6 @@
 #include "spatialchain/ocp/models.h"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -56,6 +57,25 @@ ConstraintModel::ConstraintModel(std::shared_ptr<const StateSpace> state, int nc
 
 std::unique_ptr<ConstraintData> ConstraintModel::CreateData() const {
   return std::make_unique<ConstraintData>(nc_, state_->ndx(), nu_);
+}
+
+ScalarCostData::ScalarCostData(int ndx, int nu)
+    : Lx(Eigen::VectorXd::Zero(ndx)),
+      Lu(Eigen::VectorXd::Zero(nu)),
+      Lxx(Eigen::MatrixXd::Zero(ndx, ndx)),
+      Luu(Eigen::MatrixXd::Zero(nu, nu)),
+      Lux(Eigen::MatrixXd::Zero(nu, ndx)) {}
+
+ScalarCostModel::ScalarCostModel(std::shared_ptr<const StateSpace> state, int nu)
+    : state_(std::move(state)), nu_(nu) {
+  if (!state_) throw std::invalid_argument("ScalarCostModel: state space must be set");
+  RequirePositive(nu, "ScalarCostModel: nu");
+}
+
+double ScalarCostModel::LowerBound() const { return -std::numeric_limits<double>::infinity(); }
+
+std::unique_ptr<ScalarCostData> ScalarCostModel::CreateData() const {
+  return std::make_unique<ScalarCostData>(state_->ndx(), nu_);
 }
 
 // ------------------------------------------------------------------------------ residuals

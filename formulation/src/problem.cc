@@ -77,6 +77,17 @@ void AccumulateCost(const std::vector<CostTerm>& terms, StageData* sd, bool deri
   }
 }
 
+void CheckScalarCost(const ScalarCostModel* c, const StateSpace& space, int nu,
+                     const std::string& where) {
+  if (!c) throw std::invalid_argument(where + ": null scalar cost");
+  if (c->nu() != nu || c->state().ndx() != space.ndx() || c->state().nx() != space.nx()) {
+    std::ostringstream os;
+    os << where << ": scalar cost '" << c->name() << "' expects (nx " << c->state().nx()
+       << ", nu " << c->nu() << "), the knot has (nx " << space.nx() << ", nu " << nu << ")";
+    throw std::invalid_argument(os.str());
+  }
+}
+
 }  // namespace
 
 StagewiseProblem::StagewiseProblem(Eigen::VectorXd x0, std::vector<StageModel> stages,
@@ -119,6 +130,7 @@ StagewiseProblem::StagewiseProblem(Eigen::VectorXd x0, std::vector<StageModel> s
     }
     int nc = 0;
     for (const auto& t : s.costs) CheckTerm(t, *spaces_[k], nu, where);
+    for (const auto& c : s.scalar_costs) CheckScalarCost(c.get(), *spaces_[k], nu, where);
     for (const auto& c : s.constraints) {
       CheckConstraint(c.get(), *spaces_[k], nu, where);
       nc += c->nc();
@@ -128,6 +140,9 @@ StagewiseProblem::StagewiseProblem(Eigen::VectorXd x0, std::vector<StageModel> s
   }
   int nc_terminal = 0;
   for (const auto& t : terminal_.costs) CheckTerm(t, *spaces_[n], 0, "StagewiseProblem terminal");
+  for (const auto& c : terminal_.scalar_costs) {
+    CheckScalarCost(c.get(), *spaces_[n], 0, "StagewiseProblem terminal");
+  }
   for (const auto& c : terminal_.constraints) {
     CheckConstraint(c.get(), *spaces_[n], 0, "StagewiseProblem terminal");
     nc_terminal += c->nc();
@@ -137,6 +152,14 @@ StagewiseProblem::StagewiseProblem(Eigen::VectorXd x0, std::vector<StageModel> s
   if (!spaces_[0]->IsValidPoint(x0_, &why)) {
     throw std::invalid_argument("StagewiseProblem: initial state x0: " + why);
   }
+}
+
+bool StagewiseProblem::has_scalar_costs() const {
+  if (!terminal_.scalar_costs.empty()) return true;
+  for (const auto& s : stages_) {
+    if (!s.scalar_costs.empty()) return true;
+  }
+  return false;
 }
 
 Eigen::VectorXd StagewiseProblem::StackedLowerBounds() const {
@@ -184,6 +207,7 @@ ProblemData CreateProblemData(const StagewiseProblem& problem) {
     if (k < n) sd.dynamics = problem.stage(k).dynamics->CreateData();
     for (const auto& t : costs) sd.residuals.push_back(t.residual->CreateData());
     for (const auto& c : cons) sd.constraints.push_back(c->CreateData());
+    for (const auto& c : problem.scalar_costs(k)) sd.scalar_costs.push_back(c->CreateData());
     const int nc = problem.nc(k);
     sd.Lx = Eigen::VectorXd::Zero(ndx);
     sd.Lu = Eigen::VectorXd::Zero(nu);
@@ -235,6 +259,7 @@ double CalcCostsAndConstraints(const StagewiseProblem& problem, const ConstVecto
       costs[t].residual->Calc(sd.residuals[t].get(), data->xs[k], u);
     }
     AccumulateCost(costs, &sd, false);
+    AddScalarCosts(problem, k, data->xs[k], u, false, &sd);
     total += sd.cost;
     int row = 0;
     for (std::size_t c = 0; c < cons.size(); ++c) {
@@ -264,6 +289,7 @@ void CalcStageDerivatives(const StagewiseProblem& problem, const ConstVectorRef&
       costs[t].residual->CalcDiff(sd.residuals[t].get(), data->xs[k], u);
     }
     AccumulateCost(costs, &sd, true);
+    AddScalarCosts(problem, k, data->xs[k], u, true, &sd);
     int row = 0;
     for (std::size_t c = 0; c < cons.size(); ++c) {
       ConstraintData* cd = sd.constraints[c].get();
@@ -316,6 +342,28 @@ double Evaluate(const StagewiseProblem& problem, const ConstVectorRef& us, Probl
   if (with_derivatives || condensed) CalcStageDerivatives(problem, us, data);
   if (condensed) CalcCondensedDerivatives(problem, data);
   return cost;
+}
+
+void AddScalarCosts(const StagewiseProblem& problem, int k, const ConstVectorRef& x,
+                    const ConstVectorRef& u, bool derivatives, StageData* sd) {
+  const auto& models = problem.scalar_costs(k);
+  for (std::size_t t = 0; t < models.size(); ++t) {
+    ScalarCostData* d = sd->scalar_costs[t].get();
+    if (!derivatives) {
+      models[t]->Calc(d, x, u);
+      sd->cost += d->value;
+      continue;
+    }
+    models[t]->CalcDiff(d, x, u);
+    sd->cost += d->value;
+    sd->Lx += d->Lx;
+    sd->Lxx += d->Lxx;
+    if (d->Lu.size() > 0) {
+      sd->Lu += d->Lu;
+      sd->Luu += d->Luu;
+      sd->Lux += d->Lux;
+    }
+  }
 }
 
 double StageCost(const StagewiseProblem&, int k, const ProblemData& data) {

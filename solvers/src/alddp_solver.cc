@@ -942,38 +942,41 @@ class WorkspaceCache {
       f(s.dynamics);
       for (const auto& t : s.costs) f(t.residual);
       for (const auto& c : s.constraints) f(c);
+      for (const auto& c : s.scalar_costs) f(c);
     }
     for (const auto& t : p.terminal().costs) f(t.residual);
     for (const auto& c : p.terminal().constraints) f(c);
+    for (const auto& c : p.terminal().scalar_costs) f(c);
   }
 
-  // Term counts per stage, so that the same models grouped differently do not match.
+  // Term counts per stage (residual costs, constraints, scalar costs), so that the same models
+  // grouped differently do not match.
   static std::vector<int> Shape(const StagewiseProblem& p) {
     std::vector<int> v;
-    for (const auto& s : p.stages()) {
-      v.push_back(static_cast<int>(s.costs.size()));
-      v.push_back(static_cast<int>(s.constraints.size()));
+    for (int k = 0; k <= p.num_stages(); ++k) {
+      const bool t = k == p.num_stages();
+      v.push_back(static_cast<int>(t ? p.terminal().costs.size() : p.stage(k).costs.size()));
+      v.push_back(
+          static_cast<int>(t ? p.terminal().constraints.size() : p.stage(k).constraints.size()));
+      v.push_back(static_cast<int>(p.scalar_costs(k).size()));
     }
-    v.push_back(static_cast<int>(p.terminal().costs.size()));
-    v.push_back(static_cast<int>(p.terminal().constraints.size()));
     return v;
   }
 
   static bool Matches(const Entry& e, const StagewiseProblem& p) {
-    const std::size_t n = p.stages().size();
-    if (e.shape.size() != 2 * n + 2) return false;
-    std::size_t i = 0;
-    for (std::size_t k = 0; k < n; ++k) {
-      const StageModel& s = p.stages()[k];
-      if (e.shape[2 * k] != static_cast<int>(s.costs.size()) ||
-          e.shape[2 * k + 1] != static_cast<int>(s.constraints.size())) {
+    const int n = p.num_stages();
+    if (e.shape.size() != 3 * static_cast<std::size_t>(n) + 3) return false;
+    for (int k = 0; k <= n; ++k) {  // the counts of Shape(), without allocating
+      const bool t = k == n;
+      if (e.shape[3 * k] !=
+              static_cast<int>(t ? p.terminal().costs.size() : p.stage(k).costs.size()) ||
+          e.shape[3 * k + 1] != static_cast<int>(t ? p.terminal().constraints.size()
+                                                   : p.stage(k).constraints.size()) ||
+          e.shape[3 * k + 2] != static_cast<int>(p.scalar_costs(k).size())) {
         return false;
       }
     }
-    if (e.shape[2 * n] != static_cast<int>(p.terminal().costs.size()) ||
-        e.shape[2 * n + 1] != static_cast<int>(p.terminal().constraints.size())) {
-      return false;
-    }
+    std::size_t i = 0;
     bool same = true;
     ForEachModel(p, [&](const auto& m) {
       same = same && i < e.models.size() && e.models[i].get() == m.get();

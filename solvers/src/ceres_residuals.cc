@@ -1,6 +1,7 @@
 #include "ceres_residuals.h"
 
 #include <cmath>
+#include <string>
 
 namespace spatialchain::internal {
 
@@ -13,7 +14,28 @@ CondensedLeastSquares::CondensedLeastSquares(const StagewiseProblem& problem)
       scale_.push_back((2.0 * t.weights).cwiseSqrt());
       num_cost_rows_ += t.residual->nr();
     }
+    for (const auto& c : problem.scalar_costs(k)) {
+      scalar_lower_.push_back(c->LowerBound());
+      cost_offset_ += c->LowerBound();
+      ++num_cost_rows_;
+    }
   }
+}
+
+bool CondensedLeastSquares::ScalarCostsBounded(const StagewiseProblem& problem,
+                                               std::string* why) {
+  for (int k = 0; k <= problem.num_stages(); ++k) {
+    for (const auto& c : problem.scalar_costs(k)) {
+      if (std::isfinite(c->LowerBound())) continue;
+      if (why) {
+        *why = "ceres: scalar cost '" + c->name() + "' of " +
+               (k < problem.num_stages() ? "stage " + std::to_string(k) : std::string("terminal")) +
+               " has no finite lower bound, so it has no least-squares form sqrt(2 (l - bound))";
+      }
+      return false;
+    }
+  }
+  return true;
 }
 
 bool CondensedLeastSquares::Evaluate(const double* u_ptr, const Eigen::VectorXd& lambda, double rho,
@@ -27,7 +49,7 @@ bool CondensedLeastSquares::Evaluate(const double* u_ptr, const Eigen::VectorXd&
   if (!std::isfinite(cost) || !data_.constraints.allFinite()) return false;
   Eigen::Map<Eigen::VectorXd> res(residuals, num_rows());
   RowMajorMap J(jacobian, jac ? num_rows() : 0, jac ? nu : 0);
-  int row = 0, term = 0;
+  int row = 0, term = 0, scalar = 0;
   for (int k = 0; k <= n; ++k) {
     const StageData& sd = data_.stages[k];
     for (std::size_t t = 0; t < sd.residuals.size(); ++t, ++term) {
@@ -44,6 +66,20 @@ bool CondensedLeastSquares::Evaluate(const double* u_ptr, const Eigen::VectorXd&
         block = s.asDiagonal() * block;
       }
       row += nr;
+    }
+    for (std::size_t t = 0; t < sd.scalar_costs.size(); ++t, ++row) {
+      const ScalarCostData& cd = *sd.scalar_costs[t];
+      const double excess = cd.value - scalar_lower_[scalar++];
+      if (!(excess > 0.0)) return false;  // the model broke its own bound
+      res[row] = std::sqrt(2.0 * excess);
+      if (jac) {
+        auto jr = J.row(row);
+        jr.noalias() = cd.Lx.transpose() * data_.sensitivity[k];
+        if (k < n && problem_.nu(k) > 0) {
+          jr.segment(problem_.control_offset(k), problem_.nu(k)) += cd.Lu.transpose();
+        }
+        jr /= res[row];
+      }
     }
   }
   const double sqrt_rho = std::sqrt(rho);

@@ -174,6 +174,10 @@ class CeresSolver final : public Solver {
       for (const auto& t : problem.stage(k).costs) rows += t.residual->nr();
     }
     for (const auto& t : problem.terminal().costs) rows += t.residual->nr();
+    if (!CondensedLeastSquares::ScalarCostsBounded(problem, why)) return false;
+    for (int k = 0; k <= problem.num_stages(); ++k) {
+      rows += static_cast<int>(problem.scalar_costs(k).size());
+    }
     if (rows == 0) {
       if (why) *why = "ceres: the problem has neither cost residuals nor constraints to minimise";
       return false;

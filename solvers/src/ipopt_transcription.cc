@@ -269,6 +269,7 @@ bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, St
     if (derivatives) costs[t].residual->CalcDiff(sd.residuals[t].get(), e->x, u);
   }
   AccumulateCost(costs, &sd, derivatives);
+  AddScalarCosts(problem_, k, e->x, u, derivatives, &sd);
   int row = 0;
   for (std::size_t c = 0; c < cons.size(); ++c) {
     ConstraintData* cd = sd.constraints[c].get();

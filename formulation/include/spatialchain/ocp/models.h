@@ -108,6 +108,43 @@ class ConstraintModel {
 };
 
 // ---------------------------------------------------------------------------------------------
+// Scalar stage cost ℓ(x, u) that is not a weighted sum of squares (barriers, for instance).
+// CalcDiff gives the gradient and a positive semi-definite Hessian approximation (the analogue
+// of the Gauss-Newton Hessian of the residual costs).
+struct ScalarCostData {
+  ScalarCostData(int ndx, int nu);
+  virtual ~ScalarCostData() = default;
+  double value = 0.0;
+  Eigen::VectorXd Lx, Lu;          // ndx, nu
+  Eigen::MatrixXd Lxx, Luu, Lux;   // ndx x ndx, nu x nu, nu x ndx
+};
+
+class ScalarCostModel {
+ public:
+  ScalarCostModel(std::shared_ptr<const StateSpace> state, int nu);
+  virtual ~ScalarCostModel() = default;
+
+  const StateSpace& state() const { return *state_; }
+  int nu() const { return nu_; }
+  virtual std::string name() const = 0;
+  // A bound with ℓ(x, u) ≥ LowerBound() everywhere, −∞ when there is none. With a finite bound
+  // a least-squares backend can write ℓ as the residual sqrt(2 (ℓ − bound)).
+  virtual double LowerBound() const;
+
+  virtual std::unique_ptr<ScalarCostData> CreateData() const;
+  // value only.
+  virtual void Calc(ScalarCostData* data, const ConstVectorRef& x,
+                    const ConstVectorRef& u) const = 0;
+  // value, gradient and Hessian approximation.
+  virtual void CalcDiff(ScalarCostData* data, const ConstVectorRef& x,
+                        const ConstVectorRef& u) const = 0;
+
+ private:
+  std::shared_ptr<const StateSpace> state_;
+  int nu_;
+};
+
+// ---------------------------------------------------------------------------------------------
 // Generic residuals that any problem can use.
 
 // r = u - u_ref.

@@ -1,6 +1,7 @@
 // The generic stage-wise optimal-control problem every backend solves.
 //
-//   minimise   Σ_k Σ_terms Σ_i w_i r_i(x_k, u_k)²  +  Σ_terms Σ_i w_i r_i(x_N)²
+//   minimise   Σ_k [Σ_terms Σ_i w_i r_i(x_k, u_k)² + Σ_scalar ℓ(x_k, u_k)]
+//              + Σ_terms Σ_i w_i r_i(x_N)² + Σ_scalar ℓ(x_N)
 //   subject to x_{k+1} = f_k(x_k, u_k),  x_0 given,
 //              c_k(x_k, u_k) ≤ 0,  c_N(x_N) ≤ 0,  u_lo_k ≤ u_k ≤ u_hi_k.
 //
@@ -30,11 +31,13 @@ struct StageModel {
   std::vector<CostTerm> costs;
   std::vector<std::shared_ptr<const ConstraintModel>> constraints;
   Eigen::VectorXd u_lower, u_upper;  // size nu; ±infinity for unbounded
+  std::vector<std::shared_ptr<const ScalarCostModel>> scalar_costs;  // non-residual costs
 };
 
 struct TerminalModel {
   std::vector<CostTerm> costs;  // residuals with nu == 0
   std::vector<std::shared_ptr<const ConstraintModel>> constraints;  // nu == 0
+  std::vector<std::shared_ptr<const ScalarCostModel>> scalar_costs;  // nu == 0
 };
 
 class StagewiseProblem {
@@ -59,6 +62,12 @@ class StagewiseProblem {
   int constraint_offset(int k) const { return c_offset_[k]; }
   int nc_total() const { return c_offset_.back(); }
   bool has_constraints() const { return nc_total() > 0; }
+  // True when some stage or the terminal has a non-residual (scalar) cost.
+  bool has_scalar_costs() const;
+  // Scalar costs of stage k, or of the terminal for k == N.
+  const std::vector<std::shared_ptr<const ScalarCostModel>>& scalar_costs(int k) const {
+    return k < num_stages() ? stages_[k].scalar_costs : terminal_.scalar_costs;
+  }
 
   // Stacked bounds over all controls.
   Eigen::VectorXd StackedLowerBounds() const;
@@ -81,6 +90,7 @@ struct StageData {
   std::unique_ptr<DynamicsData> dynamics;
   std::vector<std::unique_ptr<ResidualData>> residuals;
   std::vector<std::unique_ptr<ConstraintData>> constraints;
+  std::vector<std::unique_ptr<ScalarCostData>> scalar_costs;
   double cost = 0.0;
   Eigen::VectorXd Lx, Lu;            // cost gradient (tangent space)
   Eigen::MatrixXd Lxx, Luu, Lux;     // Gauss-Newton Hessian blocks
@@ -126,6 +136,12 @@ void CalcCondensedDerivatives(const StagewiseProblem& problem, ProblemData* data
 // Convenience: Rollout + costs/constraints (+ derivatives when asked). Returns the cost.
 double Evaluate(const StagewiseProblem& problem, const ConstVectorRef& us, ProblemData* data,
                 bool with_derivatives, bool condensed = false);
+
+// Evaluates the scalar costs of stage k (terminal: k == N) at (x, u) into sd->scalar_costs and
+// adds their values (and, with derivatives, gradients and Hessians) to sd->cost, Lx, ...: for
+// backends that evaluate stages themselves; the functions above already include them.
+void AddScalarCosts(const StagewiseProblem& problem, int k, const ConstVectorRef& x,
+                    const ConstVectorRef& u, bool derivatives, StageData* sd);
 
 // Cost of one stage (or the terminal, k == N) from residual values already computed.
 double StageCost(const StagewiseProblem& problem, int k, const ProblemData& data);
