@@ -14,7 +14,14 @@ add_library(sc_formulation
   src/robot_model.cc
   src/robot_loader.cc
   src/kinematics.cc
-  src/spatial_chain.cc)
+  src/spatial_chain.cc
+  src/whole_body_kinematics.cc
+  src/sphere_set.cc
+  src/time_domain_dynamics.cc
+  src/time_domain_residuals.cc
+  src/sphere_plane_constraint.cc
+  src/relaxed_barrier.cc
+  src/time_domain_problem.cc)
 target_include_directories(sc_formulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sc_formulation PUBLIC sc_ocp
                       PRIVATE PkgConfig::URDFDOM yaml-cpp spatialchain_warnings)
