@@ -24,6 +24,7 @@ PACKAGES=(
   libfcl-dev
   libnanoflann-dev
   libtbb-dev
+  libdynamicedt3d-dev
 )
 
 missing=()
