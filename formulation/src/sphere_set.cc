@@ -13,19 +13,30 @@ void GridSpheres(const PlacedShape& ps, int body, double max_excess, int max_cel
                  std::vector<BodySphere>* out) {
   const Eigen::AlignedBox3d box = ps.shape.BoundingBox();
   const Eigen::Vector3d half = 0.5 * box.sizes(), centre = box.center();
-  Eigen::Vector3i n(1, 1, 1);
-  auto cell = [&]() { return Eigen::Vector3d(half.cwiseQuotient(n.cast<double>())); };
-  while (cell().norm() - cell().minCoeff() > max_excess) {
-    int axis;
-    cell().maxCoeff(&axis);
-    ++n[axis];
-    if (n.prod() > max_cells) {
-      std::ostringstream os;
-      os << "Ocs2SphereApproximation: shape of link '" << ps.link << "' needs more than "
-         << max_cells << " spheres for max_excess " << max_excess;
-      throw std::invalid_argument(os.str());
+  // The fewest cells that meet the excess (then the smallest radius): a search over the grid
+  // counts, small enough to be exhaustive.
+  Eigen::Vector3i n(0, 0, 0);
+  double best_r = 0.0;
+  for (int i = 1; i <= max_cells; ++i) {
+    for (int j = 1; i * j <= max_cells; ++j) {
+      for (int k = 1; i * j * k <= max_cells; ++k) {
+        const Eigen::Vector3d c = half.cwiseQuotient(Eigen::Vector3d(i, j, k));
+        if (c.norm() - c.minCoeff() > max_excess) continue;
+        const int cells = i * j * k, best = n.prod();
+        if (best == 0 || cells < best || (cells == best && c.norm() < best_r)) {
+          n << i, j, k;
+          best_r = c.norm();
+        }
+      }
     }
   }
+  if (n.prod() == 0) {
+    std::ostringstream os;
+    os << "Ocs2SphereApproximation: shape of link '" << ps.link << "' needs more than "
+       << max_cells << " spheres for max_excess " << max_excess;
+    throw std::invalid_argument(os.str());
+  }
+  auto cell = [&]() { return Eigen::Vector3d(half.cwiseQuotient(n.cast<double>())); };
   const Eigen::Vector3d c = cell();
   for (int i = 0; i < n.x(); ++i) {
     for (int j = 0; j < n.y(); ++j) {

@@ -25,10 +25,10 @@ struct SphereSet {
 };
 
 // OCS2-style approximation (our own algorithm): the bounding box of each shape (shape frame)
-// is cut into a grid of equal cells with one sphere through each cell's corners. Starting from
-// one cell, one more cut goes across the axis whose cells are longest until every sphere's
-// excess (radius minus the cell's smallest half-extent: how far it pokes out of the cell's
-// thinnest side) is at most max_excess. A sphere shape is its own sphere.
+// is cut into a grid of equal cells with one sphere through each cell's corners: the grid with
+// the fewest cells (then the smallest spheres) whose excess, the radius minus the cell's
+// smallest half-extent (how far a sphere pokes out of the box's nearest face), is at most
+// max_excess. A sphere shape is its own sphere.
 struct Ocs2SphereOptions {
   double max_excess_base = 0.10;  // [m], BASELINES §2
   double max_excess_arm = 0.05;
