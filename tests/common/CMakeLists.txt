@@ -21,3 +21,9 @@ cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL sc_link_examples_into_
 
 sc_add_test(test_example_problems SOURCES test_example_problems.cc LIBS sc_test_examples)
 
+
+# Time-domain MPC examples on the default robot (formulation/time_domain_problem.h).
+add_library(sc_test_mpc_examples mpc_examples.cc)
+target_link_libraries(sc_test_mpc_examples PUBLIC sc_test_examples sc_formulation
+                      PRIVATE spatialchain_warnings)
+target_compile_definitions(sc_test_mpc_examples PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -13,6 +13,9 @@
 #ifdef SC_WITH_CHAIN_EXAMPLES
 #include "common/chain_examples.h"
 #endif
+#ifdef SC_WITH_MPC_EXAMPLES
+#include "common/mpc_examples.h"
+#endif
 #include "common/solver_printers.h"
 #include "spatialchain/solvers/solver.h"
 
@@ -28,6 +31,9 @@ const ExampleList kExampleLists[] = {
     &examples::GenericExampleProblems,
 #ifdef SC_WITH_CHAIN_EXAMPLES
     &examples::DefaultRobotExampleProblems,
+#endif
+#ifdef SC_WITH_MPC_EXAMPLES
+    &examples::TimeDomainExampleProblems,
 #endif
 };
 
