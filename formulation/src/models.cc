@@ -7,7 +7,8 @@
 namespace spatialchain {
 namespace {
 void RequirePositive(int n, const char* what) {
-  if (n < 0) throw std::invalid_argument(std::string(what) + " must be >= 0, got " + std::to_string(n));
+  if (n < 0)
+    throw std::invalid_argument(std::string(what) + " must be >= 0, got " + std::to_string(n));
 }
 }  // namespace
 
@@ -102,11 +103,11 @@ struct StateResidualData final : ResidualData {
 };
 }  // namespace
 
-StateResidual::StateResidual(std::shared_ptr<const StateSpace> state, Eigen::VectorXd x_ref,
-                             int nu)
+StateResidual::StateResidual(std::shared_ptr<const StateSpace> state, Eigen::VectorXd x_ref, int nu)
     : ResidualModel(state, state->ndx(), nu), x_ref_(std::move(x_ref)) {
   std::string why;
-  if (!state->IsValidPoint(x_ref_, &why)) throw std::invalid_argument("StateResidual: reference " + why);
+  if (!state->IsValidPoint(x_ref_, &why))
+    throw std::invalid_argument("StateResidual: reference " + why);
 }
 
 std::unique_ptr<ResidualData> StateResidual::CreateData() const {

@@ -16,7 +16,9 @@ bool PositiveFinite(double v) { return v > 0.0 && std::isfinite(v); }
 
 struct SphereBarrierData final : ScalarCostData {
   SphereBarrierData(const RobotModel& robot, int nu)
-      : ScalarCostData(3 + robot.num_joints(), nu), kin(robot), jp(3, 3 + robot.num_joints()),
+      : ScalarCostData(3 + robot.num_joints(), nu),
+        kin(robot),
+        jp(3, 3 + robot.num_joints()),
         grad_h(3 + robot.num_joints()) {}
   WholeBodyKinematics kin;
   Eigen::MatrixXd jp;
@@ -26,7 +28,8 @@ struct SphereBarrierData final : ScalarCostData {
 }  // namespace
 
 bool RelaxedBarrier::IsValid(std::string* why) const {
-  if (!PositiveFinite(mu)) return Fail(why, "barrier mu must be finite and > 0, got " + std::to_string(mu));
+  if (!PositiveFinite(mu))
+    return Fail(why, "barrier mu must be finite and > 0, got " + std::to_string(mu));
   if (!PositiveFinite(delta)) {
     return Fail(why, "barrier delta must be finite and > 0, got " + std::to_string(delta));
   }
@@ -66,8 +69,7 @@ bool SphereBarrierOptions::IsValid(std::string* why) const {
 SphereBarrierCost::SphereBarrierCost(std::shared_ptr<const RobotModel> robot, SphereSet spheres,
                                      DistanceField field, const SphereBarrierOptions& options,
                                      int nu)
-    : ScalarCostModel(std::make_shared<EuclideanSpace>(3 + (robot ? robot->num_joints() : 0)),
-                      nu),
+    : ScalarCostModel(std::make_shared<EuclideanSpace>(3 + (robot ? robot->num_joints() : 0)), nu),
       robot_(std::move(robot)),
       spheres_(std::move(spheres)),
       field_(std::move(field)),
@@ -135,7 +137,8 @@ void SphereBarrierCost::CalcDiff(ScalarCostData* data, const ConstVectorRef& x,
     d->kin.PointJacobian(s.body, c, d->jp);
     d->grad_h.noalias() = d->jp.transpose() * g;
     d->Lx.noalias() += w * options_.barrier.Derivative(h) * d->grad_h;
-    d->Lxx.noalias() += w * options_.barrier.SecondDerivative(h) * d->grad_h * d->grad_h.transpose();
+    d->Lxx.noalias() +=
+        w * options_.barrier.SecondDerivative(h) * d->grad_h * d->grad_h.transpose();
   }
 }
 
@@ -159,8 +162,7 @@ JointLimitBarrierCost::JointLimitBarrierCost(const RobotModel& robot,
   std::vector<double> lo, hi;
   for (int j = 0; j < robot.num_joints(); ++j) {
     const ChainJoint& cj = robot.joints[j];
-    if (cj.type == JointType::kContinuous || !std::isfinite(cj.lower) ||
-        !std::isfinite(cj.upper)) {
+    if (cj.type == JointType::kContinuous || !std::isfinite(cj.lower) || !std::isfinite(cj.upper)) {
       continue;
     }
     const double l = cj.lower + options.margin, u = cj.upper - options.margin;

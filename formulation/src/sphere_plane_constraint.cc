@@ -43,7 +43,8 @@ SpherePlaneConstraint::SpherePlaneConstraint(std::shared_ptr<const RobotModel> r
       margin_(margin),
       slack_(slack_index) {
   if (!robot_) throw std::invalid_argument("SpherePlaneConstraint: robot must be set");
-  if (!std::isfinite(margin)) throw std::invalid_argument("SpherePlaneConstraint: margin not finite");
+  if (!std::isfinite(margin))
+    throw std::invalid_argument("SpherePlaneConstraint: margin not finite");
   if (slack_ >= nu || slack_ < -1) {
     throw std::invalid_argument("SpherePlaneConstraint: slack index " + std::to_string(slack_) +
                                 " outside [-1, " + std::to_string(nu) + ")");
@@ -54,8 +55,7 @@ SpherePlaneConstraint::SpherePlaneConstraint(std::shared_ptr<const RobotModel> r
                                   std::to_string(p.sphere) + " outside the sphere set of " +
                                   std::to_string(spheres.spheres.size()));
     }
-    if (p.normals.cols() != p.offsets.size() || !p.normals.allFinite() ||
-        !p.offsets.allFinite()) {
+    if (p.normals.cols() != p.offsets.size() || !p.normals.allFinite() || !p.offsets.allFinite()) {
       throw std::invalid_argument("SpherePlaneConstraint: sphere " + std::to_string(p.sphere) +
                                   " has " + std::to_string(p.normals.cols()) + " normals and " +
                                   std::to_string(p.offsets.size()) +

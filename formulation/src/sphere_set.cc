@@ -32,8 +32,8 @@ void GridSpheres(const PlacedShape& ps, int body, double max_excess, int max_cel
   }
   if (n.prod() == 0) {
     std::ostringstream os;
-    os << "Ocs2SphereApproximation: shape of link '" << ps.link << "' needs more than "
-       << max_cells << " spheres for max_excess " << max_excess;
+    os << "Ocs2SphereApproximation: shape of link '" << ps.link << "' needs more than " << max_cells
+       << " spheres for max_excess " << max_excess;
     throw std::invalid_argument(os.str());
   }
   auto cell = [&]() { return Eigen::Vector3d(half.cwiseQuotient(n.cast<double>())); };

@@ -17,9 +17,7 @@ bool Fail(std::string* why, const std::string& m) {
   return false;
 }
 
-bool NonNegative(const Eigen::VectorXd& v) {
-  return v.allFinite() && (v.array() >= 0.0).all();
-}
+bool NonNegative(const Eigen::VectorXd& v) { return v.allFinite() && (v.array() >= 0.0).all(); }
 
 const TimeDomainReference& ReferenceAt(const TimeDomainTask& task, int knot) {
   return task.references.size() == 1 ? task.references[0] : task.references[knot];
@@ -33,13 +31,13 @@ void AddStateCosts(const std::shared_ptr<const RobotModel>& robot, const TimeDom
   const TimeDomainWeights& w = task.weights;
   const TimeDomainReference& ref = ReferenceAt(task, knot);
   if (ref.tool && w.tool.size() == 6 && w.tool.any()) {
-    costs->push_back({"tool_pose", std::make_shared<ToolPoseResidual>(robot, *ref.tool, nu),
-                      dt * w.tool});
+    costs->push_back(
+        {"tool_pose", std::make_shared<ToolPoseResidual>(robot, *ref.tool, nu), dt * w.tool});
   }
   if (ref.base && w.base.any()) {
-    costs->push_back(
-        {"base_pose", std::make_shared<BasePoseResidual>(n, *ref.base, ref.path_heading, nu),
-         dt * Eigen::VectorXd(w.base)});
+    costs->push_back({"base_pose",
+                      std::make_shared<BasePoseResidual>(n, *ref.base, ref.path_heading, nu),
+                      dt * Eigen::VectorXd(w.base)});
   }
   if (w.posture > 0.0) {
     costs->push_back({"arm_posture", std::make_shared<ArmPostureResidual>(task.posture, nu),
@@ -154,8 +152,8 @@ StagewiseProblem BuildTimeDomainProblem(std::shared_ptr<const RobotModel> robot,
     lo[nq] = 0.0;
     hi[nq] = kInf;
   }
-  control_w.head(nq) = task.weights.control.size() ? task.weights.control
-                                                    : Eigen::VectorXd::Constant(nq, 1e-3);
+  control_w.head(nq) =
+      task.weights.control.size() ? task.weights.control : Eigen::VectorXd::Constant(nq, 1e-3);
   if (ns) control_w[nq] = task.weights.slack;
 
   std::shared_ptr<const SpherePlaneConstraint> planes;
@@ -173,8 +171,8 @@ StagewiseProblem BuildTimeDomainProblem(std::shared_ptr<const RobotModel> robot,
     s.dynamics = f;
     Eigen::VectorXd w = dt * control_w;
     if (ns) w[nq] = task.weights.slack;  // a price per violation, not per second
-    s.costs.push_back({"control", std::make_shared<ControlResidual>(f->state_ptr(),
-                                                                    Eigen::VectorXd::Zero(nu)),
+    s.costs.push_back({"control",
+                       std::make_shared<ControlResidual>(f->state_ptr(), Eigen::VectorXd::Zero(nu)),
                        w});
     if (k >= 1) AddStateCosts(robot, task, k, task.dts[k - 1], nu, &s.costs, &s.scalar_costs);
     if (planes) s.constraints.push_back(std::make_shared<PropagatedConstraint>(f, planes));

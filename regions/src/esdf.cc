@@ -22,12 +22,12 @@ bool EsdfOptions::IsValid(std::string* why) const {
     return Fail(why, "resolution must be finite and > 0, got " + std::to_string(resolution));
   }
   if (!(max_distance >= resolution) || !std::isfinite(max_distance)) {
-    return Fail(why, "max_distance must be finite and >= resolution, got " +
-                         std::to_string(max_distance));
+    return Fail(
+        why, "max_distance must be finite and >= resolution, got " + std::to_string(max_distance));
   }
   if (!(sensing_radius >= 0.0) || !std::isfinite(sensing_radius)) {
-    return Fail(why, "sensing_radius must be finite and >= 0, got " +
-                         std::to_string(sensing_radius));
+    return Fail(why,
+                "sensing_radius must be finite and >= 0, got " + std::to_string(sensing_radius));
   }
   if (!lower.allFinite() || !upper.allFinite()) return Fail(why, "bounds must be finite");
   const Eigen::Vector3d extent = upper - lower;
@@ -67,7 +67,7 @@ struct Esdf::Impl {
   double max_cells;
   DynamicEDT3D edt;
   Eigen::Vector3i n;
-  std::vector<unsigned> stamp;        // tick that last saw each cell
+  std::vector<unsigned> stamp;  // tick that last saw each cell
   std::vector<unsigned char> occupied;
   std::vector<int> occupied_list;
   unsigned tick = 0;
@@ -148,7 +148,8 @@ double Esdf::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const
   // Along z, then y, then x.
   double vyz[2][2], vz[2];
   for (int dx = 0; dx < 2; ++dx) {
-    for (int dy = 0; dy < 2; ++dy) vyz[dx][dy] = v[dx][dy][0] + t[2] * (v[dx][dy][1] - v[dx][dy][0]);
+    for (int dy = 0; dy < 2; ++dy)
+      vyz[dx][dy] = v[dx][dy][0] + t[2] * (v[dx][dy][1] - v[dx][dy][0]);
     vz[dx] = vyz[dx][0] + t[1] * (vyz[dx][1] - vyz[dx][0]);
   }
   const double value = vz[0] + t[0] * (vz[1] - vz[0]);
@@ -164,8 +165,8 @@ double Esdf::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const
          lerp2(v[0][0][0], v[0][0][1], v[1][0][0], v[1][0][1], t[0], t[2]);
     gz = lerp2(v[0][0][1], v[0][1][1], v[1][0][1], v[1][1][1], t[0], t[1]) -
          lerp2(v[0][0][0], v[0][1][0], v[1][0][0], v[1][1][0], t[0], t[1]);
-    *gradient = Eigen::Vector3d(clamped[0] ? 0.0 : gx, clamped[1] ? 0.0 : gy,
-                                clamped[2] ? 0.0 : gz) / res;
+    *gradient =
+        Eigen::Vector3d(clamped[0] ? 0.0 : gx, clamped[1] ? 0.0 : gy, clamped[2] ? 0.0 : gz) / res;
   }
   return value;
 }

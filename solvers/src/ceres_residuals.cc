@@ -22,8 +22,7 @@ CondensedLeastSquares::CondensedLeastSquares(const StagewiseProblem& problem)
   }
 }
 
-bool CondensedLeastSquares::ScalarCostsBounded(const StagewiseProblem& problem,
-                                               std::string* why) {
+bool CondensedLeastSquares::ScalarCostsBounded(const StagewiseProblem& problem, std::string* why) {
   for (int k = 0; k <= problem.num_stages(); ++k) {
     for (const auto& c : problem.scalar_costs(k)) {
       if (std::isfinite(c->LowerBound())) continue;

@@ -44,7 +44,7 @@ class CondensedLeastSquares {
   const StagewiseProblem& problem_;
   ProblemData data_;
   std::vector<Eigen::VectorXd> scale_;  // sqrt(2 w) per cost term, stage order
-  std::vector<double> scalar_lower_;   // lower bound per scalar cost, stage order
+  std::vector<double> scalar_lower_;    // lower bound per scalar cost, stage order
   int num_cost_rows_ = 0;
   double cost_offset_ = 0.0;
 };

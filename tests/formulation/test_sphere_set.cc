@@ -105,7 +105,9 @@ TEST(SphereSet, RoughCoversEveryLinkWithTwoBaseSpheres) {
   // The chassis box 0.762 x 0.612 x 0.26 as two half-boxes: radius ½‖(0.381, 0.612, 0.26)‖.
   const auto base = set.OfBody(0);
   int chassis = 0;
-  for (const auto& s : base) chassis += std::abs(s.radius - 0.5 * std::sqrt(0.381 * 0.381 + 0.612 * 0.612 + 0.26 * 0.26)) < 1e-9;
+  for (const auto& s : base)
+    chassis +=
+        std::abs(s.radius - 0.5 * std::sqrt(0.381 * 0.381 + 0.612 * 0.612 + 0.26 * 0.26)) < 1e-9;
   EXPECT_EQ(chassis, 2);
   for (int b = 1; b < static_cast<int>(robot.bodies.size()); ++b) {
     if (!robot.bodies[b].shapes.empty()) {

@@ -197,8 +197,8 @@ TEST(SpherePlaneConstraint, RowsMatchDefinitionAndFiniteDifferences) {
   std::mt19937 rng(10);
   const auto planes = RandomPlanes(rng, set);
   const auto con = std::make_shared<SpherePlaneConstraint>(robot, set, planes, 0.02, nu, nq);
-  auto dynamics = std::make_shared<BaseArmPropagation>(robot->num_joints(), 0.2,
-                                                       TimeIntegrator::kRk4, 1);
+  auto dynamics =
+      std::make_shared<BaseArmPropagation>(robot->num_joints(), 0.2, TimeIntegrator::kRk4, 1);
   const PropagatedConstraint next(dynamics, con);
   auto data = con->CreateData();
   auto ndata = next.CreateData();
@@ -215,8 +215,8 @@ TEST(SpherePlaneConstraint, RowsMatchDefinitionAndFiniteDifferences) {
       const BodySphere& s = set.spheres[sp.sphere];
       const Eigen::Vector3d c = kin.body(s.body) * s.centre;
       for (int j = 0; j < sp.offsets.size(); ++j, ++row) {
-        EXPECT_NEAR(data->c[row], sp.normals.col(j).dot(c) - sp.offsets[j] + s.radius + 0.02 - uu[nq],
-                    1e-12);
+        EXPECT_NEAR(data->c[row],
+                    sp.normals.col(j).dot(c) - sp.offsets[j] + s.radius + 0.02 - uu[nq], 1e-12);
       }
     }
     auto fx = [&](const Eigen::VectorXd& xx) {
@@ -290,11 +290,9 @@ TEST(SphereBarrierCost, GradientAndGaussNewtonHessian) {
   o.map_margin = 0.5 * std::sqrt(3.0) * 0.05;
   o.max_distance = 1.0;
   o.weight = 0.1;
-  const SphereBarrierCost cost(robot, set,
-                               [&](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
-                                 return PointsField(pts, p, g);
-                               },
-                               o, nq);
+  const SphereBarrierCost cost(
+      robot, set,
+      [&](const Eigen::Vector3d& p, Eigen::Vector3d* g) { return PointsField(pts, p, g); }, o, nq);
   auto data = cost.CreateData();
   int clamped_seen = 0, relaxed_seen = 0;
   for (int i = 0; i < kPoints; ++i) {
@@ -402,7 +400,8 @@ TEST(TimeDomainProblem, CondensedGradientMatchesFiniteDifferences) {
   ProblemData data = CreateProblemData(p);
   for (int trial = 0; trial < 5; ++trial) {
     Eigen::VectorXd us = 0.3 * RandomState(rng, p.nu_total());
-    for (int k = 0; k < 4; ++k) us[p.control_offset(k) + nq] = std::abs(us[p.control_offset(k) + nq]);
+    for (int k = 0; k < 4; ++k)
+      us[p.control_offset(k) + nq] = std::abs(us[p.control_offset(k) + nq]);
     Evaluate(p, us, &data, true, true);
     const Eigen::VectorXd grad = data.gradient;
     ProblemData scratch = CreateProblemData(p);

@@ -145,8 +145,9 @@ TEST(Esdf, IncrementalUpdatesEqualAFreshBuild) {
   ExpectSameField(incremental, fresh);
   // And clearing really happened: a cloud seen once and then not at all leaves an empty map.
   Esdf cleared(o);
-  cleared.Update(RandomCloud(rng, 30, Eigen::Vector3d(-0.3, -0.3, 0.3), Eigen::Vector3d(0.3, 0.3, 0.9)),
-                 Eigen::Vector3d(0, 0, 0.6));
+  cleared.Update(
+      RandomCloud(rng, 30, Eigen::Vector3d(-0.3, -0.3, 0.3), Eigen::Vector3d(0.3, 0.3, 0.9)),
+      Eigen::Vector3d(0, 0, 0.6));
   EXPECT_GT(cleared.num_occupied(), 0);
   EXPECT_LT(cleared.Distance(Eigen::Vector3d(0, 0, 0.6)), 1.0);
   cleared.Update(Eigen::Matrix3Xd(3, 0), Eigen::Vector3d(0, 0, 0.6));

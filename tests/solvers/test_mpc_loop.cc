@@ -1,7 +1,7 @@
 // Receding-horizon loops on the time-domain problem reach a static target in free space:
 // solve, apply u₀ for one step, shift the solution as the next warm start.
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <iostream>
 #include <string>
 
@@ -21,8 +21,8 @@ struct LoopResult {
 };
 
 // Runs `ticks` MPC steps of `step_s` from x (the plant integrates u₀ exactly).
-LoopResult RunLoop(const std::string& backend, TimeDomainTask task, Eigen::VectorXd x,
-                   int ticks, double step_s, int first_iterations, int iterations) {
+LoopResult RunLoop(const std::string& backend, TimeDomainTask task, Eigen::VectorXd x, int ticks,
+                   double step_s, int first_iterations, int iterations) {
   const auto robot = examples::DefaultRobot();
   const auto solver = MakeSolver(backend);
   const BaseArmPropagation plant(robot->num_joints(), step_s, TimeIntegrator::kExact);
@@ -36,8 +36,8 @@ LoopResult RunLoop(const std::string& backend, TimeDomainTask task, Eigen::Vecto
     const Eigen::VectorXd guess = Eigen::VectorXd::Zero(p.nu_total());
     const SolveResult r = solver->Solve(p, guess, options, warm.empty() ? nullptr : &warm);
     options.max_iterations = iterations;
-    const bool usable = r.status == SolveStatus::kSolved ||
-                        r.status == SolveStatus::kIterationLimit;
+    const bool usable =
+        r.status == SolveStatus::kSolved || r.status == SolveStatus::kIterationLimit;
     if (!usable) {
       ++out.failures;
       warm = WarmStart();

@@ -33,10 +33,10 @@ struct RelaxedBarrier {
 using DistanceField = std::function<double(const Eigen::Vector3d& p, Eigen::Vector3d* gradient)>;
 
 struct SphereBarrierOptions {
-  RelaxedBarrier barrier;             // μ = 5e-3, δ = 1e-4 (BASELINES §2)
-  double map_margin = 0.0;            // δ_map (0.5 √3 · resolution for an ESDF)
-  double max_distance = 2.0;          // d is clamped here (so ℓ has a lower bound)
-  double weight = 1.0;                // overall factor (Δt of the stage)
+  RelaxedBarrier barrier;     // μ = 5e-3, δ = 1e-4 (BASELINES §2)
+  double map_margin = 0.0;    // δ_map (0.5 √3 · resolution for an ESDF)
+  double max_distance = 2.0;  // d is clamped here (so ℓ has a lower bound)
+  double weight = 1.0;        // overall factor (Δt of the stage)
 
   bool IsValid(std::string* why) const;
 };
@@ -44,8 +44,8 @@ struct SphereBarrierOptions {
 // ℓ = weight · Σ_i B(h_i), h_i = min(d(c_i(s)), d_max) − r_i − δ_map.
 class SphereBarrierCost final : public ScalarCostModel {
  public:
-  SphereBarrierCost(std::shared_ptr<const RobotModel> robot, SphereSet spheres,
-                    DistanceField field, const SphereBarrierOptions& options, int nu);
+  SphereBarrierCost(std::shared_ptr<const RobotModel> robot, SphereSet spheres, DistanceField field,
+                    const SphereBarrierOptions& options, int nu);
   std::string name() const override { return "sphere_barrier"; }
   double LowerBound() const override;
   std::unique_ptr<ScalarCostData> CreateData() const override;
@@ -81,7 +81,7 @@ class JointLimitBarrierCost final : public ScalarCostModel {
   int num_limited() const { return static_cast<int>(index_.size()); }
 
  private:
-  std::vector<int> index_;  // state index of each limited joint
+  std::vector<int> index_;   // state index of each limited joint
   Eigen::VectorXd lo_, hi_;  // limits with the margin applied
   JointLimitBarrierOptions options_;
   double lower_bound_ = 0.0;

@@ -12,7 +12,7 @@
 namespace spatialchain {
 
 struct BodySphere {
-  int body = 0;                                     // index into RobotModel::bodies
+  int body = 0;                                      // index into RobotModel::bodies
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // body frame
   double radius = 0.0;
 };

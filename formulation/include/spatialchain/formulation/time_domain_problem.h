@@ -24,16 +24,16 @@ namespace spatialchain {
 
 // What knot k tracks; absent parts cost nothing.
 struct TimeDomainReference {
-  std::optional<Eigen::Isometry3d> tool;       // tip pose
-  std::optional<Eigen::Vector3d> base;         // (x, y, yaw)
-  double path_heading = 0.0;                   // θ of the base error's lag/contour split
+  std::optional<Eigen::Isometry3d> tool;  // tip pose
+  std::optional<Eigen::Vector3d> base;    // (x, y, yaw)
+  double path_heading = 0.0;              // θ of the base error's lag/contour split
 };
 
 // Weights per unit time (the builder multiplies them by Δt).
 struct TimeDomainWeights {
-  Eigen::VectorXd tool;     // 6: position, orientation (BASELINES §2: 10·I₆). Empty: zeros
+  Eigen::VectorXd tool;  // 6: position, orientation (BASELINES §2: 10·I₆). Empty: zeros
   Eigen::Vector3d base = Eigen::Vector3d::Zero();  // lag, contour, yaw
-  double posture = 0.0;     // every joint, towards TimeDomainTask::posture
+  double posture = 0.0;                            // every joint, towards TimeDomainTask::posture
   Eigen::VectorXd control;  // 3 + n (BASELINES §2: 5 base, 1 joints). Empty: 1e-3
   double slack = 1e4;       // σ² weight (not scaled by Δt: it prices a violation)
 };
@@ -56,7 +56,7 @@ struct TimeDomainTask {
   // SLQ-MPC: relaxed barrier on the distance field of every sphere at knots k ≥ 1, weight Δt.
   std::shared_ptr<const SphereSet> barrier_spheres;
   DistanceField distance_field;
-  SphereBarrierOptions sphere_barrier;  // its weight is replaced by Δt
+  SphereBarrierOptions sphere_barrier;                    // its weight is replaced by Δt
   std::optional<JointLimitBarrierOptions> joint_barrier;  // weight replaced by Δt
 
   // Control boxes: base limits of the robot and joint velocity limits (±∞ when absent).

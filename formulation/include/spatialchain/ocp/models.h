@@ -115,8 +115,8 @@ struct ScalarCostData {
   ScalarCostData(int ndx, int nu);
   virtual ~ScalarCostData() = default;
   double value = 0.0;
-  Eigen::VectorXd Lx, Lu;          // ndx, nu
-  Eigen::MatrixXd Lxx, Luu, Lux;   // ndx x ndx, nu x nu, nu x ndx
+  Eigen::VectorXd Lx, Lu;         // ndx, nu
+  Eigen::MatrixXd Lxx, Luu, Lux;  // ndx x ndx, nu x nu, nu x ndx
 };
 
 class ScalarCostModel {

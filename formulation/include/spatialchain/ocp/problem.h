@@ -35,8 +35,8 @@ struct StageModel {
 };
 
 struct TerminalModel {
-  std::vector<CostTerm> costs;  // residuals with nu == 0
-  std::vector<std::shared_ptr<const ConstraintModel>> constraints;  // nu == 0
+  std::vector<CostTerm> costs;                                       // residuals with nu == 0
+  std::vector<std::shared_ptr<const ConstraintModel>> constraints;   // nu == 0
   std::vector<std::shared_ptr<const ScalarCostModel>> scalar_costs;  // nu == 0
 };
 
@@ -92,10 +92,10 @@ struct StageData {
   std::vector<std::unique_ptr<ConstraintData>> constraints;
   std::vector<std::unique_ptr<ScalarCostData>> scalar_costs;
   double cost = 0.0;
-  Eigen::VectorXd Lx, Lu;            // cost gradient (tangent space)
-  Eigen::MatrixXd Lxx, Luu, Lux;     // Gauss-Newton Hessian blocks
-  Eigen::VectorXd c;                 // stacked constraint values of the stage
-  Eigen::MatrixXd Cx, Cu;            // stacked constraint Jacobians
+  Eigen::VectorXd Lx, Lu;         // cost gradient (tangent space)
+  Eigen::MatrixXd Lxx, Luu, Lux;  // Gauss-Newton Hessian blocks
+  Eigen::VectorXd c;              // stacked constraint values of the stage
+  Eigen::MatrixXd Cx, Cu;         // stacked constraint Jacobians
 };
 
 // All evaluation buffers of one problem. Made once by CreateProblemData(); every evaluation
@@ -105,7 +105,7 @@ struct ProblemData {
   Eigen::VectorXd us;               // stacked controls of the last rollout
   std::vector<StageData> stages;    // N stages + 1 terminal (index N)
   double cost = 0.0;
-  Eigen::VectorXd constraints;      // stacked constraint values (nc_total)
+  Eigen::VectorXd constraints;  // stacked constraint values (nc_total)
 
   // Condensed (single-shooting) derivatives with respect to the stacked controls.
   std::vector<Eigen::MatrixXd> sensitivity;  // dx_k/dU, ndx_k x nu_total

@@ -16,9 +16,9 @@
 namespace spatialchain {
 
 struct EsdfOptions {
-  double resolution = 0.05;    // [m]
-  double max_distance = 2.0;   // [m] distances are clamped here
-  double sensing_radius = 3.0; // [m] cells inside it are cleared when no longer seen
+  double resolution = 0.05;     // [m]
+  double max_distance = 2.0;    // [m] distances are clamped here
+  double sensing_radius = 3.0;  // [m] cells inside it are cleared when no longer seen
   Eigen::Vector3d lower = Eigen::Vector3d::Zero();  // grid bounds (world)
   Eigen::Vector3d upper = Eigen::Vector3d::Ones();
 
