@@ -79,8 +79,10 @@ void SpherePlaneConstraint::Calc(ConstraintData* data, const ConstVectorRef& x,
     const BodySphere& s = spheres_[i];
     const Eigen::Vector3d c = d->kin.body(s.body) * s.centre;
     const int m = static_cast<int>(planes_[i].offsets.size());
-    d->c.segment(row, m) = planes_[i].normals.transpose() * c - planes_[i].offsets;
-    d->c.segment(row, m).array() += s.radius + margin_ - slack;
+    auto rows = d->c.segment(row, m);
+    rows.noalias() = planes_[i].normals.transpose() * c;  // no temporary
+    rows -= planes_[i].offsets;
+    rows.array() += s.radius + margin_ - slack;
     row += m;
   }
 }

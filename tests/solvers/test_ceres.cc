@@ -12,6 +12,7 @@
 
 #include "ceres_residuals.h"
 #include "common/example_problems.h"
+#include "common/mpc_examples.h"
 #include "spatialchain/solvers/solver.h"
 
 namespace spatialchain {
@@ -262,13 +263,22 @@ TEST(CeresBackend, ConcurrentSolvesAgree) {
 // ------------------------------------------------------------------- least-squares form
 class LeastSquaresForm : public ::testing::TestWithParam<ExampleProblem> {};
 
+// Bounds to sample controls in: infinite ones (slacks) replaced by `fallback`.
+Eigen::VectorXd FiniteOr(Eigen::VectorXd bounds, double fallback) {
+  for (int i = 0; i < bounds.size(); ++i) {
+    if (!std::isfinite(bounds[i])) bounds[i] = fallback;
+  }
+  return bounds;
+}
+
 // ½‖ρ‖² of the cost rows is the problem's cost; of the penalty rows, the AL penalty.
 TEST_P(LeastSquaresForm, HalfSquaredNormIsCostPlusPenalty) {
   const StagewiseProblem& p = *GetParam().problem;
   internal::CondensedLeastSquares ls(p);
   std::mt19937 rng(5);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  const Eigen::VectorXd lo = p.StackedLowerBounds(), hi = p.StackedUpperBounds();
+  const Eigen::VectorXd lo = FiniteOr(p.StackedLowerBounds(), -1.0),
+                        hi = FiniteOr(p.StackedUpperBounds(), 1.0);
   Eigen::VectorXd u(p.nu_total());
   for (int i = 0; i < u.size(); ++i) u[i] = lo[i] + uni(rng) * (hi[i] - lo[i]);
   Eigen::VectorXd lambda(p.nc_total());
@@ -278,7 +288,9 @@ TEST_P(LeastSquaresForm, HalfSquaredNormIsCostPlusPenalty) {
   ASSERT_TRUE(ls.Evaluate(u.data(), lambda, rho, res.data(), nullptr));
   ProblemData data = CreateProblemData(p);
   const double cost = Evaluate(p, u, &data, false);
-  EXPECT_NEAR(0.5 * res.head(ls.num_cost_rows()).squaredNorm(), cost, 1e-12 * (1.0 + cost));
+  // Scalar-cost rows carry ℓ − ℓ_lo: the offset is Σ ℓ_lo.
+  EXPECT_NEAR(0.5 * res.head(ls.num_cost_rows()).squaredNorm() + ls.cost_offset(), cost,
+              1e-12 * (1.0 + std::abs(cost) + std::abs(ls.cost_offset())));
   double penalty = 0.0;
   for (int i = 0; i < p.nc_total(); ++i) {
     const double s = std::max(0.0, data.constraints[i] + lambda[i] / rho);
@@ -292,7 +304,8 @@ TEST_P(LeastSquaresForm, JacobianMatchesFiniteDifferences) {
   internal::CondensedLeastSquares ls(p);
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> uni(0.0, 1.0);
-  const Eigen::VectorXd lo = p.StackedLowerBounds(), hi = p.StackedUpperBounds();
+  const Eigen::VectorXd lo = FiniteOr(p.StackedLowerBounds(), -1.0),
+                        hi = FiniteOr(p.StackedUpperBounds(), 1.0);
   const int rows = ls.num_rows(), n = ls.num_controls();
   for (int trial = 0; trial < 3; ++trial) {
     Eigen::VectorXd u(n);
@@ -328,6 +341,48 @@ INSTANTIATE_TEST_SUITE_P(AllProblems, LeastSquaresForm,
                          [](const ::testing::TestParamInfo<ExampleProblem>& info) {
                            return Name(info.param.name);
                          });
+// The time-domain examples have scalar (barrier) costs: rows sqrt(2 (ℓ − ℓ_lo)).
+INSTANTIATE_TEST_SUITE_P(TimeDomain, LeastSquaresForm,
+                         ::testing::ValuesIn(examples::TimeDomainExampleProblems()),
+                         [](const ::testing::TestParamInfo<ExampleProblem>& info) {
+                           return Name(info.param.name);
+                         });
+
+// A scalar cost without a finite lower bound has no least-squares form: declined, with why.
+class UnboundedScalarCost final : public ScalarCostModel {
+ public:
+  UnboundedScalarCost() : ScalarCostModel(std::make_shared<EuclideanSpace>(1), 0) {}
+  std::string name() const override { return "linear"; }
+  void Calc(ScalarCostData* d, const ConstVectorRef& x, const ConstVectorRef&) const override {
+    d->value = x[0];
+  }
+  void CalcDiff(ScalarCostData* d, const ConstVectorRef& x,
+                const ConstVectorRef& u) const override {
+    Calc(d, x, u);
+    d->Lx.setConstant(1.0);
+  }
+};
+
+TEST(CeresBackend, DeclinesScalarCostsWithoutALowerBound) {
+  StageModel s;
+  s.dynamics = std::make_shared<examples::LinearDynamics>(Eigen::MatrixXd::Identity(1, 1),
+                                                          Eigen::MatrixXd::Identity(1, 1),
+                                                          Eigen::VectorXd::Zero(1));
+  s.u_lower = Eigen::VectorXd::Constant(1, -1.0);
+  s.u_upper = Eigen::VectorXd::Constant(1, 1.0);
+  TerminalModel t;
+  t.scalar_costs.push_back(std::make_shared<UnboundedScalarCost>());
+  const StagewiseProblem p(Eigen::VectorXd::Zero(1), {s}, t);
+  std::string why;
+  EXPECT_FALSE(MakeSolver("ceres")->Supports(p, &why));
+  EXPECT_NE(why.find("lower bound"), std::string::npos) << why;
+  // The others take it: the minimum is at the lower control bound.
+  SolverOptions o;
+  const SolveResult r = MakeSolver("alddp")->Solve(p, Eigen::VectorXd::Zero(1), o);
+  EXPECT_TRUE(r.solved()) << r.BriefReport();
+  EXPECT_NEAR(r.us[0], -1.0, 1e-8);
+  EXPECT_NEAR(r.cost, -1.0, 1e-8);
+}
 
 }  // namespace
 }  // namespace spatialchain
