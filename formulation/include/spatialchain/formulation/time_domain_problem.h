@@ -59,7 +59,6 @@ struct TimeDomainTask {
   SphereBarrierOptions sphere_barrier;                    // its weight is replaced by Δt
   std::optional<JointLimitBarrierOptions> joint_barrier;  // weight replaced by Δt
 
-  // Control boxes: base limits of the robot and joint velocity limits (±∞ when absent).
   bool IsValid(const RobotModel& robot, std::string* why) const;
 };
 
@@ -72,7 +71,9 @@ std::vector<double> NonUniformHorizon(int first_count, double first_dt, int rest
 Eigen::VectorXd TimeDomainState(const ChainConfiguration& config);
 ChainConfiguration TimeDomainConfiguration(const ConstVectorRef& state);
 
-// Throws std::invalid_argument for an invalid task, a state of the wrong size or NaN.
+// Control boxes: the robot's base limits, its joint velocity limits (±∞ when absent) and
+// σ ∈ [0, ∞). Throws std::invalid_argument for an invalid task, a state of the wrong size or
+// NaN.
 StagewiseProblem BuildTimeDomainProblem(std::shared_ptr<const RobotModel> robot,
                                         const Eigen::VectorXd& x0, const TimeDomainTask& task);
 
