@@ -9,4 +9,8 @@ if(TARGET test_kinematics)
 endif()
 sc_add_test(test_chain_derivatives SOURCES test_chain_derivatives.cc LIBS sc_formulation)
 sc_add_test(test_time_domain SOURCES test_time_domain.cc LIBS sc_formulation)
+if(TARGET test_time_domain)  # counts Eigen's allocations too (see the test)
+  target_link_options(test_time_domain PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc
+                      -Wl,--wrap=realloc)
+endif()
 sc_add_test(test_sphere_set SOURCES test_sphere_set.cc LIBS sc_formulation)

@@ -1,8 +1,11 @@
 // Numdiff twins of the time-domain MPC model: propagation (exact and RK4), tool/base/posture
 // residuals, sphere-plane rows (plain and propagated), relaxed barriers, and the built problem's
 // condensed gradient with scalar costs.
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
 #include <memory>
+#include <new>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -17,6 +20,45 @@
 #include "spatialchain/formulation/time_domain_problem.h"
 #include "spatialchain/formulation/time_domain_residuals.h"
 #include "spatialchain/formulation/whole_body_kinematics.h"
+
+// Allocation counter for the no-allocation test: operator new plus malloc / calloc / realloc
+// wrapped at link time (-Wl,--wrap=..., CMakeLists.txt), since Eigen allocates with malloc.
+namespace {
+std::atomic<bool> g_count_allocations{false};
+std::atomic<long> g_allocations{0};
+void Count() {
+  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+}
+}  // namespace
+
+extern "C" {
+void* __real_malloc(std::size_t);
+void* __real_calloc(std::size_t, std::size_t);
+void* __real_realloc(void*, std::size_t);
+void* __wrap_malloc(std::size_t n) {
+  Count();
+  return __real_malloc(n);
+}
+void* __wrap_calloc(std::size_t n, std::size_t m) {
+  Count();
+  return __real_calloc(n, m);
+}
+void* __wrap_realloc(void* p, std::size_t n) {
+  Count();
+  return __real_realloc(p, n);
+}
+}
+
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+void* operator new(std::size_t n) {
+  Count();
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace spatialchain {
 namespace {
@@ -273,7 +315,9 @@ TEST(RelaxedBarrier, ContinuousWithFiniteDifferenceDerivatives) {
 // where two points tie, which the random states avoid with probability one).
 double PointsField(const Eigen::Matrix3Xd& pts, const Eigen::Vector3d& p, Eigen::Vector3d* g) {
   int best = 0;
-  (pts.colwise() - p).colwise().squaredNorm().minCoeff(&best);
+  for (int i = 1; i < pts.cols(); ++i) {
+    if ((pts.col(i) - p).squaredNorm() < (pts.col(best) - p).squaredNorm()) best = i;
+  }
   const Eigen::Vector3d d = p - pts.col(best);
   if (g) *g = d.normalized();
   return d.norm();
@@ -360,12 +404,10 @@ TEST(JointLimitBarrierCost, GradientHessianAndLowerBound) {
   }
 }
 
-// The built problem: condensed gradient (residual + scalar costs, through the rollout) against
-// finite differences of the total cost, on a Coupled-MPC-like horizon with slack.
-TEST(TimeDomainProblem, CondensedGradientMatchesFiniteDifferences) {
+// Every feature at once: tool, base, posture, both barriers, planes with slack, RK4.
+TimeDomainTask FullTask(std::mt19937& rng, const Eigen::Matrix3Xd* pts) {
   const auto robot = Robot();
-  const int n = robot->num_joints(), nq = 3 + n;
-  std::mt19937 rng(14);
+  const int n = robot->num_joints();
   TimeDomainTask task;
   task.dts = NonUniformHorizon(2, 0.2, 2, 1.0);
   task.integrator = TimeIntegrator::kRk4;
@@ -381,14 +423,42 @@ TEST(TimeDomainProblem, CondensedGradientMatchesFiniteDifferences) {
   ref.path_heading = 0.4;
   task.references = {ref};
   task.joint_barrier = JointLimitBarrierOptions();
-  Eigen::Matrix3Xd pts = 2.0 * Eigen::Matrix3Xd::Random(3, 3);
   task.barrier_spheres = std::make_shared<SphereSet>(RoughSphereApproximation(*robot));
-  task.distance_field = [&](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
-    return PointsField(pts, p, g);
+  task.distance_field = [pts](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
+    return PointsField(*pts, p, g);
   };
   task.plane_spheres = task.barrier_spheres;
   task.planes = RandomPlanes(rng, *task.plane_spheres);
   task.slack = true;
+  return task;
+}
+
+TEST(TimeDomainProblem, EvaluationDoesNotAllocateOnceDataExists) {
+  std::mt19937 rng(15);
+  const Eigen::Matrix3Xd pts = 2.0 * Eigen::Matrix3Xd::Random(3, 3);
+  const auto robot = Robot();
+  const StagewiseProblem p = BuildTimeDomainProblem(
+      robot, 0.5 * RandomState(rng, 3 + robot->num_joints()), FullTask(rng, &pts));
+  ProblemData data = CreateProblemData(p);
+  const Eigen::VectorXd us = 0.3 * RandomState(rng, p.nu_total());
+  // Stage-wise evaluation (what alddp and ipopt-ss use). The condensed derivatives of sc_ocp
+  // allocate Eigen temporaries of their own (triple products), independent of these models.
+  Evaluate(p, us, &data, true, false);  // warm-up
+  g_allocations = 0;
+  g_count_allocations = true;
+  for (int i = 0; i < 10; ++i) Evaluate(p, us, &data, true, false);
+  g_count_allocations = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+}
+
+// The built problem: condensed gradient (residual + scalar costs, through the rollout) against
+// finite differences of the total cost, on a Coupled-MPC-like horizon with slack.
+TEST(TimeDomainProblem, CondensedGradientMatchesFiniteDifferences) {
+  const auto robot = Robot();
+  const int n = robot->num_joints(), nq = 3 + n;
+  std::mt19937 rng(14);
+  const Eigen::Matrix3Xd pts = 2.0 * Eigen::Matrix3Xd::Random(3, 3);
+  const TimeDomainTask task = FullTask(rng, &pts);
   const Eigen::VectorXd x0 = 0.5 * RandomState(rng, nq);
   const StagewiseProblem p = BuildTimeDomainProblem(robot, x0, task);
   ASSERT_EQ(p.num_stages(), 4);

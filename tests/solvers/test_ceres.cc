@@ -365,9 +365,8 @@ class UnboundedScalarCost final : public ScalarCostModel {
 
 TEST(CeresBackend, DeclinesScalarCostsWithoutALowerBound) {
   StageModel s;
-  s.dynamics = std::make_shared<examples::LinearDynamics>(Eigen::MatrixXd::Identity(1, 1),
-                                                          Eigen::MatrixXd::Identity(1, 1),
-                                                          Eigen::VectorXd::Zero(1));
+  s.dynamics = std::make_shared<examples::LinearDynamics>(
+      Eigen::MatrixXd::Identity(1, 1), Eigen::MatrixXd::Identity(1, 1), Eigen::VectorXd::Zero(1));
   s.u_lower = Eigen::VectorXd::Constant(1, -1.0);
   s.u_upper = Eigen::VectorXd::Constant(1, 1.0);
   TerminalModel t;
