@@ -29,6 +29,7 @@ PACKAGES=(
   libjs-three
   libjs-chart.js
   chromium
+  libdynamicedt3d-dev
 )
 
 missing=()

@@ -1,12 +1,14 @@
 #include "spatialchain/ocp/models.h"
 
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 namespace spatialchain {
 namespace {
 void RequirePositive(int n, const char* what) {
-  if (n < 0) throw std::invalid_argument(std::string(what) + " must be >= 0, got " + std::to_string(n));
+  if (n < 0)
+    throw std::invalid_argument(std::string(what) + " must be >= 0, got " + std::to_string(n));
 }
 }  // namespace
 
@@ -58,6 +60,25 @@ std::unique_ptr<ConstraintData> ConstraintModel::CreateData() const {
   return std::make_unique<ConstraintData>(nc_, state_->ndx(), nu_);
 }
 
+ScalarCostData::ScalarCostData(int ndx, int nu)
+    : Lx(Eigen::VectorXd::Zero(ndx)),
+      Lu(Eigen::VectorXd::Zero(nu)),
+      Lxx(Eigen::MatrixXd::Zero(ndx, ndx)),
+      Luu(Eigen::MatrixXd::Zero(nu, nu)),
+      Lux(Eigen::MatrixXd::Zero(nu, ndx)) {}
+
+ScalarCostModel::ScalarCostModel(std::shared_ptr<const StateSpace> state, int nu)
+    : state_(std::move(state)), nu_(nu) {
+  if (!state_) throw std::invalid_argument("ScalarCostModel: state space must be set");
+  RequirePositive(nu, "ScalarCostModel: nu");
+}
+
+double ScalarCostModel::LowerBound() const { return -std::numeric_limits<double>::infinity(); }
+
+std::unique_ptr<ScalarCostData> ScalarCostModel::CreateData() const {
+  return std::make_unique<ScalarCostData>(state_->ndx(), nu_);
+}
+
 // ------------------------------------------------------------------------------ residuals
 ControlResidual::ControlResidual(std::shared_ptr<const StateSpace> state, Eigen::VectorXd u_ref)
     : ResidualModel(std::move(state), static_cast<int>(u_ref.size()),
@@ -82,11 +103,11 @@ struct StateResidualData final : ResidualData {
 };
 }  // namespace
 
-StateResidual::StateResidual(std::shared_ptr<const StateSpace> state, Eigen::VectorXd x_ref,
-                             int nu)
+StateResidual::StateResidual(std::shared_ptr<const StateSpace> state, Eigen::VectorXd x_ref, int nu)
     : ResidualModel(state, state->ndx(), nu), x_ref_(std::move(x_ref)) {
   std::string why;
-  if (!state->IsValidPoint(x_ref_, &why)) throw std::invalid_argument("StateResidual: reference " + why);
+  if (!state->IsValidPoint(x_ref_, &why))
+    throw std::invalid_argument("StateResidual: reference " + why);
 }
 
 std::unique_ptr<ResidualData> StateResidual::CreateData() const {

@@ -979,9 +979,11 @@ class WorkspaceCache {
       f(s.dynamics);
       for (const auto& t : s.costs) f(t.residual);
       for (const auto& c : s.constraints) f(c);
+      for (const auto& c : s.scalar_costs) f(c);
     }
     for (const auto& t : p.terminal().costs) f(t.residual);
     for (const auto& c : p.terminal().constraints) f(c);
+    for (const auto& c : p.terminal().scalar_costs) f(c);
   }
 
   // Every size a Workspace depends on, with the term counts, so that the same sizes grouped
@@ -1000,6 +1002,7 @@ class WorkspaceCache {
       for (const auto& t : costs) out->push_back(t.residual->nr());
       out->push_back(static_cast<int>(cons.size()));
       for (const auto& c : cons) out->push_back(c->nc());
+      out->push_back(static_cast<int>(p.scalar_costs(k).size()));
     }
   }
 
@@ -1029,6 +1032,10 @@ class WorkspaceCache {
         }
         for (std::size_t c = 0; c < cons.size(); ++c) {
           if (changed(cons[c])) sd.constraints[c] = cons[c]->CreateData();
+        }
+        const auto& scalars = p.scalar_costs(k);
+        for (std::size_t c = 0; c < scalars.size(); ++c) {
+          if (changed(scalars[c])) sd.scalar_costs[c] = scalars[c]->CreateData();
         }
       }
     }
