@@ -4,4 +4,4 @@ target_include_directories(sc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(sc_sim PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
 target_link_libraries(sc_sim PUBLIC sc_control sc_formulation nlohmann_json::nlohmann_json fmt::fmt
-                      PRIVATE yaml-cpp PkgConfig::FCL spatialchain_warnings)
+                      PRIVATE yaml-cpp PkgConfig::FCL PkgConfig::URDFDOM spatialchain_warnings)

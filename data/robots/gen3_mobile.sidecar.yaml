@@ -2,6 +2,7 @@
 # Schema (all keys optional; unknown keys are errors):
 #   base: {velocity_limits: [vx, vy, wz], height: z}
 #   tip: LINK
+#   allowed_collisions: [[LINK, LINK], ...]   # never reported as self-collision (ground truth)
 #   links:
 #     LINK:
 #       replace_urdf_shapes: bool     # drop the URDF <collision> shapes of this link

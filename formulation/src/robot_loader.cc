@@ -80,6 +80,7 @@ struct Sidecar {
   bool has_height = false;
   double height = 0.0;
   std::map<std::string, SidecarLink> links;
+  std::vector<std::pair<std::string, std::string>> allowed_collisions;
 };
 
 void CheckKeys(const YAML::Node& node, const std::set<std::string>& allowed,
@@ -215,6 +216,25 @@ Shape ReadShape(const YAML::Node& n, const std::string& source, const std::strin
                    "polynomial)");
 }
 
+// allowed_collisions: [[linkA, linkB], ...]; link names are checked against the URDF later.
+std::vector<std::pair<std::string, std::string>> ReadAllowedCollisions(const YAML::Node& n,
+                                                                       const std::string& source) {
+  const char* expected = "expected a list of [linkA, linkB] pairs";
+  if (!n.IsSequence()) Fail(source, std::string("allowed_collisions: ") + expected);
+  std::vector<std::pair<std::string, std::string>> pairs;
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string where = "allowed_collisions[" + std::to_string(i) + "]";
+    if (!n[i].IsSequence() || n[i].size() != 2 || !n[i][0].IsScalar() || !n[i][1].IsScalar()) {
+      Fail(source, where + ": " + expected);
+    }
+    pairs.emplace_back(n[i][0].as<std::string>(), n[i][1].as<std::string>());
+    if (pairs.back().first == pairs.back().second) {
+      Fail(source, where + ": a link cannot be paired with itself ('" + pairs.back().first + "')");
+    }
+  }
+  return pairs;
+}
+
 Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
   Sidecar sc;
   sc.source = source;
@@ -225,7 +245,7 @@ Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
     Fail(source, std::string("not valid YAML: ") + e.what());
   }
   if (!root || root.IsNull()) return sc;
-  CheckKeys(root, {"base", "tip", "links"}, source, "top level");
+  CheckKeys(root, {"base", "tip", "links", "allowed_collisions"}, source, "top level");
   if (root["tip"]) sc.tip = root["tip"].as<std::string>();
   if (const auto base = root["base"]) {
     CheckKeys(base, {"velocity_limits", "height"}, source, "base");
@@ -275,6 +295,9 @@ Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
       }
       sc.links[name] = std::move(l);
     }
+  }
+  if (const auto allowed = root["allowed_collisions"]) {
+    sc.allowed_collisions = ReadAllowedCollisions(allowed, source);
   }
   return sc;
 }
@@ -444,8 +467,19 @@ RobotModel ParseRobotModel(const std::string& urdf_xml, const std::string& sourc
     }
   }
 
+  for (std::size_t i = 0; i < sidecar.allowed_collisions.size(); ++i) {
+    for (const std::string& name :
+         {sidecar.allowed_collisions[i].first, sidecar.allowed_collisions[i].second}) {
+      if (!model->getLink(name)) {
+        Fail(sidecar_source, "allowed_collisions[" + std::to_string(i) +
+                                 "]: the URDF has no link named '" + name + "'");
+      }
+    }
+  }
+
   RobotModel robot;
   robot.name = model->getName();
+  robot.allowed_collisions = sidecar.allowed_collisions;
   robot.source = source;
   robot.root_link = model->getRoot()->name;
   std::string tip = !tip_in.empty() ? tip_in : sidecar.tip;

@@ -32,3 +32,34 @@ if(TARGET spatialchain)
   set_tests_properties(cli_simulate_pair_without_forest_message PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "no world\\.forest generator")
 endif()
+
+sc_add_test(test_ground_truth SOURCES test_ground_truth.cc LIBS sc_apps)
+
+# `spatialchain audit` (label "unit"): a hand-written log that crosses a thin board, JSON out;
+# a bad CSV names file, line and column and exits with code 2.
+if(TARGET spatialchain)
+  add_test(NAME cli_audit_board_json
+           COMMAND $<TARGET_FILE:spatialchain> audit
+                   --scenario ${PROJECT_SOURCE_DIR}/tests/data/audit_board.yaml
+                   --steps ${PROJECT_SOURCE_DIR}/tests/data/audit_board_steps.csv --json)
+  set_tests_properties(cli_audit_board_json PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "\"kind\": \"obstacle\",[^}]*\"obstacle\": \"board\"")
+  add_test(NAME cli_audit_board_text
+           COMMAND $<TARGET_FILE:spatialchain> audit
+                   --scenario ${PROJECT_SOURCE_DIR}/tests/data/audit_board.yaml
+                   --steps ${PROJECT_SOURCE_DIR}/tests/data/audit_board_steps.csv)
+  set_tests_properties(cli_audit_board_text PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "contact t=0\\.0[0-9]+ s  obstacle  base_link")
+  add_test(NAME cli_audit_bad_csv_message
+           COMMAND $<TARGET_FILE:spatialchain> audit
+                   --scenario ${PROJECT_SOURCE_DIR}/tests/data/audit_board.yaml
+                   --steps ${PROJECT_SOURCE_DIR}/tests/data/audit_bad_steps.csv)
+  set_tests_properties(cli_audit_bad_csv_message PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "audit_bad_steps\\.csv:3:10: column y: 'zero'")
+  add_test(NAME cli_audit_bad_csv_exit_code
+           COMMAND sh -c "\"$0\" audit --scenario \"$1\" --steps \"$2\"; test $? -eq 2"
+                   $<TARGET_FILE:spatialchain>
+                   ${PROJECT_SOURCE_DIR}/tests/data/audit_board.yaml
+                   ${PROJECT_SOURCE_DIR}/tests/data/audit_bad_steps.csv)
+  set_tests_properties(cli_audit_bad_csv_exit_code PROPERTIES LABELS unit)
+endif()

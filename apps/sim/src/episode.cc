@@ -1,6 +1,7 @@
 #include "spatialchain/sim/episode.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -50,6 +51,13 @@ RobotModel LoadScenarioRobot(const Scenario& sc) {
   return LoadRobotModel(sc.robot_urdf, lo);
 }
 
+std::string DescribeContact(const std::string& kind, const std::string& link,
+                            const std::string& other) {
+  if (kind == "floor") return link + " touches the floor";
+  if (kind == "self") return link + " touches link '" + other + "'";
+  return link + " touches obstacle '" + other + "'";
+}
+
 PlantSettings MakePlantSettings(const SimulationSettings& s) {
   PlantSettings p;
   p.command_noise = s.command_noise;
@@ -74,12 +82,14 @@ class EpisodeRun {
     }
     sensor_ = MakeSensor(sc.sensor, robot_, sc.perception.radius, sc.perception.resolution);
     plant_.emplace(robot_, MakePlantSettings(sc.simulation), settings_.dt);
-    truth_.emplace(robot_);
+    GroundTruthOptions gto;
+    gto.min_samples = sc.simulation.substeps;
+    truth_.emplace(robot_, gto);
     config_ = StartConfiguration(sc, robot_);
     const ClearanceReport start = truth_->Check(config_, sc.obstacles, 0.0);
     if (start.contact) {
-      throw std::invalid_argument(sc.source + ": the start pose is in collision (" + start.body +
-                                  " touches obstacle '" + start.obstacle + "')");
+      throw std::invalid_argument(sc.source + ": the start pose is in collision (" +
+                                  DescribeContact(start.kind, start.link, start.obstacle) + ")");
     }
     controller_->Reset(sc.task, config_);
     r_.scenario = sc.name;
@@ -99,6 +109,7 @@ class EpisodeRun {
   }
   bool TaskDone();
   Observation Observe();
+  double CheckPeriod(const Eigen::VectorXd& u);
   void Act(int step, const ControlCommand& cmd);
   void Finish();
 
@@ -154,27 +165,42 @@ Observation EpisodeRun::Observe() {
   return obs;
 }
 
+// The ground truth over the period [t, t + dt] under the applied command (continuous, on the
+// plant's own motion); records the first contact. Returns the period's minimum clearance.
+double EpisodeRun::CheckPeriod(const Eigen::VectorXd& u) {
+  Motion m;
+  m.t0 = t_;
+  m.t1 = t_ + settings_.dt;
+  m.at = [this, &u](double t, ChainConfiguration* out) {
+    *out = plant_->Advance(config_, u, t - t_);
+  };
+  // Advance moves the base along its heading at the start of the period (StepConfiguration).
+  m.base_speed = std::hypot(u[0], u[1]);
+  m.yaw_rate = std::abs(u[2]);
+  m.joint_rates = u.tail(robot_.num_joints()).cwiseAbs();
+  const auto start = std::chrono::steady_clock::now();
+  const ClearanceReport gt = truth_->CheckMotion(m, sc_.obstacles);
+  r_.ground_truth_ms +=
+      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  r_.checked_intervals += gt.intervals;
+  if (gt.contact && !r_.contact) {
+    r_.contact = true;
+    r_.contact_body = gt.body;
+    r_.contact_link = gt.link;
+    r_.contact_obstacle = gt.obstacle;
+    r_.contact_kind = gt.kind;
+    r_.contact_time = gt.time;
+  }
+  r_.min_clearance = std::min(r_.min_clearance, gt.min_clearance);
+  return gt.min_clearance;
+}
+
 // The plant applies the command for one period; the ground truth checks the motion.
 void EpisodeRun::Act(int step, const ControlCommand& cmd) {
   const AppliedCommand applied = plant_->Apply(cmd.u, cmd.stopped, config_);
   const double dt = settings_.dt;
-  const int substeps = std::max(5, sc_.simulation.substeps);
-  double clearance = std::numeric_limits<double>::infinity();
-  ChainConfiguration next = config_;
-  for (int s = 1; s <= substeps; ++s) {
-    const double tau = dt * s / substeps;
-    next = plant_->Advance(config_, applied.u, tau);
-    const ClearanceReport gt = truth_->Check(next, sc_.obstacles, t_ + tau);
-    clearance = std::min(clearance, gt.min_clearance);
-    if (gt.contact && !r_.contact) {
-      r_.contact = true;
-      r_.contact_body = gt.body;
-      r_.contact_obstacle = gt.obstacle;
-      r_.contact_kind = "obstacle";
-      r_.contact_time = t_ + tau;
-    }
-  }
-  r_.min_clearance = std::min(r_.min_clearance, clearance);
+  const ChainConfiguration next = plant_->Advance(config_, applied.u, dt);
+  const double clearance = CheckPeriod(applied.u);
   if (options_.record_steps) {
     StepRecord rec;
     rec.t = t_;
@@ -211,6 +237,7 @@ void EpisodeRun::Finish() {
   if (r_.termination.empty()) r_.termination = "time limit";
   if (r_.contact) r_.success = false;
   r_.time = t_;
+  r_.final_config = config_;
   r_.velocity_clips = plant_->velocity_clips();
   r_.position_clips = plant_->position_clips();
   // An episode without steps (a step limit of 0) reports zero times.
@@ -238,7 +265,8 @@ EpisodeResult EpisodeRun::Run() {
     solve_ms_.push_back(cmd.timing.solve_us * 1e-3);
     Act(step, cmd);
     if (r_.contact) {
-      r_.termination = "contact: " + r_.contact_body + " with '" + r_.contact_obstacle + "'";
+      r_.termination =
+          "contact: " + DescribeContact(r_.contact_kind, r_.contact_link, r_.contact_obstacle);
       break;
     }
   }
@@ -272,9 +300,12 @@ void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path) {
                       {"stages_reached", r.stages_reached},
                       {"overruns", r.overruns},
                       {"velocity_clips", r.velocity_clips},
-                      {"position_clips", r.position_clips}};
+                      {"position_clips", r.position_clips},
+                      {"checked_intervals", r.checked_intervals},
+                      {"ground_truth_ms", r.ground_truth_ms}};
   if (r.contact) {
     j["contact_body"] = r.contact_body;
+    j["contact_link"] = r.contact_link;
     j["contact_obstacle"] = r.contact_obstacle;
     j["contact_kind"] = r.contact_kind;
     j["contact_time_s"] = r.contact_time;
@@ -308,6 +339,14 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
         s.clipped ? 1 : 0, s.clearance, s.stage, s.relaxed_links, s.cloud_points,
         s.clamped_planes, s.region_clearance, s.detour_deg);
   }
+  // The configuration the last period ended in (what `audit` needs to replay that period):
+  // configuration columns only, status "end".
+  if (r.log.empty()) return;
+  const ChainConfiguration& f = r.final_config;
+  out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", r.time, f.x, f.y, f.yaw);
+  for (int i = 0; i < f.q.size(); ++i) out << fmt::format(",{:.6f}", f.q[i]);
+  for (int i = 0; i < nu + 2; ++i) out << ",";
+  out << ",\"end\"" << std::string(15, ',') << "\n";
 }
 
 std::string FormatEpisodeSummary(const EpisodeResult& r) {

@@ -1,129 +1,306 @@
 #include "spatialchain/sim/ground_truth.h"
 
+#include <algorithm>
 #include <cmath>
-#include <limits>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
 
-#include <fcl/narrowphase/collision.h>
+#include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/distance.h>
 
+#include "ground_truth_model.h"
 #include "spatialchain/formulation/kinematics.h"
 
 namespace spatialchain {
 
-struct GroundTruth::Impl {
-  const RobotModel* robot = nullptr;
-  struct Piece {
-    int body;
-    Eigen::Isometry3d origin;  // body ← shape
-    double radius;             // bounding sphere about the shape origin
-    std::shared_ptr<fcl::CollisionGeometryd> geometry;
+bool GroundTruthOptions::IsValid(std::string* why) const {
+  auto fail = [&](const std::string& m) {
+    if (why) *why = m;
+    return false;
   };
-  std::vector<Piece> pieces;
-};
+  if (!(cull >= 0.0)) return fail("cull must be >= 0, got " + std::to_string(cull));
+  if (!(contact_tolerance > 0.0) || !std::isfinite(contact_tolerance)) {
+    return fail("contact_tolerance must be finite and > 0, got " +
+                std::to_string(contact_tolerance));
+  }
+  if (min_samples < 1) return fail("min_samples must be >= 1, got " + std::to_string(min_samples));
+  return true;
+}
+
+Motion LinearMotion(const ChainConfiguration& a, double t0, const ChainConfiguration& b,
+                    double t1) {
+  if (!(t1 >= t0)) throw std::invalid_argument("LinearMotion: expected t1 >= t0");
+  if (a.q.size() != b.q.size()) throw std::invalid_argument("LinearMotion: joint counts differ");
+  Motion m;
+  m.t0 = t0;
+  m.t1 = t1;
+  const double T = t1 - t0;
+  m.at = [a, b, t0, T](double t, ChainConfiguration* out) {
+    const double s = T > 0 ? std::clamp((t - t0) / T, 0.0, 1.0) : 0.0;
+    out->x = a.x + s * (b.x - a.x);
+    out->y = a.y + s * (b.y - a.y);
+    out->yaw = a.yaw + s * (b.yaw - a.yaw);
+    out->q = a.q + s * (b.q - a.q);
+  };
+  const double inv = T > 0 ? 1.0 / T : 0.0;
+  m.base_speed = std::hypot(b.x - a.x, b.y - a.y) * inv;
+  m.yaw_rate = std::abs(b.yaw - a.yaw) * inv;
+  m.joint_rates = (b.q - a.q).cwiseAbs() * inv;
+  return m;
+}
 
 namespace {
 
-std::shared_ptr<fcl::CollisionGeometryd> MakeGeometry(const Shape& s, double* radius) {
-  const Eigen::Vector3d h = s.BoundingBox().sizes() * 0.5;
-  *radius = s.BoundingBox().center().norm() + h.norm();
-  switch (s.kind()) {
-    case ShapeKind::kBox:
-      return std::make_shared<fcl::Boxd>(2 * s.size().x(), 2 * s.size().y(), 2 * s.size().z());
-    case ShapeKind::kSphere:
-      return std::make_shared<fcl::Sphered>(s.radius());
-    case ShapeKind::kCylinder:
-      return std::make_shared<fcl::Cylinderd>(s.radius(), s.length());
-    case ShapeKind::kCapsule:
-      return std::make_shared<fcl::Capsuled>(s.radius(), s.length());
-    case ShapeKind::kEllipsoid:
-      return std::make_shared<fcl::Ellipsoidd>(s.size().x(), s.size().y(), s.size().z());
-    default:
-      break;
-  }
-  // Conservative: the shape's bounding box (superellipsoid, polytope, polynomial set).
-  return std::make_shared<fcl::Boxd>(2 * h.x(), 2 * h.y(), 2 * h.z());
-}
+enum class PairKind { kObstacle, kFloor, kSelf };
 
-fcl::Transform3d ToFcl(const Eigen::Isometry3d& T) {
-  fcl::Transform3d out = fcl::Transform3d::Identity();
-  out.linear() = T.linear();
-  out.translation() = T.translation();
-  return out;
+// One pair under conservative advancement: measured at `next`, certified until then.
+struct PairTask {
+  PairKind kind;
+  int a, b;       // piece; obstacle index or second piece (-1 for the floor)
+  double speed;   // bound on the rate of change of the pair's distance
+  bool may_touch; // the swept bounding spheres meet within the interval
+  double next;
+  bool active;
+};
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::invalid_argument(path + ": ground truth: cannot open the URDF");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 }  // namespace
 
-GroundTruth::GroundTruth(const RobotModel& robot) : impl_(std::make_unique<Impl>()) {
-  impl_->robot = &robot;
-  for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
-    for (const auto& ps : robot.bodies[b].shapes) {
-      Impl::Piece piece;
-      piece.body = static_cast<int>(b);
-      // Shapes whose bounding box is off-centre: place the box at that centre.
-      Eigen::Isometry3d origin = ps.origin;
-      if (ps.shape.kind() == ShapeKind::kPolytope || ps.shape.kind() == ShapeKind::kPolynomialSet) {
-        origin = origin * Eigen::Translation3d(ps.shape.BoundingBox().center());
-      }
-      piece.origin = origin;
-      piece.geometry = MakeGeometry(ps.shape, &piece.radius);
-      impl_->pieces.push_back(piece);
+struct GroundTruth::Impl {
+  const RobotModel* robot = nullptr;
+  GroundTruthOptions options;
+  gt::TruthModel model;
+  // Scratch (CheckMotion is not thread-safe).
+  std::vector<Eigen::Isometry3d> bodies, poses;
+  ChainConfiguration config;
+  std::vector<double> speeds;
+  std::vector<PairTask> tasks;
+  std::vector<std::shared_ptr<fcl::Boxd>> boxes;
+  std::vector<Eigen::Vector3d> box_half;
+
+  double Speed(const gt::Piece& p, const Motion& m) const {
+    return m.base_speed + m.yaw_rate * p.yaw_lever + m.joint_rates.dot(p.levers);
+  }
+  void Pose(const Motion& m, double t) {
+    m.at(t, &config);
+    ForwardKinematics(*robot, config, &bodies, nullptr);
+    for (std::size_t i = 0; i < model.pieces.size(); ++i) {
+      poses[i] = bodies[model.pieces[i].body] * model.pieces[i].origin;
     }
   }
+  void CacheObstacles(const std::vector<WorldBox>& obstacles);
+  void MakeTasks(const Motion& m, const std::vector<WorldBox>& obstacles);
+  double Distance(const PairTask& task, const std::vector<WorldBox>& obstacles, double t) const;
+  void Record(const PairTask& task, const std::vector<WorldBox>& obstacles, double t,
+              ClearanceReport* r) const;
+};
+
+void GroundTruth::Impl::CacheObstacles(const std::vector<WorldBox>& obstacles) {
+  if (boxes.size() != obstacles.size()) boxes.assign(obstacles.size(), nullptr);
+  box_half.resize(obstacles.size());
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    if (boxes[i] && box_half[i] == obstacles[i].half_extents) continue;
+    box_half[i] = obstacles[i].half_extents;
+    boxes[i] = std::make_shared<fcl::Boxd>(2.0 * box_half[i]);
+  }
+}
+
+// Broadphase: bounding spheres swept by the interval's motion bound. Obstacle pairs that stay
+// beyond `cull`, and self pairs that cannot meet, are dropped for the whole interval.
+void GroundTruth::Impl::MakeTasks(const Motion& m, const std::vector<WorldBox>& obstacles) {
+  const double T = m.t1 - m.t0;
+  const double tol = options.contact_tolerance;
+  tasks.clear();
+  const auto& pieces = model.pieces;
+  for (std::size_t i = 0; i < pieces.size(); ++i) speeds[i] = Speed(pieces[i], m);
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const Eigen::Vector3d c = poses[i].translation();
+    const int pi = static_cast<int>(i);
+    for (std::size_t o = 0; o < obstacles.size(); ++o) {
+      const WorldBox& box = obstacles[o];
+      const double speed = speeds[i] + box.velocity.norm();
+      const double gap = (box.CenterAt(m.t0) - c).norm() - pieces[i].bound_radius -
+                         box.half_extents.norm() - speed * T;
+      if (gap > options.cull) continue;
+      tasks.push_back({PairKind::kObstacle, pi, static_cast<int>(o), speed, gap <= tol, m.t0, true});
+    }
+    if (pieces[i].body > 0) {
+      const double gap = c.z() - pieces[i].bound_radius - speeds[i] * T;
+      tasks.push_back({PairKind::kFloor, pi, -1, speeds[i], gap <= tol, m.t0, true});
+    }
+  }
+  for (const auto& [a, b] : model.self_pairs) {
+    // The base's translation moves both pieces alike.
+    const double speed = speeds[a] + speeds[b] - 2.0 * m.base_speed;
+    const double gap = (poses[a].translation() - poses[b].translation()).norm() -
+                       pieces[a].bound_radius - pieces[b].bound_radius - speed * T;
+    if (gap > tol) continue;
+    tasks.push_back({PairKind::kSelf, a, b, speed, true, m.t0, true});
+  }
+}
+
+double GroundTruth::Impl::Distance(const PairTask& task, const std::vector<WorldBox>& obstacles,
+                                   double t) const {
+  const gt::Piece& p = model.pieces[task.a];
+  switch (task.kind) {
+    case PairKind::kFloor:
+      return p.LowestZ(poses[task.a]);
+    case PairKind::kSelf:
+      return gt::PieceDistance(p, poses[task.a], model.pieces[task.b], poses[task.b]);
+    case PairKind::kObstacle: {
+      const WorldBox& box = obstacles[task.b];
+      fcl::Transform3d T = fcl::Transform3d::Identity();
+      T.linear() = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+      T.translation() = box.CenterAt(t);
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      return fcl::distance(p.geometry.get(), gt::ToFcl(poses[task.a]), boxes[task.b].get(), T,
+                           request, result);
+    }
+  }
+  return 0.0;
+}
+
+void GroundTruth::Impl::Record(const PairTask& task, const std::vector<WorldBox>& obstacles,
+                               double t, ClearanceReport* r) const {
+  // Self pairs: name the piece on the later body (the one that moved into the other).
+  const bool self = task.kind == PairKind::kSelf;
+  const gt::Piece& p = model.pieces[self ? task.b : task.a];
+  Contact c;
+  c.kind = task.kind == PairKind::kObstacle ? "obstacle"
+           : task.kind == PairKind::kFloor  ? "floor"
+                                            : "self";
+  c.link = model.links[p.link];
+  c.body = model.link_body[p.link];
+  c.other = task.kind == PairKind::kObstacle ? obstacles[task.b].label
+            : task.kind == PairKind::kFloor  ? std::string("floor")
+                                             : model.links[model.pieces[task.a].link];
+  c.time = t;
+  for (const Contact& k : r->contacts) {
+    if (k.link == c.link && k.other == c.other && k.kind == c.kind) return;  // another piece
+  }
+  r->contacts.push_back(std::move(c));
+}
+
+GroundTruth::GroundTruth(const RobotModel& robot, const GroundTruthOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("ground truth: " + why);
+  impl_->robot = &robot;
+  impl_->options = options;
+  const std::string xml = options.urdf_xml.empty() ? ReadText(robot.source) : options.urdf_xml;
+  impl_->model = gt::BuildTruthModel(robot, xml, options.contact_tolerance);
+  impl_->poses.resize(impl_->model.pieces.size());
+  impl_->speeds.resize(impl_->model.pieces.size());
 }
 
 GroundTruth::~GroundTruth() = default;
 GroundTruth::GroundTruth(GroundTruth&&) noexcept = default;
 GroundTruth& GroundTruth::operator=(GroundTruth&&) noexcept = default;
 
+const std::vector<std::pair<std::string, std::string>>& GroundTruth::allowed_pairs() const {
+  return impl_->model.allowed;
+}
+const std::vector<std::string>& GroundTruth::warnings() const { return impl_->model.warnings; }
+
+double GroundTruth::SpeedBound(const std::string& link, const Motion& motion) const {
+  double s = 0.0;
+  bool found = false;
+  for (const gt::Piece& p : impl_->model.pieces) {
+    if (impl_->model.links[p.link] != link) continue;
+    s = std::max(s, impl_->Speed(p, motion));
+    found = true;
+  }
+  if (!found) throw std::invalid_argument("SpeedBound: no checked link named '" + link + "'");
+  return s;
+}
+
 ClearanceReport GroundTruth::Check(const ChainConfiguration& config,
-                                   const std::vector<WorldBox>& obstacles, double time,
-                                   double cull) const {
-  const RobotModel& robot = *impl_->robot;
-  std::vector<Eigen::Isometry3d> bodies;
-  ForwardKinematics(robot, config, &bodies, nullptr);
-  ClearanceReport report;
-  report.min_clearance = std::numeric_limits<double>::infinity();
-  for (const auto& piece : impl_->pieces) {
-    const Eigen::Isometry3d pose = bodies[piece.body] * piece.origin;
-    fcl::CollisionObjectd link(piece.geometry, ToFcl(pose));
-    for (const auto& box : obstacles) {
-      const Eigen::Vector3d c = box.CenterAt(time);
-      const double reach = piece.radius + box.half_extents.norm();
-      const double centre_distance = (c - pose.translation()).norm();
-      if (centre_distance - reach > std::min(cull, report.min_clearance)) continue;
-      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-      T.linear() = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-      T.translation() = c;
-      fcl::CollisionObjectd obstacle(
-          std::make_shared<fcl::Boxd>(2 * box.half_extents.x(), 2 * box.half_extents.y(),
-                                      2 * box.half_extents.z()),
-          ToFcl(T));
-      fcl::CollisionRequestd creq;
-      fcl::CollisionResultd cres;
-      fcl::collide(&link, &obstacle, creq, cres);
-      const std::string body_name = robot.bodies[piece.body].name;
-      if (cres.isCollision()) {
-        if (!report.contact) {
-          report.contact = true;
-          report.body = body_name;
-          report.obstacle = box.label;
-        }
-        report.min_clearance = 0.0;
+                                   const std::vector<WorldBox>& obstacles, double time) const {
+  Motion m;
+  m.t0 = m.t1 = time;
+  m.at = [&config](double, ChainConfiguration* out) { *out = config; };
+  m.joint_rates = Eigen::VectorXd::Zero(impl_->robot->num_joints());
+  return CheckMotion(m, obstacles);
+}
+
+ClearanceReport GroundTruth::CheckMotion(const Motion& motion,
+                                         const std::vector<WorldBox>& obstacles) const {
+  Impl& s = *impl_;
+  if (!motion.at) throw std::invalid_argument("CheckMotion: the motion has no config(t)");
+  if (!(motion.t1 >= motion.t0) || motion.joint_rates.size() != s.robot->num_joints() ||
+      !(motion.base_speed >= 0) || !(motion.yaw_rate >= 0) ||
+      !(motion.joint_rates.array() >= 0).all() || !std::isfinite(motion.base_speed) ||
+      !std::isfinite(motion.yaw_rate) || !motion.joint_rates.allFinite()) {
+    throw std::invalid_argument("CheckMotion: expected t1 >= t0 and finite rates >= 0 for " +
+                                std::to_string(s.robot->num_joints()) + " joints");
+  }
+  s.CacheObstacles(obstacles);
+  s.Pose(motion, motion.t0);
+  s.MakeTasks(motion, obstacles);
+  const double t0 = motion.t0, t1 = motion.t1, tol = s.options.contact_tolerance;
+  const double grid = (t1 - t0) / s.options.min_samples;
+  ClearanceReport r;
+  double closest = std::numeric_limits<double>::infinity();
+  double posed = t0;
+  while (true) {
+    double t = std::numeric_limits<double>::infinity();
+    for (const PairTask& k : s.tasks) {
+      if (k.active) t = std::min(t, k.next);
+    }
+    if (!(t <= t1)) break;
+    if (t != posed) s.Pose(motion, t);
+    posed = t;
+    ++r.intervals;
+    for (PairTask& k : s.tasks) {
+      if (!k.active || k.next > t) continue;
+      const double d = s.Distance(k, obstacles, t);
+      if (k.kind == PairKind::kObstacle && d < closest) {
+        closest = d;
+        r.body = s.model.link_body[s.model.pieces[k.a].link];
+        r.link = s.model.links[s.model.pieces[k.a].link];
+        r.obstacle = obstacles[k.b].label;
+      }
+      if (d <= tol) {
+        s.Record(k, obstacles, t, &r);
+        k.active = false;
         continue;
       }
-      fcl::DistanceRequestd dreq;
-      fcl::DistanceResultd dres;
-      const double d = fcl::distance(&link, &obstacle, dreq, dres);
-      if (d < report.min_clearance) {
-        report.min_clearance = std::max(0.0, d);
-        if (!report.contact) {
-          report.body = body_name;
-          report.obstacle = box.label;
-        }
+      // Certified: the distance stays above tol / 2 until `next`.
+      double next = k.speed > 0 ? t + (d - 0.5 * tol) / k.speed
+                                : std::numeric_limits<double>::infinity();
+      if (k.may_touch && grid > 0) {
+        next = std::min(next, t0 + grid * (std::floor((t - t0) / grid + 1e-9) + 1.0));
+      }
+      if (next > t1) {
+        k.active = false;
+      } else {
+        k.next = std::max(next, std::nextafter(t, t1 + 1.0));
       }
     }
   }
-  return report;
+  r.min_clearance = std::max(0.0, closest);
+  if (!r.contacts.empty()) {
+    std::stable_sort(r.contacts.begin(), r.contacts.end(),
+                     [](const Contact& a, const Contact& b) { return a.time < b.time; });
+    const Contact& first = r.contacts.front();
+    r.contact = true;
+    r.min_clearance = 0.0;
+    r.kind = first.kind;
+    r.body = first.body;
+    r.link = first.link;
+    r.obstacle = first.other;
+    r.time = first.time;
+  }
+  return r;
 }
 
 }  // namespace spatialchain

@@ -71,7 +71,8 @@
 //     base_weight, tool_position_weight, tool_orientation_weight, control_weight,
 //     posture_weight: W                 # >= 0
 //   simulation:
-//     substeps: N                       # ground-truth checks per period, >= 5
+//     substeps: N                       # min. ground-truth samples per period of every pair
+//                                       # that could touch (the check is continuous), >= 5
 //     command_noise: SIGMA              # >= 0
 //     delay_steps: N                    # >= 0
 //     seed: UINT

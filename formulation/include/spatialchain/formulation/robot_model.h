@@ -4,6 +4,7 @@
 
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -62,6 +63,9 @@ struct RobotModel {
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();  // last body ← tip (tool) frame
   std::vector<std::string> ignored_links;  // off-chain links behind moving joints
   std::vector<std::string> warnings;       // e.g. mesh collisions without a sidecar shape
+  // Sidecar `allowed_collisions`: URDF link pairs whose contact the ground truth never reports
+  // as self-collision (added to the pairs it derives from the URDF itself).
+  std::vector<std::pair<std::string, std::string>> allowed_collisions;
 
   int num_joints() const { return static_cast<int>(joints.size()); }
   int num_stages() const { return 3 + num_joints(); }

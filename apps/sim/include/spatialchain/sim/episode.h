@@ -57,8 +57,13 @@ struct EpisodeResult {
   int steps = 0, solve_failures = 0, stops = 0, stages_reached = 0;
   int overruns = 0;                           // control steps longer than the period
   int velocity_clips = 0, position_clips = 0;  // plant clips of the applied command
-  std::string contact_body, contact_obstacle, contact_kind;
+  // The first contact (ground truth): kind "obstacle" | "floor" | "self", the body and URDF
+  // link, and the obstacle's label, "floor" or the other link.
+  std::string contact_body, contact_link, contact_obstacle, contact_kind;
   double contact_time = 0.0;
+  long checked_intervals = 0;      // ground-truth sub-intervals (conservative advancement)
+  double ground_truth_ms = 0.0;    // wall time spent in the ground truth
+  ChainConfiguration final_config;  // the true configuration at `time` (last row of steps.csv)
   std::vector<StepRecord> log;
 };
 

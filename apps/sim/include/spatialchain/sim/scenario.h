@@ -18,7 +18,7 @@
 namespace spatialchain {
 
 struct SimulationSettings {
-  int substeps = 5;          // ground-truth checks per control period (≥ 5)
+  int substeps = 5;  // min. ground-truth samples per period of pairs that could touch (≥ 5)
   double command_noise = 0.0;  // std of additive Gaussian noise on each command [unit/s]
   int delay_steps = 0;       // commands applied this many periods late
   unsigned seed = 1;
