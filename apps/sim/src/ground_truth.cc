@@ -59,7 +59,7 @@ struct PairTask {
   PairKind kind;
   int a, b;       // piece; obstacle index or second piece (-1 for the floor)
   double speed;   // bound on the rate of change of the pair's distance
-  bool may_touch; // the swept bounding spheres meet within the interval
+  double bound;   // lower bound on the distance over the interval (swept bounding spheres)
   double next;
   bool active;
 };
@@ -130,11 +130,12 @@ void GroundTruth::Impl::MakeTasks(const Motion& m, const std::vector<WorldBox>& 
       const double gap = (box.CenterAt(m.t0) - c).norm() - pieces[i].bound_radius -
                          box.half_extents.norm() - speed * T;
       if (gap > options.cull) continue;
-      tasks.push_back({PairKind::kObstacle, pi, static_cast<int>(o), speed, gap <= tol, m.t0, true});
+      tasks.push_back({PairKind::kObstacle, pi, static_cast<int>(o), speed, gap, m.t0, true});
     }
     if (pieces[i].body > 0) {
       const double gap = c.z() - pieces[i].bound_radius - speeds[i] * T;
-      tasks.push_back({PairKind::kFloor, pi, -1, speeds[i], gap <= tol, m.t0, true});
+      if (gap > tol) continue;
+      tasks.push_back({PairKind::kFloor, pi, -1, speeds[i], gap, m.t0, true});
     }
   }
   for (const auto& [a, b] : model.self_pairs) {
@@ -143,8 +144,11 @@ void GroundTruth::Impl::MakeTasks(const Motion& m, const std::vector<WorldBox>& 
     const double gap = (poses[a].translation() - poses[b].translation()).norm() -
                        pieces[a].bound_radius - pieces[b].bound_radius - speed * T;
     if (gap > tol) continue;
-    tasks.push_back({PairKind::kSelf, a, b, speed, true, m.t0, true});
+    tasks.push_back({PairKind::kSelf, a, b, speed, gap, m.t0, true});
   }
+  // Nearest first: a pair whose bound exceeds the clearance measured so far is not measured.
+  std::sort(tasks.begin(), tasks.end(),
+            [](const PairTask& x, const PairTask& y) { return x.bound < y.bound; });
 }
 
 double GroundTruth::Impl::Distance(const PairTask& task, const std::vector<WorldBox>& obstacles,
@@ -262,6 +266,11 @@ ClearanceReport GroundTruth::CheckMotion(const Motion& motion,
     ++r.intervals;
     for (PairTask& k : s.tasks) {
       if (!k.active || k.next > t) continue;
+      // Cannot touch, cannot lower the clearance: certified without a measurement.
+      if (t == t0 && k.bound > std::max(tol, k.kind == PairKind::kObstacle ? closest : 0.0)) {
+        k.active = false;
+        continue;
+      }
       const double d = s.Distance(k, obstacles, t);
       if (k.kind == PairKind::kObstacle && d < closest) {
         closest = d;
@@ -277,7 +286,8 @@ ClearanceReport GroundTruth::CheckMotion(const Motion& motion,
       // Certified: the distance stays above tol / 2 until `next`.
       double next = k.speed > 0 ? t + (d - 0.5 * tol) / k.speed
                                 : std::numeric_limits<double>::infinity();
-      if (k.may_touch && grid > 0) {
+      // A pair that needs more samples gets at least the uniform ones (min_samples).
+      if (next <= t1 && grid > 0) {
         next = std::min(next, t0 + grid * (std::floor((t - t0) / grid + 1e-9) + 1.0));
       }
       if (next > t1) {

@@ -25,8 +25,9 @@ struct GroundTruthOptions {
   // A measured distance at or below this is a contact [m]. Between samples the certified lower
   // bound on every distance stays above tolerance / 2 > 0, so no true contact is missed.
   double contact_tolerance = 1e-4;
-  // Pairs that could touch during an interval are measured at least at this many uniform
-  // samples of it (scenario `simulation.substeps`); adaptive samples come on top.
+  // A pair that its first measurement does not certify for the whole interval is measured at
+  // least at this many uniform samples of it (scenario `simulation.substeps`), adaptive
+  // samples on top.
   int min_samples = 1;
   // URDF text to read the collision geometry from; empty: read the file robot.source.
   std::string urdf_xml;
