@@ -3,8 +3,8 @@
 #include <iostream>
 #include <optional>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
 #include "command.h"
@@ -29,7 +29,10 @@ nlohmann::json Num(double v) {
 void PrintJson(const AuditResult& r) {
   nlohmann::json contacts = nlohmann::json::array();
   for (const Contact& c : r.contacts) {
-    contacts.push_back({{"t", c.time}, {"link", c.link}, {"body", c.body}, {"obstacle", c.other},
+    contacts.push_back({{"t", c.time},
+                        {"link", c.link},
+                        {"body", c.body},
+                        {"obstacle", c.other},
                         {"kind", c.kind}});
   }
   nlohmann::json j = {{"contacts", contacts},
@@ -49,9 +52,8 @@ void PrintText(const AuditResult& r, const std::string& steps) {
                              c.body, c.kind == "floor" ? "the floor" : "'" + c.other + "'");
   }
   std::cout << fmt::format("  {} contact(s); min clearance to obstacles {}\n", r.contacts.size(),
-                           std::isfinite(r.min_clearance)
-                               ? fmt::format("{:.4f} m", r.min_clearance)
-                               : std::string("> cull distance"));
+                           std::isfinite(r.min_clearance) ? fmt::format("{:.4f} m", r.min_clearance)
+                                                          : std::string("> cull distance"));
 }
 
 void Run(const AuditArgs& a) {

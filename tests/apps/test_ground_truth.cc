@@ -91,8 +91,7 @@ TEST(GroundTruth, ThinBoardCrossedInOnePeriodIsFoundBetweenRows) {
   const GroundTruth truth(robot, Options());
   // The base (x ± 0.2) moves 4 m in 0.1 s; the 1 cm board at x = 1.2 lies between the five
   // discrete sub-steps' footprints [0.6, 1.0] and [1.4, 1.8].
-  const std::vector<WorldBox> board = {
-      Box({1.2, 0.0, 1.0}, {0.005, 1.0, 1.0}, "board")};
+  const std::vector<WorldBox> board = {Box({1.2, 0.0, 1.0}, {0.005, 1.0, 1.0}, "board")};
   const ChainConfiguration a = Config(0.0, 0.0, 0.0), b = Config(4.0, 0.0, 0.0);
   for (int s = 0; s <= 5; ++s) {
     ChainConfiguration c = a;
@@ -163,20 +162,22 @@ TEST(GroundTruth, FoldedArmCollidesWithTheBaseAdjacentLinksAreAllowed) {
   EXPECT_GT(swept.time, 0.5);
   EXPECT_LT(swept.time, 1.0);
   // The sidecar allows link_2 on the base and the mast: the fold is no contact any more.
-  const RobotModel allowed =
-      Folder("allowed_collisions: [[base_link, link_2], [link_2, mast]]\n");
+  const RobotModel allowed = Folder("allowed_collisions: [[base_link, link_2], [link_2, mast]]\n");
   EXPECT_FALSE(GroundTruth(allowed, Options()).Check(Config(0, 0, 3.0), {}, 0.0).contact);
 }
 
 TEST(GroundTruth, SidecarAllowedCollisionsAreValidated) {
-  EXPECT_NE(ErrorOf([] { Folder("allowed_collisions: [[base_link, gripper]]\n"); })
-                .find("allowed_collisions[0]: the URDF has no link named 'gripper'"),
+  EXPECT_NE(ErrorOf([] {
+              Folder("allowed_collisions: [[base_link, gripper]]\n");
+            }).find("allowed_collisions[0]: the URDF has no link named 'gripper'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { Folder("allowed_collisions: [[link_2, link_2]]\n"); })
-                .find("cannot be paired with itself"),
+  EXPECT_NE(ErrorOf([] {
+              Folder("allowed_collisions: [[link_2, link_2]]\n");
+            }).find("cannot be paired with itself"),
             std::string::npos);
-  EXPECT_NE(ErrorOf([] { Folder("allowed_collisions: [base_link, link_2]\n"); })
-                .find("allowed_collisions[0]: expected a list of [linkA, linkB] pairs"),
+  EXPECT_NE(ErrorOf([] {
+              Folder("allowed_collisions: [base_link, link_2]\n");
+            }).find("allowed_collisions[0]: expected a list of [linkA, linkB] pairs"),
             std::string::npos);
   EXPECT_NE(ErrorOf([] { Folder("allowed_collisions: {a: b}\n"); }).find("folder.sidecar.yaml"),
             std::string::npos);
@@ -294,8 +295,9 @@ TEST(Audit, BadStepsCsvNamesFileLineAndColumn) {
   EXPECT_NE(ErrorOf([&] { ReadStepsCsv(extra, 2); }).find(extra + ":1:17: column 'q3'"),
             std::string::npos);
   const std::string nan = write("nan.csv", "t,x,y,yaw,q1,q2\n0,0,0,0,0,0\n0.1,0,abc,0,0,0\n");
-  EXPECT_NE(ErrorOf([&] { ReadStepsCsv(nan, 2); })
-                .find(nan + ":3:7: column y: 'abc' is not a finite number"),
+  EXPECT_NE(ErrorOf([&] {
+              ReadStepsCsv(nan, 2);
+            }).find(nan + ":3:7: column y: 'abc' is not a finite number"),
             std::string::npos);
   const std::string back = write("back.csv", "t,x,y,yaw,q1,q2\n0.2,0,0,0,0,0\n0.1,0,0,0,0,0\n");
   EXPECT_NE(ErrorOf([&] { ReadStepsCsv(back, 2); }).find(back + ":3:1: t = 0.1 does not increase"),
@@ -330,8 +332,8 @@ TEST(Audit, AgreesWithTheEpisodeOnDynamicScenario) {
     EXPECT_EQ(first.other, r.contact_obstacle);
     EXPECT_NEAR(first.time, r.contact_time, 1e-3);
   }
-  std::cout << "dynamic: " << r.termination << ", " << r.steps << " steps, "
-            << r.checked_intervals << " intervals, " << r.ground_truth_ms / std::max(1, r.steps)
+  std::cout << "dynamic: " << r.termination << ", " << r.steps << " steps, " << r.checked_intervals
+            << " intervals, " << r.ground_truth_ms / std::max(1, r.steps)
             << " ms ground truth per period\n";
 }
 

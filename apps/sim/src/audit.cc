@@ -90,16 +90,16 @@ LoggedTrajectory ReadStepsCsv(const std::string& path, int num_joints) {
     if (line.empty() || line == "\r") continue;
     const auto fields = Fields(line, names.size());
     if (fields.size() < names.size()) {
-      Bad(path, number, 0, "expected at least " + std::to_string(names.size()) +
-                               " fields (t, x, y, yaw, q1..q" + std::to_string(num_joints) +
-                               "), got " + std::to_string(fields.size()));
+      Bad(path, number, 0,
+          "expected at least " + std::to_string(names.size()) + " fields (t, x, y, yaw, q1..q" +
+              std::to_string(num_joints) + "), got " + std::to_string(fields.size()));
     }
     std::vector<double> v(names.size());
     for (std::size_t i = 0; i < names.size(); ++i) v[i] = Number(path, number, fields[i], names[i]);
     if (!log.t.empty() && !(v[0] > log.t.back())) {
       Bad(path, number, fields[0].second,
-          "t = " + fields[0].first + " does not increase (previous row: " +
-              std::to_string(log.t.back()) + ")");
+          "t = " + fields[0].first +
+              " does not increase (previous row: " + std::to_string(log.t.back()) + ")");
     }
     ChainConfiguration c;
     c.x = v[1];

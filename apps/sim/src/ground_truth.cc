@@ -57,9 +57,9 @@ enum class PairKind { kObstacle, kFloor, kSelf };
 // One pair under conservative advancement: measured at `next`, certified until then.
 struct PairTask {
   PairKind kind;
-  int a, b;       // piece; obstacle index or second piece (-1 for the floor)
-  double speed;   // bound on the rate of change of the pair's distance
-  double bound;   // lower bound on the distance over the interval (swept bounding spheres)
+  int a, b;      // piece; obstacle index or second piece (-1 for the floor)
+  double speed;  // bound on the rate of change of the pair's distance
+  double bound;  // lower bound on the distance over the interval (swept bounding spheres)
   double next;
   bool active;
 };
@@ -284,8 +284,8 @@ ClearanceReport GroundTruth::CheckMotion(const Motion& motion,
         continue;
       }
       // Certified: the distance stays above tol / 2 until `next`.
-      double next = k.speed > 0 ? t + (d - 0.5 * tol) / k.speed
-                                : std::numeric_limits<double>::infinity();
+      double next =
+          k.speed > 0 ? t + (d - 0.5 * tol) / k.speed : std::numeric_limits<double>::infinity();
       // A pair that needs more samples gets at least the uniform ones (min_samples).
       if (next <= t1 && grid > 0) {
         next = std::min(next, t0 + grid * (std::floor((t - t0) / grid + 1e-9) + 1.0));

@@ -157,8 +157,7 @@ double PieceDistance(const Piece& a, const Eigen::Isometry3d& pa, const Piece& b
   return fcl::distance(a.geometry.get(), ToFcl(pa), b.geometry.get(), ToFcl(pb), request, result);
 }
 
-TruthModel BuildTruthModel(const RobotModel& robot, const std::string& urdf_xml,
-                           double tolerance) {
+TruthModel BuildTruthModel(const RobotModel& robot, const std::string& urdf_xml, double tolerance) {
   const urdf::ModelInterfaceSharedPtr urdf = urdf::parseURDF(urdf_xml);
   if (!urdf) throw std::invalid_argument(robot.source + ": ground truth: malformed URDF");
   const std::vector<double> seg = ChainSegments(robot);

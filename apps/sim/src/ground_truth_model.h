@@ -7,9 +7,9 @@
 #include <utility>
 #include <vector>
 
+#include <fcl/geometry/collision_geometry.h>
 #include <Eigen/Core>
 #include <Eigen/Geometry>
-#include <fcl/geometry/collision_geometry.h>
 
 #include "spatialchain/formulation/robot_model.h"
 
@@ -19,7 +19,7 @@ enum class PieceKind { kBox, kSphere, kCylinder };
 
 struct Piece {
   int body = 0;
-  int link = 0;  // index into TruthModel::links
+  int link = 0;                                              // index into TruthModel::links
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // body ← geometry
   PieceKind kind = PieceKind::kBox;
   Eigen::Vector3d half = Eigen::Vector3d::Zero();  // box half extents
@@ -44,8 +44,7 @@ struct TruthModel {
 
 // Reads the URDF's collision geometry; pairs within `tolerance` at the neutral or the zero
 // configuration are allowed (see GroundTruth).
-TruthModel BuildTruthModel(const RobotModel& robot, const std::string& urdf_xml,
-                           double tolerance);
+TruthModel BuildTruthModel(const RobotModel& robot, const std::string& urdf_xml, double tolerance);
 
 // Distance between two pieces at world poses (negative or 0 when they overlap).
 double PieceDistance(const Piece& a, const Eigen::Isometry3d& pa, const Piece& b,
