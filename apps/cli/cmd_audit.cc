@@ -39,7 +39,8 @@ void PrintJson(const AuditResult& r) {
                       {"min_clearance", Num(r.min_clearance)},
                       {"checked_intervals", r.checked_intervals},
                       {"rows", r.rows},
-                      {"warnings", r.warnings}};
+                      {"warnings", r.warnings},
+                      {"allowed_pairs", r.allowed_pairs}};
   std::cout << j.dump(2) << "\n";
 }
 

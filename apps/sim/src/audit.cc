@@ -122,6 +122,7 @@ AuditResult AuditTrajectory(const RobotModel& robot, const std::vector<WorldBox>
   AuditResult out;
   out.rows = static_cast<int>(log.t.size());
   out.warnings = truth.warnings();
+  out.allowed_pairs = truth.allowed_pairs();
   out.min_clearance = std::numeric_limits<double>::infinity();
   // (kind, link, other) → the last interval in which that pair was in contact.
   std::map<std::tuple<std::string, std::string, std::string>, std::size_t> last;

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spatialchain/formulation/robot_model.h"
@@ -30,6 +31,7 @@ struct AuditResult {
   long checked_intervals = 0;  // ground-truth sub-intervals
   int rows = 0;
   std::vector<std::string> warnings;  // what the ground truth does not check
+  std::vector<std::pair<std::string, std::string>> allowed_pairs;  // never self-contacts
 };
 
 AuditResult AuditTrajectory(const RobotModel& robot, const std::vector<WorldBox>& obstacles,
