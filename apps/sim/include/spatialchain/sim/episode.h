@@ -70,8 +70,13 @@ struct EpisodeResult {
   int stuck_events = 0;        // the controller found itself stuck (ControlCommand::stuck)
   double stuck_time = 0.0;     // [s] in stuck windows and recovery manoeuvres
   int velocity_clips = 0, position_clips = 0;  // plant clips of the applied command
-  std::string contact_body, contact_obstacle, contact_kind;
+  // The first contact (ground truth): kind "obstacle" | "floor" | "self", the body and URDF
+  // link, and the obstacle's label, "floor" or the other link.
+  std::string contact_body, contact_link, contact_obstacle, contact_kind;
   double contact_time = 0.0;
+  long checked_intervals = 0;      // ground-truth sub-intervals (conservative advancement)
+  double ground_truth_ms = 0.0;    // wall time spent in the ground truth
+  ChainConfiguration final_config;  // the true configuration at `time` (last row of steps.csv)
   std::vector<StepRecord> log;
   std::shared_ptr<report::ReplayData> replay;  // with EpisodeOptions::record_replay
 };
