@@ -15,7 +15,9 @@ add_library(sc_formulation
   src/robot_loader.cc
   src/kinematics.cc
   src/spatial_chain.cc
-  src/closest_point.cc)
+  src/closest_point.cc
+  src/stage_jacobian.cc
+  src/manipulability.cc)
 target_include_directories(sc_formulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sc_formulation PUBLIC sc_ocp
                       PRIVATE PkgConfig::URDFDOM yaml-cpp spatialchain_warnings)

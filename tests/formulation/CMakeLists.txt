@@ -15,3 +15,4 @@ sc_add_test(test_closest_point SOURCES test_closest_point.cc LIBS sc_formulation
 if(TARGET test_closest_point)
   target_include_directories(test_closest_point PRIVATE ${FCL_INCLUDE_DIRS})
 endif()
+sc_add_test(test_stage_jacobian SOURCES test_stage_jacobian.cc LIBS sc_formulation)
