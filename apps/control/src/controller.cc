@@ -4,6 +4,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "spatialchain/control/neo_controller.h"
 #include "spatialchain/control/spatial_chain_controller.h"
 
 namespace spatialchain {
@@ -59,6 +60,10 @@ struct Registry {
     factories[SpatialChainController::kId] = [](const RobotModel& r, const ControllerSettings& s,
                                                 const PerceptionSettings& p) {
       return std::make_unique<SpatialChainController>(r, s, p);
+    };
+    factories[NeoController::kId] = [](const RobotModel& r, const ControllerSettings& s,
+                                       const PerceptionSettings& p) {
+      return std::make_unique<NeoController>(r, s, p);
     };
   }
 };
