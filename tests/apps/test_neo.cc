@@ -226,7 +226,8 @@ TEST(NeoController, InfeasibleDampersStopTheRobot) {
     if (obs.cloud(1, i) > 0) keep.push_back(i);
   }
   one.cloud.resize(3, static_cast<int>(keep.size()));
-  for (std::size_t i = 0; i < keep.size(); ++i) one.cloud.col(static_cast<int>(i)) = obs.cloud.col(keep[i]);
+  for (std::size_t i = 0; i < keep.size(); ++i)
+    one.cloud.col(static_cast<int>(i)) = obs.cloud.col(keep[i]);
   const ControlCommand away = neo.Step(one);
   EXPECT_FALSE(away.stopped) << away.reason;
   std::vector<Eigen::Isometry3d> poses;

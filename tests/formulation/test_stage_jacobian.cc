@@ -29,8 +29,9 @@ ChainConfiguration RandomConfiguration(const RobotModel& robot, std::mt19937& rn
   c.yaw = 3 * u(rng);
   for (int i = 0; i < robot.num_joints(); ++i) {
     const ChainJoint& j = robot.joints[i];
-    c.q[i] = std::isfinite(j.lower) ? 0.5 * (j.lower + j.upper) + 0.45 * (j.upper - j.lower) * u(rng)
-                                    : 3 * u(rng);
+    c.q[i] = std::isfinite(j.lower)
+                 ? 0.5 * (j.lower + j.upper) + 0.45 * (j.upper - j.lower) * u(rng)
+                 : 3 * u(rng);
   }
   return c;
 }
@@ -76,7 +77,8 @@ void CheckStageJacobians(const std::string& urdf, unsigned seed) {
         numeric.col(k) = (plus - minus) / (2 * h);
       }
       EXPECT_LT(RelativeError(J, numeric), 1e-6) << "body " << b << " trial " << trial << "\n"
-                                                  << J << "\nvs\n" << numeric;
+                                                 << J << "\nvs\n"
+                                                 << numeric;
       EXPECT_LT(RelativeError(Jp, J.topRows(3)), 1e-12);
       // Columns of the joints beyond the body are zero.
       for (int i = b; i < robot.num_joints(); ++i) EXPECT_EQ(J.col(3 + i).norm(), 0.0);
@@ -113,8 +115,8 @@ void CheckManipulability(const std::string& urdf, unsigned seed) {
     // m is the product of the singular values: √det(JJᵀ) when J is square or wide.
     Eigen::MatrixXd J;
     ArmJacobian(robot, c, &J);
-    const double det = J.cols() >= 6 ? (J * J.transpose()).determinant()
-                                     : (J.transpose() * J).determinant();
+    const double det =
+        J.cols() >= 6 ? (J * J.transpose()).determinant() : (J.transpose() * J).determinant();
     EXPECT_NEAR(m, std::sqrt(std::max(det, 0.0)), 1e-9);
     Eigen::VectorXd numeric(robot.num_joints());
     for (int i = 0; i < robot.num_joints(); ++i) {
@@ -123,8 +125,8 @@ void CheckManipulability(const std::string& urdf, unsigned seed) {
       q.q[i] -= h;
       numeric[i] = (Manipulability(robot, p) - Manipulability(robot, q)) / (2 * h);
     }
-    EXPECT_LT(RelativeError(g, numeric), 1e-6) << "trial " << trial << ": " << g.transpose()
-                                               << " vs " << numeric.transpose();
+    EXPECT_LT(RelativeError(g, numeric), 1e-6)
+        << "trial " << trial << ": " << g.transpose() << " vs " << numeric.transpose();
     nonzero += g.norm() > 1e-3;
   }
   EXPECT_GT(nonzero, 150);  // the test is not vacuous

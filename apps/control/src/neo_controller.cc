@@ -151,8 +151,7 @@ void NeoController::DoReset(const Task& task, const ChainConfiguration& start) {
 
 // The servo task of this tick: J u = error (world base rates and posture, or the tool pose in
 // the toolkit's tangent [dp world; dθ tool axes]).
-void NeoController::Impl::TaskRows(const Task& task, const Observation& obs,
-                                   ControlCommand* cmd) {
+void NeoController::Impl::TaskRows(const Task& task, const Observation& obs, ControlCommand* cmd) {
   const ChainConfiguration& c = obs.measured;
   const int n = robot.num_joints();
   if (task.base_task()) {
@@ -214,8 +213,7 @@ void NeoController::Impl::BuildQp(double error_sum) {
   qp.Q.diagonal().tail(ns).setConstant(1.0 / e);
   qp.c.setZero(nx);
   if (options.manipulability_weight > 0.0 && robot.num_joints() > 0) {
-    qp.c.segment(3, robot.num_joints()) =
-        -options.manipulability_weight * manipulability_gradient;
+    qp.c.segment(3, robot.num_joints()) = -options.manipulability_weight * manipulability_gradient;
   }
   qp.A_eq.resize(ns, nx);
   qp.A_eq << task_jacobian, Eigen::MatrixXd::Identity(ns, ns);
@@ -324,10 +322,10 @@ ControlCommand NeoController::DoStep(const Observation& obs) {
     for (int r = 0; r < m.dampers.rows(); ++r) {
       closest = std::min(closest, m.dampers.info()[r].distance);
     }
-    ControlCommand stop =
-        Stop("qp " + std::string(ToString(m.result.status)) + " (" + std::to_string(m.dampers.rows()) +
-             " damper rows, closest point " + std::to_string(closest) + " m)" +
-             (m.result.message.empty() ? "" : ": " + m.result.message));
+    ControlCommand stop = Stop("qp " + std::string(ToString(m.result.status)) + " (" +
+                               std::to_string(m.dampers.rows()) + " damper rows, closest point " +
+                               std::to_string(closest) + " m)" +
+                               (m.result.message.empty() ? "" : ": " + m.result.message));
     stop.solver_id = kSolverId;
     stop.status = cmd.status;
     stop.iterations = cmd.iterations;

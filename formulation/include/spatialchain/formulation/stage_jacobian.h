@@ -19,9 +19,8 @@ void StagePointJacobian(const RobotModel& robot, const std::vector<Eigen::Isomet
                         int body, const Eigen::Vector3d& point, Eigen::Ref<Eigen::MatrixXd> J);
 
 // World angular velocity of body `body` per unit stage velocity: 3 × num_stages.
-void StageAngularJacobian(const RobotModel& robot,
-                          const std::vector<Eigen::Isometry3d>& body_poses, int body,
-                          Eigen::Ref<Eigen::MatrixXd> J);
+void StageAngularJacobian(const RobotModel& robot, const std::vector<Eigen::Isometry3d>& body_poses,
+                          int body, Eigen::Ref<Eigen::MatrixXd> J);
 
 // A frame moving with body `body`, at world pose `frame`, in the toolkit's pose tangent
 // [dp (world); dθ (frame's own axes)] (README "Conventions"): 6 × num_stages. This is what
