@@ -23,7 +23,9 @@ add_library(sc_formulation
   src/time_domain_residuals.cc
   src/sphere_plane_constraint.cc
   src/relaxed_barrier.cc
-  src/time_domain_problem.cc)
+  src/time_domain_problem.cc
+  src/stage_jacobian.cc
+  src/manipulability.cc)
 target_include_directories(sc_formulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sc_formulation PUBLIC sc_ocp
                       PRIVATE PkgConfig::URDFDOM yaml-cpp spatialchain_warnings)

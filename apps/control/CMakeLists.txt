@@ -8,5 +8,5 @@ find_package(ompl REQUIRED CONFIG)
 find_library(SC_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIRS} REQUIRED)
 pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
 target_include_directories(sc_control SYSTEM PRIVATE ${OMPL_INCLUDE_DIR})
-target_link_libraries(sc_control PUBLIC sc_formulation sc_solvers sc_sos sc_regions
+target_link_libraries(sc_control PUBLIC sc_formulation sc_solvers sc_qp sc_sos sc_regions
                       PRIVATE ${SC_OMPL_LIBRARY} PkgConfig::FCL spatialchain_warnings)

@@ -63,7 +63,11 @@ void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 namespace spatialchain {
 namespace {
 
-using testing::RelativeError;
+// max |a − b| relative to max(1, max |b|), as the shared checker measures a row.
+double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());
+  return (a - b).cwiseAbs().maxCoeff() / scale;
+}
 
 constexpr int kPoints = 60;
 

@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "spatialchain/control/rrt_controller.h"
+#include "spatialchain/control/neo_controller.h"
 #include "spatialchain/control/spatial_chain_controller.h"
 
 namespace spatialchain {
@@ -68,6 +69,10 @@ struct Registry {
     factories[RrtController::kId] = [](const RobotModel& r, const ControllerSettings& s,
                                        const PerceptionSettings&) {
       return std::make_unique<RrtController>(r, s.dt, RrtOptions{});
+    };
+    factories[NeoController::kId] = [](const RobotModel& r, const ControllerSettings& s,
+                                       const PerceptionSettings& p) {
+      return std::make_unique<NeoController>(r, s, p);
     };
   }
 };
