@@ -135,7 +135,7 @@ TEST(RrtValidity, AgreesWithAnIndependentFclQueryOn10000States) {
   int valid = 0, invalid = 0, disagreements = 0;
   for (int i = 0; i < 10000; ++i) {
     const ChainConfiguration c = RandomConfig(robot, lo, hi, &rng);
-    const ClearanceReport gt = truth.Check(c, boxes, 0.0, 100.0);
+    const ClearanceReport gt = truth.Check(c, boxes, 0.0);
     const bool gt_valid = !gt.contact && gt.min_clearance >= po.min_clearance;
     const bool ours = planner.IsValid(c);
     (ours ? valid : invalid) += 1;
@@ -190,7 +190,7 @@ TEST(RrtIk, StageSolutionsReachThePoseAndAreCollisionFree) {
       const Vector6d e = ToolPoseError(robot, s, target.tool_pose);
       EXPECT_LE(e.head<3>().norm(), 1e-4);
       EXPECT_LE(e.tail<3>().norm(), 1e-4);
-      const ClearanceReport gt = truth.Check(s, sc.obstacles, 0.0, 100.0);
+      const ClearanceReport gt = truth.Check(s, sc.obstacles, 0.0);
       EXPECT_FALSE(gt.contact);
       EXPECT_GE(gt.min_clearance, ik.min_clearance - 1e-6);
       for (int i = 0; i < robot.num_joints(); ++i) {

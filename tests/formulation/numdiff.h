@@ -35,6 +35,13 @@ inline ::testing::AssertionResult Matches(const JacobianCheck& c, bool allow_kin
 }
 
 // Random unit quaternion; every fourth one has w ≈ 0 (rotations near π), the hard case.
+// max |a − b| relative to max(1, max |b|): the checker's row measure for a plain comparison.
+inline double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  NumDiffOptions o;
+  o.tolerance = 1.0;
+  return CompareMatrices(a, b, o).max_rel_error;
+}
+
 inline Eigen::Quaterniond RandomQuaternion(std::mt19937& rng, int index) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Vector4d v(n(rng), n(rng), n(rng), n(rng));
