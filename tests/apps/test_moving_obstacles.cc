@@ -59,7 +59,7 @@ TEST(Crossing, ShippedScenarioReachesTheGoalWithoutContact) {
 }
 
 TEST(StuckMonitor, FiresOnceWhenMovingCommandsMakeNoProgress) {
-  StuckMonitor m(StuckMonitorOptions{2.0, 0.1, 0.05, 0.3});
+  StuckMonitor m(StuckMonitorOptions{2.0, 0.1, 0.3, 0.05});
   int events = 0;
   double fired_at = -1;
   for (int k = 0; k <= 100; ++k) {  // 5 s standing still with moving commands
@@ -74,9 +74,9 @@ TEST(StuckMonitor, FiresOnceWhenMovingCommandsMakeNoProgress) {
 }
 
 TEST(StuckMonitor, NeitherProgressNorADetourNorAStopIsStuck) {
-  StuckMonitor progress(StuckMonitorOptions{2.0, 0.1, 0.05, 0.3});
-  StuckMonitor detour(StuckMonitorOptions{2.0, 0.1, 0.05, 0.3});
-  StuckMonitor stopped(StuckMonitorOptions{2.0, 0.1, 0.05, 0.3});
+  StuckMonitor progress(StuckMonitorOptions{2.0, 0.1, 0.3, 0.05});
+  StuckMonitor detour(StuckMonitorOptions{2.0, 0.1, 0.3, 0.05});
+  StuckMonitor stopped(StuckMonitorOptions{2.0, 0.1, 0.3, 0.05});
   for (int k = 0; k <= 200; ++k) {
     const double t = 0.05 * k;
     EXPECT_FALSE(progress.Update(t, 0.02 * k, Eigen::Vector2d(0.02 * k, 0.0), true));
@@ -86,7 +86,7 @@ TEST(StuckMonitor, NeitherProgressNorADetourNorAStopIsStuck) {
 }
 
 TEST(StuckMonitor, BacksOffAlongTheOwnPath) {
-  StuckMonitor m(StuckMonitorOptions{2.0, 0.1, 0.05, 0.3});
+  StuckMonitor m(StuckMonitorOptions{2.0, 0.1, 0.3, 0.05});
   for (int k = 0; k <= 40; ++k) m.Update(0.05 * k, 0.0, Eigen::Vector2d(0.05 * k, 0.0), true);
   const Eigen::Vector2d back = m.BackAlongPath(1.0);
   EXPECT_NEAR(back.x(), 1.0, 0.051);

@@ -120,11 +120,26 @@ int MapClearance::num_boxes() const { return static_cast<int>(impl_->boxes.size(
 double MapClearance::Clearance(const ChainConfiguration& config, double cull) const {
   impl_->Place(config);
   double best = cull;
-  for (const auto& p : impl_->pieces) {
+  const auto& pieces = impl_->pieces;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const auto& p = pieces[i];
     const Eigen::Vector3d c = p.object->getTranslation();
     for (const auto& b : impl_->boxes) {
       if ((b.center - c).norm() - p.radius - b.radius > best) continue;
       const double d = impl_->Distance(p, b);
+      if (d <= 0.0) return 0.0;
+      best = std::min(best, d);
+    }
+    // The floor (arm links; by the bounding sphere, conservative) and the other links of the
+    // chain that are not adjacent to this one (as the ground truth checks them).
+    if (p.body > 0) best = std::min(best, std::max(0.0, c.z() - p.radius));
+    for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+      const auto& q = pieces[j];
+      if (std::abs(q.body - p.body) < 2) continue;
+      if ((q.object->getTranslation() - c).norm() - p.radius - q.radius > best) continue;
+      fcl::DistanceRequestd request;
+      fcl::DistanceResultd result;
+      const double d = fcl::distance(p.object.get(), q.object.get(), request, result);
       if (d <= 0.0) return 0.0;
       best = std::min(best, d);
     }

@@ -139,7 +139,13 @@ struct SpatialChainController::Impl {
 
   Impl(const RobotModel& r, const ControllerSettings& c, const PerceptionSettings& p)
       : robot(r), settings(c), perception(p), builder(MakeRegionOptions(c, p)),
-        monitor(StuckMonitorOptions{c.stuck_time, c.stuck_progress, 0.05}) {}
+        monitor(MonitorOptions(c)) {}
+  static StuckMonitorOptions MonitorOptions(const ControllerSettings& c) {
+    StuckMonitorOptions o;
+    o.window = c.stuck_time;
+    o.progress = c.stuck_progress;
+    return o;
+  }
   void AddPockets(double time, double res, double low, double high, int* count);
   void WatchProgress(const Observation& obs, const Eigen::Vector2d& point,
                      const Eigen::Vector2d& plain_carrot, ControlCommand* cmd);
