@@ -23,6 +23,14 @@ function(sc_add_test name)
   gtest_discover_tests(${name} PROPERTIES LABELS "${T_LABELS}" DISCOVERY_TIMEOUT 120)
 endfunction()
 
+# sc_count_allocations(TARGET): the binary includes tests/common/allocation_counter.h, whose
+# malloc / calloc / realloc wrappers need the link-time --wrap.
+function(sc_count_allocations target)
+  if(TARGET ${target})
+    target_link_options(${target} PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+  endif()
+endfunction()
+
 foreach(dir common formulation solvers sos regions apps control report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST SC_SKIP_DIRS)
     add_subdirectory(${dir})

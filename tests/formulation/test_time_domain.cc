@@ -21,44 +21,7 @@
 #include "spatialchain/formulation/time_domain_residuals.h"
 #include "spatialchain/formulation/whole_body_kinematics.h"
 
-// Allocation counter for the no-allocation test: operator new plus malloc / calloc / realloc
-// wrapped at link time (-Wl,--wrap=..., CMakeLists.txt), since Eigen allocates with malloc.
-namespace {
-std::atomic<bool> g_count_allocations{false};
-std::atomic<long> g_allocations{0};
-void Count() {
-  if (g_count_allocations.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-}
-}  // namespace
-
-extern "C" {
-void* __real_malloc(std::size_t);
-void* __real_calloc(std::size_t, std::size_t);
-void* __real_realloc(void*, std::size_t);
-void* __wrap_malloc(std::size_t n) {
-  Count();
-  return __real_malloc(n);
-}
-void* __wrap_calloc(std::size_t n, std::size_t m) {
-  Count();
-  return __real_calloc(n, m);
-}
-void* __wrap_realloc(void* p, std::size_t n) {
-  Count();
-  return __real_realloc(p, n);
-}
-}
-
-#if defined(__GNUC__) && !defined(__clang__)
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
-#endif
-void* operator new(std::size_t n) {
-  Count();
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#include "common/allocation_counter.h"
 
 namespace spatialchain {
 namespace {
@@ -449,9 +412,9 @@ TEST(TimeDomainProblem, EvaluationDoesNotAllocateOnceDataExists) {
   // allocate Eigen temporaries of their own (triple products), independent of these models.
   Evaluate(p, us, &data, true, false);  // warm-up
   g_allocations = 0;
-  g_count_allocations = true;
+  g_counting = true;
   for (int i = 0; i < 10; ++i) Evaluate(p, us, &data, true, false);
-  g_count_allocations = false;
+  g_counting = false;
   EXPECT_EQ(g_allocations.load(), 0);
 }
 

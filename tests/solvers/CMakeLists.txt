@@ -19,8 +19,8 @@ endif()
 # that Eigen's allocations are counted too.
 if(TARGET test_alddp)
   target_include_directories(test_alddp PRIVATE ${PROJECT_SOURCE_DIR}/solvers/src)
-  target_link_options(test_alddp PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 endif()
+sc_count_allocations(test_alddp)
 
 # Ipopt, Ceres and NLopt backends: built when sc_solvers has them. The tests also check the
 # backends' private transcriptions (solvers/src) against finite differences.
@@ -43,9 +43,8 @@ endforeach()
 # The QP solver against Ipopt (the oracle; linked into the test only).
 pkg_check_modules(IPOPT_ORACLE REQUIRED IMPORTED_TARGET ipopt)
 sc_add_test(test_qp SOURCES test_qp.cc LIBS sc_qp PkgConfig::IPOPT_ORACLE)
+sc_count_allocations(test_qp)  # repeated solves allocate nothing
 if(TARGET test_qp)
-  # Counts allocations of repeated solves (malloc wrapped so that Eigen's are seen too).
-  target_link_options(test_qp PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
   if(SPATIALCHAIN_SANITIZE)
     target_compile_definitions(test_qp PRIVATE SC_SANITIZE)
   endif()

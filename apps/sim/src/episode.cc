@@ -132,7 +132,7 @@ class EpisodeRun {
   void StartReplay();
   void RecordReplay(const Observation& obs, const ControlCommand& cmd, double clearance);
   double CheckPeriod(const Eigen::VectorXd& u);
-  void Act(int step, const ControlCommand& cmd);
+  void Act(const ControlCommand& cmd);
   void Finish();
 
   const Scenario& sc_;
@@ -272,7 +272,7 @@ double EpisodeRun::CheckPeriod(const Eigen::VectorXd& u) {
 }
 
 // The plant applies the command for one period; the ground truth checks the motion.
-void EpisodeRun::Act(int step, const ControlCommand& cmd) {
+void EpisodeRun::Act(const ControlCommand& cmd) {
   const AppliedCommand applied = plant_->Apply(cmd.u, cmd.stopped, config_);
   const double dt = settings_.dt;
   const ChainConfiguration next = plant_->Advance(config_, applied.u, dt);
@@ -302,7 +302,6 @@ void EpisodeRun::Act(int step, const ControlCommand& cmd) {
     rec.detour_deg = cmd.detour_deg;
     r_.log.push_back(std::move(rec));
   }
-  (void)step;
   const Eigen::Isometry3d next_tool = ToolPose(next);
   r_.path_length += sc_.task.base_task() ? std::hypot(next.x - config_.x, next.y - config_.y)
                                          : (next_tool.translation() - tool_.translation()).norm();
@@ -348,7 +347,7 @@ EpisodeResult EpisodeRun::Run() {
     if (cmd.recovering) r_.stuck_time += settings_.dt;
     step_ms_.push_back(cmd.timing.total_us * 1e-3);
     solve_ms_.push_back(cmd.timing.solve_us * 1e-3);
-    Act(step, cmd);
+    Act(cmd);
     if (r_.contact) {
       r_.termination =
           "contact: " + DescribeContact(r_.contact_kind, r_.contact_link, r_.contact_obstacle);

@@ -360,6 +360,17 @@ WorldBox ParseObstacle(const Reader& r, const YAML::Node& n, const std::string& 
   return b;
 }
 
+// A generator's IsValid says "<field>: <message>"; the error points at that field when it was
+// given, else at the generator's node.
+template <class Generator>
+void CheckGenerator(const Reader& r, const YAML::Node& n, const std::string& path,
+                    const Generator& g) {
+  std::string why;
+  if (g.IsValid(&why)) return;
+  const std::string field = why.substr(0, why.find(':'));
+  r.Fail(n[field] ? n[field] : n, path + "." + field, why.substr(why.find(':') + 2));
+}
+
 ForestGenerator ParseForest(const Reader& r, const YAML::Node& n) {
   const std::string p = "world.forest";
   r.Keys(n, p, {"density", "size", "height", "cube", "z_range", "mode", "keep_out", "seed"});
@@ -375,12 +386,7 @@ ForestGenerator ParseForest(const Reader& r, const YAML::Node& n) {
   if (n["mode"]) g.columns = r.OneOf(n["mode"], p + ".mode", {"floating", "columns"}) == "columns";
   if (n["keep_out"]) g.keep_out = r.NonNegative(n["keep_out"], p + ".keep_out");
   if (n["seed"]) g.seed = r.Seed(n["seed"], p + ".seed");
-  std::string why;
-  if (!g.IsValid(&why)) {
-    // why = "<field>: <message>"; point at that field when it was given.
-    const std::string field = why.substr(0, why.find(':'));
-    r.Fail(n[field] ? n[field] : n, p + "." + field, why.substr(why.find(':') + 2));
-  }
+  CheckGenerator(r, n, p, g);
   return g;
 }
 
@@ -393,11 +399,7 @@ MultifacetedGenerator ParseMultifaceted(const Reader& r, const YAML::Node& n) {
   if (n["bar_x"]) g.bar_x = r.Double(n["bar_x"], p + ".bar_x");
   if (n["bar_bottom"]) g.bar_bottom = r.Positive(n["bar_bottom"], p + ".bar_bottom");
   if (n["bookcase_x"]) g.bookcase_x = r.Double(n["bookcase_x"], p + ".bookcase_x");
-  std::string why;
-  if (!g.IsValid(&why)) {
-    const std::string field = why.substr(0, why.find(':'));
-    r.Fail(n[field] ? n[field] : n, p + "." + field, why.substr(why.find(':') + 2));
-  }
+  CheckGenerator(r, n, p, g);
   return g;
 }
 
@@ -422,11 +424,7 @@ CrossingGenerator ParseCrossing(const Reader& r, const YAML::Node& n) {
   if (n["person_size"]) g.person_size = r.Vector3(n["person_size"], p + ".person_size");
   if (n["arm_z"]) g.arm_z = r.Vector2(n["arm_z"], p + ".arm_z");
   if (n["seed"]) g.seed = r.Seed(n["seed"], p + ".seed");
-  std::string why;
-  if (!g.IsValid(&why)) {
-    const std::string field = why.substr(0, why.find(':'));
-    r.Fail(n[field] ? n[field] : n, p + "." + field, why.substr(why.find(':') + 2));
-  }
+  CheckGenerator(r, n, p, g);
   return g;
 }
 

@@ -74,15 +74,16 @@ void IdealSensor::Sense(const std::vector<WorldBox>& world, const ChainConfigura
   }
   const Eigen::Vector3d sensor(config.x, config.y, robot_.base_height);
   Eigen::Index count = 0;
-  for (std::size_t i = 0; i < world.size(); ++i) {
-    const double d = (world[i].CenterAt(t) - sensor).norm() - world[i].half_extents.norm();
-    if (d <= radius_) count += samples_[i].cols();
-  }
-  out->cloud.resize(3, count);
-  Eigen::Index col = 0;
+  visible_.clear();
   for (std::size_t i = 0; i < world.size(); ++i) {
     const double d = (world[i].CenterAt(t) - sensor).norm() - world[i].half_extents.norm();
     if (d > radius_) continue;
+    visible_.push_back(i);
+    count += samples_[i].cols();
+  }
+  out->cloud.resize(3, count);
+  Eigen::Index col = 0;
+  for (const std::size_t i : visible_) {
     const Eigen::Vector3d shift = t * world[i].velocity;
     for (Eigen::Index c = 0; c < samples_[i].cols(); ++c) {
       const Eigen::Vector3d p = samples_[i].col(c) + shift;

@@ -43,6 +43,7 @@ class IdealSensor final : public Sensor {
   double radius_, resolution_;
   const std::vector<WorldBox>* sampled_for_ = nullptr;
   std::vector<PointCloud> samples_;
+  std::vector<std::size_t> visible_;  // obstacles near enough this tick (kept across ticks)
 };
 
 // Where a ray sensor sits: body `body` of the robot (0 = base) and the sensor frame in it.
