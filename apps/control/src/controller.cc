@@ -26,12 +26,17 @@ void Controller::Reset(const Task& task, const ChainConfiguration& start) {
   reset_ = true;
 }
 
+void MakeStop(ControlCommand* cmd, const std::string& reason) {
+  cmd->u.setZero();
+  cmd->stopped = true;
+  cmd->scale = 0.0;
+  cmd->reason = reason;
+}
+
 ControlCommand Controller::Stop(const std::string& reason) const {
   ControlCommand cmd;
   cmd.u = Eigen::VectorXd::Zero(robot_.num_stages());
-  cmd.stopped = true;
-  cmd.scale = 0.0;
-  cmd.reason = reason;
+  MakeStop(&cmd, reason);
   return cmd;
 }
 

@@ -322,22 +322,15 @@ ControlCommand NeoController::DoStep(const Observation& obs) {
     for (int r = 0; r < m.dampers.rows(); ++r) {
       closest = std::min(closest, m.dampers.info()[r].distance);
     }
-    ControlCommand stop = Stop("qp " + std::string(ToString(m.result.status)) + " (" +
-                               std::to_string(m.dampers.rows()) + " damper rows, closest point " +
-                               std::to_string(closest) + " m)" +
-                               (m.result.message.empty() ? "" : ": " + m.result.message));
-    stop.solver_id = kSolverId;
-    stop.status = cmd.status;
-    stop.iterations = cmd.iterations;
-    stop.cloud_points = cmd.cloud_points;
-    stop.carrot = cmd.carrot;
-    stop.tool_carrot = cmd.tool_carrot;
-    stop.timing = cmd.timing;
-    stop.timing.total_us = Us(t0, Clock::now());
+    MakeStop(&cmd, "qp " + std::string(ToString(m.result.status)) + " (" +
+                       std::to_string(m.dampers.rows()) + " damper rows, closest point " +
+                       std::to_string(closest) + " m)" +
+                       (m.result.message.empty() ? "" : ": " + m.result.message));
+    cmd.timing.total_us = Us(t0, Clock::now());
     m.active_equalities.clear();
     m.active_bounds.clear();
     m.active_dampers.clear();
-    return stop;
+    return cmd;
   }
   m.KeepActiveSet();
   cmd.u = m.result.x.head(m.nu());

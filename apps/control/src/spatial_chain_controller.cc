@@ -302,7 +302,6 @@ bool SpatialChainController::Impl::BuildRegions(const ChainConfiguration& measur
   try {
     builder.BuildAll(tree, seeds, &regions);
   } catch (const std::exception& e) {
-    *cmd = ControlCommand{};
     cmd->reason = std::string("regions failed: ") + e.what();
     return false;
   }
@@ -506,12 +505,7 @@ void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, Cont
   const double standing = CollisionViolation(*problem, data);
   const Eigen::VectorXd lo = problem->StackedLowerBounds(), hi = problem->StackedUpperBounds();
   const bool usable_status = Usable(res.status);
-  auto stop = [&](const std::string& reason) {
-    cmd->u.setZero();
-    cmd->stopped = true;
-    cmd->scale = 0.0;
-    cmd->reason = reason;
-  };
+  auto stop = [&](const std::string& reason) { MakeStop(cmd, reason); };
   if (!usable_status || res.us.size() != n || !res.us.allFinite()) {
     stop(std::string("solver: ") + ToString(res.status) +
          (res.message.empty() ? "" : " (" + res.message + ")"));
@@ -576,17 +570,11 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   ControlCommand cmd;
   cmd.u = Eigen::VectorXd::Zero(n);
   cmd.solver_id = m.settings.backend;
-  auto stopped = [&](ControlCommand c) {
-    ControlCommand s = Stop(c.reason);
-    s.solver_id = m.settings.backend;
-    s.timing = cmd.timing;
-    s.cloud_points = cmd.cloud_points;
-    s.unusable_regions = c.unusable_regions;
-    s.stuck = c.stuck;
-    s.recovering = c.recovering;
+  auto stopped = [&](ControlCommand& c) {
+    MakeStop(&c, c.reason);
     m.last_moving = false;
-    s.timing.total_us = Us(t0, Clock::now());
-    return s;
+    c.timing.total_us = Us(t0, Clock::now());
+    return c;
   };
   m.problem.reset();
   m.guess.resize(0);

@@ -72,6 +72,10 @@ struct PlanningReport {
   std::string reason;  // why the plan failed ("plan_fail: ...")
 };
 
+// Turns `cmd` into the safe fallback (u = 0, scale 0, stopped, `reason`), keeping its
+// diagnostics (timing, status, solver, carrot, ...) for the log.
+void MakeStop(ControlCommand* cmd, const std::string& reason);
+
 class Controller {
  public:
   virtual ~Controller();
