@@ -260,5 +260,37 @@ TEST(ShippedScenarios, DynamicWithoutSpeedBoundOrRecoveryEndsInContact) {
   EXPECT_EQ(r.contact_obstacle.rfind("walker", 0), 0u) << r.contact_obstacle;
 }
 
+// The floor is known to the robot but is no point of the cloud: the arm links' regions get the
+// plane z ≥ floor_margin. A tool target on the floor is then approached without a floor
+// contact; without the plane the arm goes through the floor.
+Scenario ToolOnTheFloor() {
+  Scenario sc;
+  sc.name = "floor";
+  sc.source = "test";
+  sc.robot_urdf = kRobot;
+  sc.task.kind = Task::Kind::kToolTargets;
+  sc.task.start_joints = Eigen::VectorXd::Zero(6);
+  TaskTarget t;
+  t.tool_pose.translation() = Eigen::Vector3d(1.5, 0.0, -0.05);
+  sc.task.targets = {t};
+  sc.task.reference = {Eigen::Vector3d(0.4, 0.0, 1.2), t.tool_pose.translation()};
+  sc.task.time_limit = 6.0;
+  WorldBox far;
+  far.center = Eigen::Vector3d(0.0, 2.5, 0.5);
+  far.label = "far";
+  sc.obstacles = {far};
+  return sc;
+}
+
+TEST(Floor, ArmLinksStayAboveTheFloor) {
+  const EpisodeResult r = RunEpisode(ToolOnTheFloor());
+  EXPECT_FALSE(r.contact) << r.termination;
+  Scenario off = ToolOnTheFloor();
+  off.controller.floor_margin = -1.0;
+  const EpisodeResult without = RunEpisode(off);
+  EXPECT_TRUE(without.contact);
+  EXPECT_EQ(without.contact_kind, "floor");
+}
+
 }  // namespace
 }  // namespace spatialchain

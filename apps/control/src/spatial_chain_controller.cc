@@ -60,6 +60,20 @@ RegionOptions MakeRegionOptions(const ControllerSettings& c, const PerceptionSet
   return o;
 }
 
+// The region of an arm link cut by the floor: z ≥ margin. The floor is known to the robot (it
+// stands on it) but is no point of the cloud, so the regions alone would let a link dip into it.
+ConvexRegion AboveTheFloor(const Region& r, double margin) {
+  Eigen::MatrixX3d A(r.A.rows() + 1, 3);
+  Eigen::VectorXd b(r.b.size() + 1);
+  A.topRows(r.A.rows()) = r.A;
+  b.head(r.b.size()) = r.b;
+  A.row(r.A.rows()) = Eigen::RowVector3d(0.0, 0.0, -1.0);
+  b[r.b.size()] = -margin;
+  Eigen::Vector3d center = r.center;
+  center.z() = std::max(center.z(), margin + 1e-3);  // the centre stays strictly inside
+  return ConvexRegion::FromHalfspaces(A, b, center);
+}
+
 // Balls (body frame) whose hull holds a body's shapes: generators where the shape has them
 // exactly (box corners, capsule ends, …), else the corners of its bounding box.
 void KeepBalls(const Body& body, Eigen::Matrix3Xd* points, Eigen::VectorXd* radii) {
@@ -449,7 +463,9 @@ bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* tas
     }
     const int knot = RobotModel::BodyKnot(b);
     try {
-      link_regions.push_back(ConvexRegion::FromHalfspaces(r.A, r.b, r.center));
+      link_regions.push_back(b > 0 && settings.floor_margin >= 0.0
+                                 ? AboveTheFloor(r, settings.floor_margin)
+                                 : ConvexRegion::FromHalfspaces(r.A, r.b, r.center));
       task->constraints.push_back(
           {knot, MakeCollisionConstraint(alpha_models[b], link_regions.back(),
                                          ChainConstraintNu(robot, knot), collision)});

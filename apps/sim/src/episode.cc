@@ -410,9 +410,12 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
   for (int i = 0; i < nq; ++i) out << ",q" << i + 1;
   const int nu = r.log.empty() ? 0 : static_cast<int>(r.log[0].u.size());
   for (int i = 0; i < nu; ++i) out << ",u" << i;
-  out << ",stopped,scale,status,solver,iterations,step_us,solve_us,regions_us,perception_us,"
-         "overrun,clipped,stuck,recovering,clearance,stage,relaxed_links,cloud_points,clamped_planes,"
-         "region_clearance,detour_deg\n";
+  // The columns after `status` (the final "end" row leaves them empty: same field count).
+  static const std::string kAfterStatus =
+      "solver,iterations,step_us,solve_us,regions_us,perception_us,overrun,clipped,stuck,"
+      "recovering,clearance,stage,relaxed_links,cloud_points,clamped_planes,region_clearance,"
+      "detour_deg";
+  out << ",stopped,scale,status," << kAfterStatus << "\n";
   for (const auto& s : r.log) {
     out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", s.t, s.config.x, s.config.y, s.config.yaw);
     for (int i = 0; i < s.config.q.size(); ++i) out << fmt::format(",{:.6f}", s.config.q[i]);
@@ -433,7 +436,8 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
   out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", r.time, f.x, f.y, f.yaw);
   for (int i = 0; i < f.q.size(); ++i) out << fmt::format(",{:.6f}", f.q[i]);
   for (int i = 0; i < nu + 2; ++i) out << ",";
-  out << ",\"end\"" << std::string(15, ',') << "\n";
+  out << ",\"end\"" << std::string(std::count(kAfterStatus.begin(), kAfterStatus.end(), ',') + 1, ',')
+      << "\n";
 }
 
 std::string WriteEpisodeFolder(const EpisodeResult& r, const std::string& dir,

@@ -78,6 +78,7 @@
 //     tool_guide_resolution: D          # its grid cell [m], > 0
 //     tool_guide_inflation, tool_guide_margin: D   # clearance kept, grid box margin, >= 0 [m]
 //     max_iterations: N                 # >= 1
+//     floor_margin: M                   # arm links stay M above z = 0 (negative: no floor plane)
 //     recovery_fraction: F              # share of lost clearance won back per tick, [0, 1]
 //     stuck_time, stuck_progress, recovery_time, backoff_distance, pocket_radius: X
 //                                       # stuck detection and recovery (settings.h)
@@ -639,7 +640,8 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
           "tool_orientation_weight", "control_weight", "posture_weight", "enforce_period",
           "period_reserve", "recovery_fraction", "stuck_time", "stuck_progress",
-          "recovery_time", "backoff_distance", "pocket_radius"});
+          "recovery_time", "backoff_distance", "pocket_radius", "floor_margin"});
+  if (n["floor_margin"]) s->floor_margin = r.Double(n["floor_margin"], p + ".floor_margin");
   for (const auto& [key, value] :
        {std::pair<const char*, double*>{"stuck_progress", &s->stuck_progress},
         {"recovery_time", &s->recovery_time},

@@ -34,6 +34,9 @@ struct ControllerSettings {
   double collision_smoothing = 0.0;
   RegionMethod region_method = RegionMethod::kEllipsoid;
   double region_margin = 0.02;  // m between true surfaces and regions
+  // Arm links keep this far above the floor z = 0 (a plane added to their regions) [m];
+  // negative: no floor plane (the session-3 behaviour, for ablations).
+  double floor_margin = 0.02;
   // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
   // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
   bool keep_link_inside = true;
