@@ -122,5 +122,13 @@ TEST(ClosedLoopRegression, MultifacetedSeed2ReachesTheMiddleLayer) {
   EXPECT_GT(max_detour, 20.0);
 }
 
+// The shipped columns forest (walls for base and arm alike) on its own seed.
+TEST(ClosedLoopRegression, ShippedColumnsForestReachesTheGoal) {
+  const Scenario sc = LoadScenario(kScenarios + "forest_columns.yaml");
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_body << " " << r.contact_obstacle;
+  EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
+}
+
 }  // namespace
 }  // namespace spatialchain

@@ -58,6 +58,23 @@ TEST(Crossing, ShippedScenarioReachesTheGoalWithoutContact) {
   EXPECT_FALSE(r.contact);
 }
 
+// The staged pocket (data/scenarios/pocket.yaml): the stuck detector fires, and the run then
+// reaches the goal around the U without contact; with detection off the base oscillates at
+// the mouth of the U until the time limit.
+TEST(StuckAndRecovery, StagedPocketIsDetectedAndLeft) {
+  const Scenario sc = LoadScenario(DataPath("scenarios/pocket.yaml"));
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_GE(r.stuck_events, 1);
+  EXPECT_TRUE(r.success) << r.termination;
+  EXPECT_FALSE(r.contact) << r.contact_body << " with " << r.contact_obstacle;
+  Scenario blind = sc;
+  blind.controller.stuck_time = 1e3;
+  const EpisodeResult b = RunEpisode(blind);
+  EXPECT_EQ(b.stuck_events, 0);
+  EXPECT_FALSE(b.success) << "the pocket is no trap without the detector: the test shows nothing";
+  EXPECT_FALSE(b.contact);
+}
+
 TEST(StuckMonitor, FiresOnceWhenMovingCommandsMakeNoProgress) {
   StuckMonitor m(StuckMonitorOptions{2.0, 0.1, 0.3, 0.05});
   int events = 0;

@@ -36,7 +36,7 @@ bool SameBoxes(const std::vector<WorldBox>& a, const std::vector<WorldBox>& b) {
 
 TEST(Scenario, ShippedFilesLoad) {
   const std::vector<std::string> files = {"forest_d04",   "forest_d07", "forest_columns",
-                                          "multifaceted", "dynamic",    "demo_forest", "crossing"};
+                                          "multifaceted", "dynamic",    "demo_forest", "crossing",    "pocket"};
   int found = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kScenarios)) {
     if (entry.path().extension() != ".yaml") continue;
