@@ -21,6 +21,7 @@ task:
   lookahead: 0.6
   time_limit: 60.0
 perception:
+  track_obstacles: true     # velocities of moving obstacles from consecutive clouds (guide)
   radius: 3.0
   resolution: 0.05
   max_obstacle_speed: 0.4   # bound on the walkers' speed: regions keep what they can cover

@@ -249,11 +249,12 @@ TEST(ShippedScenarios, DynamicReachesTheGoalWithoutContact) {
   EXPECT_FALSE(r.contact) << r.contact_body << " with " << r.contact_obstacle;
 }
 
-// Without the bound and with links only held where they are (the session-3 behaviour) the
-// first walker pushes into the base: the two mechanisms are what makes the difference.
+// Without the bound, the tracker and with links only held where they are (the session-3 behaviour)
+// the first walker pushes into the base: the two mechanisms are what makes the difference.
 TEST(ShippedScenarios, DynamicWithoutSpeedBoundOrRecoveryEndsInContact) {
   Scenario sc = LoadScenario(DataPath("scenarios/dynamic.yaml"));
   sc.perception.max_obstacle_speed = 0.0;
+  sc.perception.track_obstacles = false;
   sc.controller.recovery_fraction = 0.0;
   const EpisodeResult r = RunEpisode(sc);
   EXPECT_TRUE(r.contact) << r.termination;

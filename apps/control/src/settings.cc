@@ -21,6 +21,8 @@ bool PerceptionSettings::IsValid(std::string* why) const {
   if (!(max_obstacle_speed >= 0.0) || !std::isfinite(max_obstacle_speed))
     return Fail(why, "max_obstacle_speed must be finite and >= 0, got " +
                          std::to_string(max_obstacle_speed));
+  if (!(track_horizon >= 0.0) || !std::isfinite(track_horizon))
+    return Fail(why, "track_horizon must be finite and >= 0, got " + std::to_string(track_horizon));
   return true;
 }
 

@@ -10,6 +10,7 @@
 #include <unordered_map>
 
 #include "spatialchain/control/local_guide.h"
+#include "spatialchain/control/obstacle_tracker.h"
 #include "spatialchain/control/stuck_monitor.h"
 #include "spatialchain/control/tool_guide.h"
 #include "spatialchain/formulation/kinematics.h"
@@ -139,6 +140,7 @@ struct SpatialChainController::Impl {
   };
   std::unordered_map<std::int64_t, SeenCell> seen;
   PointCloud guide_cloud;
+  ObstacleTracker obstacles;  // perception.track_obstacles
   // Stuck detection and recovery (settings.h): pockets the guide avoids (centre, time seen).
   StuckMonitor monitor;
   std::vector<std::pair<Eigen::Vector2d, double>> pockets;
@@ -152,7 +154,10 @@ struct SpatialChainController::Impl {
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
 
   Impl(const RobotModel& r, const ControllerSettings& c, const PerceptionSettings& p)
-      : robot(r), settings(c), perception(p), builder(MakeRegionOptions(c, p)),
+      : robot(r),
+        settings(c),
+        perception(p),
+        builder(MakeRegionOptions(c, p)),
         monitor(MonitorOptions(c)) {}
   static StuckMonitorOptions MonitorOptions(const ControllerSettings& c) {
     StuckMonitorOptions o;
@@ -161,6 +166,9 @@ struct SpatialChainController::Impl {
     return o;
   }
   void AddPockets(double time, double res, double low, double high, int* count);
+  bool OnMovingObstacle(const Eigen::Vector3d& p) const;
+  void AddMovingObstacles(double res, double low_top, double high_top, int* count);
+  void AddGuidePoint(const Eigen::Vector3d& p, int* count);
   void WatchProgress(const Observation& obs, const Eigen::Vector2d& point,
                      const Eigen::Vector2d& plain_carrot, ControlCommand* cmd);
 
@@ -173,14 +181,13 @@ struct SpatialChainController::Impl {
   void TrackCarrot(const Observation& obs, const Task& goal, SpatialChainTask* task,
                    ControlCommand* cmd);
   bool AddCollisionConstraints(SpatialChainTask* task, ControlCommand* cmd);
-  bool BuildProblem(const ChainConfiguration& measured, SpatialChainTask* task,
-                    ControlCommand* cmd, double recovery);
+  bool BuildProblem(const ChainConfiguration& measured, SpatialChainTask* task, ControlCommand* cmd,
+                    double recovery);
   void ApplySafeCommand(const SolveResult& res, ControlCommand* cmd);
   void KeepWarmStart(const SolveResult& res);
 };
 
-SpatialChainController::SpatialChainController(const RobotModel& robot,
-                                               const ControllerSettings& c,
+SpatialChainController::SpatialChainController(const RobotModel& robot, const ControllerSettings& c,
                                                const PerceptionSettings& p)
     : Controller(robot, c.dt), impl_(std::make_unique<Impl>(robot, c, p)) {
   std::string why;
@@ -251,6 +258,7 @@ void SpatialChainController::DoReset(const Task& task, const ChainConfiguration&
   m.tool_guide = ToolGuideWorkspace{};
   m.monitor.Reset();
   m.pockets.clear();
+  m.obstacles.Reset();
   m.recover_until = -1e300;
   m.last_moving = false;
 }
@@ -290,6 +298,54 @@ void SpatialChainController::Impl::AddPockets(double time, double res, double lo
   }
 }
 
+void SpatialChainController::Impl::AddGuidePoint(const Eigen::Vector3d& p, int* count) {
+  if (*count + 1 > guide_cloud.cols()) guide_cloud.conservativeResize(3, 2 * (*count + 1));
+  guide_cloud.col((*count)++) = p;
+}
+
+// A point of a tracked moving obstacle (footprint grown by a guide cell): not remembered.
+bool SpatialChainController::Impl::OnMovingObstacle(const Eigen::Vector3d& p) const {
+  const double grow = settings.guide_resolution;
+  for (const TrackedObstacle& o : obstacles.obstacles()) {
+    if (!o.moving(obstacles.options())) continue;
+    if ((p.head<2>().array() >= o.lo.array() - grow).all() &&
+        (p.head<2>().array() <= o.hi.array() + grow).all()) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Each moving obstacle's footprint (grid at the guide resolution) where it is and swept along
+// its velocity over track_horizon, at base height and, when it reaches up there, arm height.
+void SpatialChainController::Impl::AddMovingObstacles(double res, double low_top, double high_top,
+                                                      int* count) {
+  for (const TrackedObstacle& o : obstacles.obstacles()) {
+    if (!o.moving(obstacles.options())) continue;
+    const double sweep = o.velocity.norm() * perception.track_horizon;
+    const int k_max = static_cast<int>(std::ceil(sweep / res));
+    const Eigen::Vector2d size = o.hi - o.lo;
+    const int nx = static_cast<int>(std::ceil(size.x() / res)),
+              ny = static_cast<int>(std::ceil(size.y() / res));
+    for (int k = 0; k <= k_max; ++k) {
+      const Eigen::Vector2d shift =
+          k_max == 0 ? Eigen::Vector2d::Zero()
+                     : Eigen::Vector2d(o.velocity * perception.track_horizon * k / k_max);
+      for (int i = 0; i <= nx; ++i) {
+        for (int j = 0; j <= ny; ++j) {
+          const Eigen::Vector2d q =
+              o.lo + shift +
+              Eigen::Vector2d(nx ? size.x() * i / nx : 0.0, ny ? size.y() * j / ny : 0.0);
+          if (o.z_lo <= low_top)
+            AddGuidePoint(Eigen::Vector3d(q.x(), q.y(), low_top - 1e-3), count);
+          if (o.z_hi > low_top)
+            AddGuidePoint(Eigen::Vector3d(q.x(), q.y(), high_top - 1e-3), count);
+        }
+      }
+    }
+  }
+}
+
 // Regions around every shaped link's skeleton at the measured pose.
 bool SpatialChainController::Impl::BuildRegions(const ChainConfiguration& measured,
                                                 ControlCommand* cmd) {
@@ -303,8 +359,8 @@ bool SpatialChainController::Impl::BuildRegions(const ChainConfiguration& measur
     seed.p1 = bodies[b] * body.segment_start;
     seed.p2 = bodies[b] * body.segment_end;
     seed.box = (body.region_box.array() > 0).all() ? body.region_box
-               : b == 0                              ? BaseRegionBox()
-                                                     : ArmRegionBox();
+               : b == 0                            ? BaseRegionBox()
+                                                   : ArmRegionBox();
     if ((seed.p2 - seed.p1).norm() < kPointSeedLength) seed.box.x() = std::max(seed.box.x(), 0.05);
     if (settings.keep_link_inside) {
       seed.keep_points = bodies[b] * keep_points[b];
@@ -348,6 +404,7 @@ void SpatialChainController::Impl::GuideBase(const Observation& obs, Eigen::Vect
   for (int i = 0; i < obs.cloud.cols(); ++i) {
     const double z = obs.cloud(2, i);
     if (z > g.high_top) continue;
+    if (perception.track_obstacles && OnMovingObstacle(obs.cloud.col(i))) continue;
     const auto ix = static_cast<std::int64_t>(std::floor(obs.cloud(0, i) / res));
     const auto iy = static_cast<std::int64_t>(std::floor(obs.cloud(1, i) / res));
     SeenCell& cell = seen[key(ix, iy)];
@@ -359,11 +416,13 @@ void SpatialChainController::Impl::GuideBase(const Observation& obs, Eigen::Vect
   for (const auto& [k, cell] : seen) {
     const double x = (static_cast<double>(k >> 32) + 0.5) * res;
     const double y = (static_cast<double>(static_cast<std::int32_t>(k & 0xffffffff)) + 0.5) * res;
-    if (std::abs(x - base.x()) > g.radius + 1.0 || std::abs(y - base.y()) > g.radius + 1.0) continue;
+    if (std::abs(x - base.x()) > g.radius + 1.0 || std::abs(y - base.y()) > g.radius + 1.0)
+      continue;
     if (cell.low >= since) guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.low_top - 1e-3);
     if (cell.high >= since) guide_cloud.col(count++) = Eigen::Vector3d(x, y, g.high_top - 1e-3);
   }
   AddPockets(obs.time, res, g.low_top - 1e-3, g.high_top - 1e-3, &count);
+  if (perception.track_obstacles) AddMovingObstacles(res, g.low_top, g.high_top, &count);
   guide_cloud.conservativeResize(3, count);
   const LocalGuideResult plan = PlanLocalGuide(guide_cloud, base, guide_goal, lookahead, g, &guide);
   if (plan.ok && (plan.carrot - base).norm() > 1e-6 && lookahead > 1e-6) {
@@ -414,7 +473,7 @@ void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Tas
                                                SpatialChainTask* task, ControlCommand* cmd) {
   if (goal.base_task()) {
     const TrackingTarget target = tracker.Next(Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0),
-                                                 obs.stage, settings.guide_distance);
+                                               obs.stage, settings.guide_distance);
     Eigen::Vector2d carrot = *target.base_xy;
     const Eigen::Vector2d base(obs.measured.x, obs.measured.y);
     WatchProgress(obs, base, carrot, cmd);
@@ -598,6 +657,12 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   // --- perception: this tick's cloud into the k-d tree.
   cmd.cloud_points = static_cast<int>(obs.cloud.cols());
   m.tree.Rebuild(obs.cloud);
+  if (m.perception.track_obstacles) {
+    const Eigen::Vector3d origin = obs.sensor_origins.empty()
+                                       ? Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0)
+                                       : obs.sensor_origins.front();
+    m.obstacles.Update(obs.time, obs.cloud, origin, m.perception.radius);
+  }
   const auto t1 = Clock::now();
   cmd.timing.perception_us = Us(t0, t1);
 

@@ -618,7 +618,14 @@ void ParseSensor(const Reader& r, const YAML::Node& n, SensorSettings* s) {
 void ParsePerception(const Reader& r, const YAML::Node& n, PerceptionSettings* s,
                      SensorSettings* sensor) {
   if (!n) return;
-  r.Keys(n, "perception", {"radius", "resolution", "sensor", "max_obstacle_speed"});
+  r.Keys(n, "perception", {"radius", "resolution", "sensor", "max_obstacle_speed",
+                           "track_obstacles", "track_horizon"});
+  if (n["track_obstacles"]) {
+    s->track_obstacles = r.Bool(n["track_obstacles"], "perception.track_obstacles");
+  }
+  if (n["track_horizon"]) {
+    s->track_horizon = r.NonNegative(n["track_horizon"], "perception.track_horizon");
+  }
   if (n["max_obstacle_speed"]) {
     s->max_obstacle_speed = r.NonNegative(n["max_obstacle_speed"], "perception.max_obstacle_speed");
   }

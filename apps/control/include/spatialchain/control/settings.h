@@ -19,6 +19,11 @@ struct PerceptionSettings {
   // shifted by the distance an obstacle can cover until the next command has taken effect,
   // max_obstacle_speed · dt · (1 + command_delay_steps).
   double max_obstacle_speed = 0.0;
+  // Moving obstacles tracked from consecutive clouds (obstacle_tracker.h): the local guide
+  // sees each moving one where it is and where it will be over the next track_horizon [s]
+  // (its footprint swept along its estimated velocity), and does not remember its trail.
+  bool track_obstacles = false;
+  double track_horizon = 1.5;
   bool IsValid(std::string* why) const;
 };
 
