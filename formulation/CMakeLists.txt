@@ -25,7 +25,11 @@ add_library(sc_formulation
   src/relaxed_barrier.cc
   src/time_domain_problem.cc
   src/stage_jacobian.cc
-  src/manipulability.cc)
+  src/manipulability.cc
+  src/urdf_collision.cc)
 target_include_directories(sc_formulation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# FCL: exact distances of the URDF collision geometry (urdf_collision.cc only; no public header
+# includes it).
+pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
 target_link_libraries(sc_formulation PUBLIC sc_ocp
-                      PRIVATE PkgConfig::URDFDOM yaml-cpp spatialchain_warnings)
+                      PRIVATE PkgConfig::URDFDOM PkgConfig::FCL yaml-cpp spatialchain_warnings)

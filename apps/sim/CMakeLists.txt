@@ -2,8 +2,7 @@ file(GLOB SC_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cc)
 add_library(sc_sim ${SC_SIM_SOURCES})
 target_include_directories(sc_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_compile_definitions(sc_sim PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-pkg_check_modules(FCL REQUIRED IMPORTED_TARGET fcl)
 find_package(embree 3 REQUIRED)  # ray casting of the lidar / depth-camera sensors
 target_link_libraries(sc_sim PUBLIC sc_control sc_report_robot sc_formulation
                       nlohmann_json::nlohmann_json fmt::fmt
-                      PRIVATE yaml-cpp PkgConfig::FCL PkgConfig::URDFDOM embree spatialchain_warnings)
+                      PRIVATE yaml-cpp embree spatialchain_warnings)

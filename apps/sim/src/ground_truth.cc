@@ -2,12 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
-
-#include <fcl/geometry/shape/box.h>
-#include <fcl/narrowphase/distance.h>
 
 #include "ground_truth_model.h"
 #include "spatialchain/formulation/kinematics.h"
@@ -64,14 +59,6 @@ struct PairTask {
   bool active;
 };
 
-std::string ReadText(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::invalid_argument(path + ": ground truth: cannot open the URDF");
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 struct GroundTruth::Impl {
@@ -83,18 +70,16 @@ struct GroundTruth::Impl {
   ChainConfiguration config;
   std::vector<double> speeds;
   std::vector<PairTask> tasks;
-  std::vector<std::shared_ptr<fcl::Boxd>> boxes;
-  std::vector<Eigen::Vector3d> box_half;
+  std::vector<CollisionPiece> boxes;
 
-  double Speed(const gt::Piece& p, const Motion& m) const {
-    return m.base_speed + m.yaw_rate * p.yaw_lever + m.joint_rates.dot(p.levers);
+  double Speed(std::size_t piece, const Motion& m) const {
+    const gt::Levers& l = model.motion[piece];
+    return m.base_speed + m.yaw_rate * l.yaw_lever + m.joint_rates.dot(l.levers);
   }
   void Pose(const Motion& m, double t) {
     m.at(t, &config);
     ForwardKinematics(*robot, config, &bodies, nullptr);
-    for (std::size_t i = 0; i < model.pieces.size(); ++i) {
-      poses[i] = bodies[model.pieces[i].body] * model.pieces[i].origin;
-    }
+    model.Place(bodies, &poses);
   }
   void CacheObstacles(const std::vector<WorldBox>& obstacles);
   void MakeTasks(const Motion& m, const std::vector<WorldBox>& obstacles);
@@ -104,12 +89,10 @@ struct GroundTruth::Impl {
 };
 
 void GroundTruth::Impl::CacheObstacles(const std::vector<WorldBox>& obstacles) {
-  if (boxes.size() != obstacles.size()) boxes.assign(obstacles.size(), nullptr);
-  box_half.resize(obstacles.size());
+  if (boxes.size() != obstacles.size()) boxes.assign(obstacles.size(), CollisionPiece{});
   for (std::size_t i = 0; i < obstacles.size(); ++i) {
-    if (boxes[i] && box_half[i] == obstacles[i].half_extents) continue;
-    box_half[i] = obstacles[i].half_extents;
-    boxes[i] = std::make_shared<fcl::Boxd>(2.0 * box_half[i]);
+    if (boxes[i].geometry && boxes[i].half == obstacles[i].half_extents) continue;
+    boxes[i] = BoxPiece(obstacles[i].half_extents);
   }
 }
 
@@ -120,7 +103,7 @@ void GroundTruth::Impl::MakeTasks(const Motion& m, const std::vector<WorldBox>& 
   const double tol = options.contact_tolerance;
   tasks.clear();
   const auto& pieces = model.pieces;
-  for (std::size_t i = 0; i < pieces.size(); ++i) speeds[i] = Speed(pieces[i], m);
+  for (std::size_t i = 0; i < pieces.size(); ++i) speeds[i] = Speed(i, m);
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const Eigen::Vector3d c = poses[i].translation();
     const int pi = static_cast<int>(i);
@@ -153,21 +136,18 @@ void GroundTruth::Impl::MakeTasks(const Motion& m, const std::vector<WorldBox>& 
 
 double GroundTruth::Impl::Distance(const PairTask& task, const std::vector<WorldBox>& obstacles,
                                    double t) const {
-  const gt::Piece& p = model.pieces[task.a];
+  const CollisionPiece& p = model.pieces[task.a];
   switch (task.kind) {
     case PairKind::kFloor:
       return p.LowestZ(poses[task.a]);
     case PairKind::kSelf:
-      return gt::PieceDistance(p, poses[task.a], model.pieces[task.b], poses[task.b]);
+      return PieceDistance(p, poses[task.a], model.pieces[task.b], poses[task.b]);
     case PairKind::kObstacle: {
       const WorldBox& box = obstacles[task.b];
-      fcl::Transform3d T = fcl::Transform3d::Identity();
+      Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
       T.linear() = Eigen::AngleAxisd(box.yaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
       T.translation() = box.CenterAt(t);
-      fcl::DistanceRequestd request;
-      fcl::DistanceResultd result;
-      return fcl::distance(p.geometry.get(), gt::ToFcl(poses[task.a]), boxes[task.b].get(), T,
-                           request, result);
+      return PieceDistance(p, poses[task.a], boxes[task.b], T);
     }
   }
   return 0.0;
@@ -177,7 +157,7 @@ void GroundTruth::Impl::Record(const PairTask& task, const std::vector<WorldBox>
                                double t, ClearanceReport* r) const {
   // Self pairs: name the piece on the later body (the one that moved into the other).
   const bool self = task.kind == PairKind::kSelf;
-  const gt::Piece& p = model.pieces[self ? task.b : task.a];
+  const CollisionPiece& p = model.pieces[self ? task.b : task.a];
   Contact c;
   c.kind = task.kind == PairKind::kObstacle ? "obstacle"
            : task.kind == PairKind::kFloor  ? "floor"
@@ -200,7 +180,7 @@ GroundTruth::GroundTruth(const RobotModel& robot, const GroundTruthOptions& opti
   if (!options.IsValid(&why)) throw std::invalid_argument("ground truth: " + why);
   impl_->robot = &robot;
   impl_->options = options;
-  const std::string xml = options.urdf_xml.empty() ? ReadText(robot.source) : options.urdf_xml;
+  const std::string xml = options.urdf_xml.empty() ? ReadUrdfText(robot) : options.urdf_xml;
   impl_->model = gt::BuildTruthModel(robot, xml, options.contact_tolerance);
   impl_->poses.resize(impl_->model.pieces.size());
   impl_->speeds.resize(impl_->model.pieces.size());
@@ -218,9 +198,10 @@ const std::vector<std::string>& GroundTruth::warnings() const { return impl_->mo
 double GroundTruth::SpeedBound(const std::string& link, const Motion& motion) const {
   double s = 0.0;
   bool found = false;
-  for (const gt::Piece& p : impl_->model.pieces) {
-    if (impl_->model.links[p.link] != link) continue;
-    s = std::max(s, impl_->Speed(p, motion));
+  const auto& pieces = impl_->model.pieces;
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    if (impl_->model.links[pieces[i].link] != link) continue;
+    s = std::max(s, impl_->Speed(i, motion));
     found = true;
   }
   if (!found) throw std::invalid_argument("SpeedBound: no checked link named '" + link + "'");

@@ -1,5 +1,6 @@
 // The RRT baseline's planner (BASELINES.md §1): OMPL RRTConnect in the whole-body space
-// SE(2) × joints, validity by FCL clearance from the prior map, then path simplification.
+// SE(2) × joints, validity by MapClearance (the ground truth's URDF collision geometry against
+// the prior map, the floor and non-allowed self pairs), then path simplification.
 // OMPL stays inside rrt_planner.cc.
 #pragma once
 
@@ -16,7 +17,7 @@
 namespace spatialchain {
 
 struct RrtPlannerOptions {
-  double min_clearance = 0.01;    // validity: FCL clearance ≥ this [m]
+  double min_clearance = 0.01;    // validity: MapClearance ≥ this [m] (boxes, floor, self)
   double longest_segment = 0.01;  // longest valid segment, in state-space distance
   double range = 0.5;             // RRTConnect's maximum extension
   double time_budget = 60.0;      // s per attempt

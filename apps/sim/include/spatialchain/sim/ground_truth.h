@@ -1,7 +1,8 @@
 // Ground truth, independent of the controller (SPEC §5): the URDF collision geometry of every
 // link (not the sidecar shapes the controller plans with) against every true obstacle, the
 // floor (arm links) and the robot's other links (non-allowed pairs), checked continuously over
-// a motion by conservative advancement. FCL and urdfdom stay inside apps/sim/src.
+// a motion by conservative advancement. The geometry and its allowed pairs are
+// formulation/urdf_collision.h, which the RRT baseline's validity checker uses too.
 #pragma once
 
 #include <functional>
@@ -14,6 +15,7 @@
 #include <Eigen/Core>
 
 #include "spatialchain/formulation/robot_model.h"
+#include "spatialchain/formulation/urdf_collision.h"
 #include "spatialchain/sim/world.h"
 
 namespace spatialchain {
@@ -24,7 +26,7 @@ struct GroundTruthOptions {
   double cull = 2.0;
   // A measured distance at or below this is a contact [m]. Between samples the certified lower
   // bound on every distance stays above tolerance / 2 > 0, so no true contact is missed.
-  double contact_tolerance = 1e-4;
+  double contact_tolerance = kContactTolerance;  // 1e-4
   // A pair that its first measurement does not certify for the whole interval is measured at
   // least at this many uniform samples of it (scenario `simulation.substeps`), adaptive
   // samples on top.
