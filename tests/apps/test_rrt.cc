@@ -1,5 +1,6 @@
 // The RRT baseline (BASELINES.md §1): validity checker against an independent FCL query,
 // whole-body IK, time parameterisation, tracking, plan_fail, and one seed of each protocol.
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -114,9 +115,11 @@ TEST(RrtIk, ToolJacobianMatchesCentralDifferences) {
   }
 }
 
-// DISABLED (open defect, issue 12): the planner checks the sidecar shapes, the ground truth the
-// URDF shapes with self-collision; on random states they disagree (≈ 13 %).
-TEST(RrtValidity, DISABLED_AgreesWithAnIndependentFclQueryOn10000States) {
+// The planner checks the ground truth's geometry (URDF pieces, the floor exactly, the allowed
+// self pairs; formulation/urdf_collision.h) with its own loop: it must agree with the ground
+// truth's conservative-advancement query at one instant, both ways, except within FCL's
+// distance tolerance of the threshold.
+TEST(RrtValidity, AgreesWithAnIndependentFclQueryOn10000States) {
   const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
   const RobotModel robot = Robot(sc);
   // A small map: 25 random boxes (some yawed) in a 4 × 4 m patch, plus the bar and bookcase.
@@ -134,22 +137,37 @@ TEST(RrtValidity, DISABLED_AgreesWithAnIndependentFclQueryOn10000States) {
   RrtPlannerOptions po;
   RrtPlanner planner(robot, MapOf(boxes), lo, hi, Eigen::VectorXd::Zero(robot.num_joints()), po);
   const GroundTruth truth(robot);
-  int valid = 0, invalid = 0, disagreements = 0;
+  // The same query with the planner's margin as the contact distance: every pair (box, floor,
+  // self) within min_clearance is a contact. Its allowed pairs must be the default ones.
+  GroundTruthOptions strict_options;
+  strict_options.contact_tolerance = po.min_clearance;
+  const GroundTruth strict(robot, strict_options);
+  ASSERT_EQ(strict.allowed_pairs(), truth.allowed_pairs());
+  EXPECT_EQ(planner.clearance().allowed_pairs(), truth.allowed_pairs());
+  int valid = 0, invalid = 0, unsafe = 0, disagreements = 0, floor_or_self = 0;
   for (int i = 0; i < 10000; ++i) {
     const ChainConfiguration c = RandomConfig(robot, lo, hi, &rng);
-    const ClearanceReport gt = truth.Check(c, boxes, 0.0);
-    const bool gt_valid = !gt.contact && gt.min_clearance >= po.min_clearance;
     const bool ours = planner.IsValid(c);
+    const double clearance = planner.clearance().Clearance(c);
+    EXPECT_EQ(ours, clearance >= po.min_clearance) << "Clear and Clearance, state " << i;
     (ours ? valid : invalid) += 1;
-    // The planner checks the controller's (sidecar) shapes, which contain the URDF shapes the
-    // ground truth checks: a state it accepts is safe by the ground truth; it may refuse a
-    // state the ground truth would accept (conservative). Only a state within FCL's distance
-    // tolerance of the threshold may go either way.
-    if (ours && !gt_valid && std::abs(gt.min_clearance - po.min_clearance) > 1e-6) ++disagreements;
+    // FCL's distances carry a small tolerance: a state at the threshold may go either way.
+    if (std::abs(clearance - po.min_clearance) <= 1e-6) continue;
+    const ClearanceReport gt = truth.Check(c, boxes, 0.0);
+    if (ours && (gt.contact || gt.min_clearance < po.min_clearance)) ++unsafe;
+    if (ours == strict.Check(c, boxes, 0.0).contact) ++disagreements;
+    // Floor or self contacts alone (what a box-only check lets through), refused above.
+    const bool no_box = std::none_of(gt.contacts.begin(), gt.contacts.end(),
+                                     [](const Contact& k) { return k.kind == "obstacle"; });
+    if (gt.contact && no_box) ++floor_or_self;
   }
+  EXPECT_EQ(unsafe, 0);  // accepted by the planner ⇒ free by the ground truth
   EXPECT_EQ(disagreements, 0);
   EXPECT_GT(valid, 1000);  // both verdicts are exercised
   EXPECT_GT(invalid, 1000);
+  EXPECT_GT(floor_or_self, 100);
+  RecordProperty("valid", valid);
+  RecordProperty("floor_or_self", floor_or_self);
 }
 
 TEST(RrtTiming, SegmentTimesKeepEveryVelocityWithinTheFraction) {
@@ -177,9 +195,9 @@ TEST(RrtTiming, SegmentTimesKeepEveryVelocityWithinTheFraction) {
   EXPECT_LT((mid.q - 0.5 * (v[3].q + v[4].q)).norm(), 1e-12);
 }
 
-// DISABLED (open defect, issue 12): IK solutions under the bar clear the map by the planner's
-// shapes but the URDF-shape ground truth finds the bracelet link touching the base.
-TEST(RrtIk, DISABLED_StageSolutionsReachThePoseAndAreCollisionFree) {
+// The IK goals are checked on the ground truth's geometry (under the bar the bracelet link
+// comes close to the base and the floor): every solution is free by the ground truth.
+TEST(RrtIk, StageSolutionsReachThePoseAndAreCollisionFree) {
   const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
   const RobotModel robot = Robot(sc);
   const MapClearance map(robot, MapOf(sc.obstacles));
@@ -271,11 +289,9 @@ TEST(RrtRegression, ForestPair0Density07) {
   RecordProperty("path_length", std::to_string(r.path_length));
 }
 
-// DISABLED (open defect, issue 12): since the ground truth checks the URDF collision shapes,
-// floor and self-collision, the RRT planner's validity checker (sidecar shapes, floor by
-// bounding spheres) lets the bracelet link touch the floor under the bar. Re-enable once the
-// planner checks the same shapes as the ground truth.
-TEST(RrtRegression, DISABLED_MultifacetedSeed1) {
+// The planner checks the ground truth's geometry (URDF pieces, floor, self pairs), so a plan
+// that passes under the bar with the arm lowered touches neither the floor nor the base.
+TEST(RrtRegression, MultifacetedSeed1) {
   // Planning into the shelf layers takes seconds (20 s on a loaded 2-core machine): the budget
   // is capped at 8 s per stage here, so a plan may honestly fail; a run is never a contact.
   const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml", 1u);
