@@ -175,8 +175,8 @@ double PieceDistance(const CollisionPiece& a, const Eigen::Isometry3d& pa, const
                      const Eigen::Isometry3d& pb) {
   fcl::DistanceRequestd request;
   fcl::DistanceResultd result;
-  return fcl::distance(a.geometry->fcl.get(), ToFcl(pa), b.geometry->fcl.get(), ToFcl(pb),
-                       request, result);
+  return fcl::distance(a.geometry->fcl.get(), ToFcl(pa), b.geometry->fcl.get(), ToFcl(pb), request,
+                       result);
 }
 
 void UrdfCollision::Place(const std::vector<Eigen::Isometry3d>& bodies,

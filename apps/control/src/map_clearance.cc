@@ -44,8 +44,8 @@ double MapClearance::Impl::Min(const ChainConfiguration& config, double cap, dou
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const Eigen::Vector3d c = poses[i].translation();
     for (const Box& box : boxes) {
-      const double gap = (box.pose.translation() - c).norm() - pieces[i].bound_radius -
-                         box.piece.bound_radius;
+      const double gap =
+          (box.pose.translation() - c).norm() - pieces[i].bound_radius - box.piece.bound_radius;
       if (gap >= best) continue;
       if (take(PieceDistance(pieces[i], poses[i], box.piece, box.pose))) return best;
     }
@@ -78,9 +78,7 @@ const std::vector<std::pair<std::string, std::string>>& MapClearance::allowed_pa
   return impl_->geometry.allowed;
 }
 
-const std::vector<std::string>& MapClearance::warnings() const {
-  return impl_->geometry.warnings;
-}
+const std::vector<std::string>& MapClearance::warnings() const { return impl_->geometry.warnings; }
 
 double MapClearance::Clearance(const ChainConfiguration& config, double cull) const {
   return std::max(0.0, impl_->Min(config, cull, 0.0));
