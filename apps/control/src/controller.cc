@@ -4,8 +4,9 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "spatialchain/control/rrt_controller.h"
 #include "spatialchain/control/neo_controller.h"
+#include "spatialchain/control/rrt_controller.h"
+#include "spatialchain/control/slq_mpc_controller.h"
 #include "spatialchain/control/spatial_chain_controller.h"
 
 namespace spatialchain {
@@ -78,6 +79,10 @@ struct Registry {
     factories[NeoController::kId] = [](const RobotModel& r, const ControllerSettings& s,
                                        const PerceptionSettings& p) {
       return std::make_unique<NeoController>(r, s, p);
+    };
+    factories[SlqMpcController::kId] = [](const RobotModel& r, const ControllerSettings& s,
+                                          const PerceptionSettings& p) {
+      return std::make_unique<SlqMpcController>(r, s, p);
     };
   }
 };
