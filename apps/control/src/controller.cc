@@ -4,6 +4,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "spatialchain/control/coupled_mpc_controller.h"
 #include "spatialchain/control/neo_controller.h"
 #include "spatialchain/control/rrt_controller.h"
 #include "spatialchain/control/slq_mpc_controller.h"
@@ -83,6 +84,10 @@ struct Registry {
     factories[SlqMpcController::kId] = [](const RobotModel& r, const ControllerSettings& s,
                                           const PerceptionSettings& p) {
       return std::make_unique<SlqMpcController>(r, s, p);
+    };
+    factories[CoupledMpcController::kId] = [](const RobotModel& r, const ControllerSettings& s,
+                                              const PerceptionSettings& p) {
+      return std::make_unique<CoupledMpcController>(r, s, p);
     };
   }
 };
