@@ -1,5 +1,6 @@
 // spatialchain inspect: the chain of any URDF (stages, joints, limits, shapes) and, with
-// --config, the world pose of every link frame and of the tool.
+// --config, the world pose of every link frame and of the tool; with --spheres, the sphere sets
+// of the MPC baselines (OCS2-style for SLQ-MPC, rough for Coupled-MPC) instead.
 #include <cmath>
 #include <iostream>
 
@@ -11,6 +12,7 @@
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/pose.h"
 #include "spatialchain/formulation/robot_loader.h"
+#include "spatialchain/formulation/sphere_set.h"
 
 namespace spatialchain::cli {
 namespace {
@@ -21,6 +23,7 @@ struct InspectArgs {
   std::string sidecar;
   std::string config;
   bool json = false;
+  bool spheres = false;
 };
 
 struct StageInfo {
@@ -53,11 +56,35 @@ nlohmann::json PoseJson(const std::string& link, const Eigen::Isometry3d& T) {
           {"quaternion", {x[3], x[4], x[5], x[6]}}};
 }
 
+// Both sphere sets (centres in the body frames), as the MPC controllers compute them.
+void PrintSpheres(const RobotModel& robot, bool json) {
+  const SphereSet sets[] = {Ocs2SphereApproximation(robot), RoughSphereApproximation(robot)};
+  nlohmann::json j = nlohmann::json::array();
+  for (const SphereSet& set : sets) {
+    nlohmann::json spheres = nlohmann::json::array();
+    if (!json) {
+      std::cout << fmt::format("sphere set {} ({} spheres):\n", set.method, set.spheres.size());
+    }
+    for (const BodySphere& s : set.spheres) {
+      const std::string& body = robot.bodies[s.body].name;
+      const Eigen::Vector3d& c = s.centre;
+      spheres.push_back({{"body", body}, {"centre", {c.x(), c.y(), c.z()}}, {"radius", s.radius}});
+      if (!json) {
+        std::cout << fmt::format("  {:<24} centre ({:>8.4f}, {:>8.4f}, {:>8.4f})  r {:.4f}\n", body,
+                                 c.x(), c.y(), c.z(), s.radius);
+      }
+    }
+    j.push_back({{"method", set.method}, {"spheres", spheres}});
+  }
+  if (json) std::cout << nlohmann::json({{"robot", robot.name}, {"sphere_sets", j}}).dump(2) << "\n";
+}
+
 void Run(const InspectArgs& a) {
   RobotLoadOptions options;
   options.tip = a.tip;
   options.sidecar = a.sidecar;
   const RobotModel robot = LoadRobotModel(a.robot, options);
+  if (a.spheres) return PrintSpheres(robot, a.json);
   const auto stages = Stages(robot);
   std::vector<std::pair<std::string, Eigen::Isometry3d>> poses;
   Eigen::Isometry3d tool = Eigen::Isometry3d::Identity();
@@ -157,6 +184,8 @@ void Setup(CLI::App& top) {
   cmd->add_option("--config", args->config,
                   "x,y,yaw,q1,...,qn: also print the world pose of every link and the tool");
   cmd->add_flag("--json", args->json, "machine-readable output");
+  cmd->add_flag("--spheres", args->spheres,
+                "print the MPC baselines' sphere sets (ocs2: SLQ-MPC, rough: Coupled-MPC)");
   cmd->callback([args] { Run(*args); });
 }
 

@@ -77,3 +77,11 @@ if(TARGET spatialchain)
 endif()
 sc_add_test(test_neo SOURCES test_neo.cc LIBS sc_apps)
 sc_add_test(test_mpc_controllers SOURCES test_mpc_controllers.cc LIBS sc_apps)
+# `inspect --spheres`: both MPC sphere sets of the default robot.
+if(TARGET spatialchain)
+  add_test(NAME cli_inspect_spheres
+           COMMAND $<TARGET_FILE:spatialchain> inspect
+                   --robot ${PROJECT_SOURCE_DIR}/data/robots/gen3_mobile.urdf --spheres)
+  set_tests_properties(cli_inspect_spheres PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "sphere set ocs2 \\([0-9]+ spheres\\).*sphere set rough")
+endif()

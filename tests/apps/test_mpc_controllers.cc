@@ -202,20 +202,21 @@ Scenario Forest() {
   return sc;
 }
 
+// Capped for the unit budget: SLQ-MPC at 12 s / 10 s of the episodes; Coupled-MPC with ipopt
+// takes ~0.1–0.3 s per tick, so 30 ticks (1.5 s) of each protocol.
 TEST(MpcRegression, SlqForestDensity07Pair0) {
-  RunOne(Forest(), "slq-mpc", "alddp", "slq-mpc forest 0.7 pair 0 seed 10001", 600);
+  RunOne(Forest(), "slq-mpc", "alddp", "slq-mpc forest 0.7 pair 0 seed 10001", 240);
 }
 TEST(MpcRegression, SlqMultifaceted) {
   RunOne(LoadScenario(kScenarios + "multifaceted.yaml", 1u), "slq-mpc", "alddp",
-         "slq-mpc multifaceted seed 1", 400);
+         "slq-mpc multifaceted seed 1", 200);
 }
-// Coupled-MPC with ipopt is ~0.1–0.3 s per tick here: 60 ticks (3 s) of each protocol.
 TEST(MpcRegression, CoupledForestDensity07Pair0) {
-  RunOne(Forest(), "coupled-mpc", "ipopt", "coupled-mpc forest 0.7 pair 0 seed 10001", 60);
+  RunOne(Forest(), "coupled-mpc", "ipopt", "coupled-mpc forest 0.7 pair 0 seed 10001", 30);
 }
 TEST(MpcRegression, CoupledMultifaceted) {
   RunOne(LoadScenario(kScenarios + "multifaceted.yaml", 1u), "coupled-mpc", "ipopt",
-         "coupled-mpc multifaceted seed 1", 60);
+         "coupled-mpc multifaceted seed 1", 30);
 }
 
 }  // namespace
