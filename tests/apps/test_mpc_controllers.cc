@@ -35,8 +35,7 @@ Task BaseTask(const ChainConfiguration& start, const Eigen::Vector2d& goal) {
 // Runs `ticks` periods of `controller` from `c` with the exact plant and `cloud` seen every
 // tick; returns the final configuration; counts stopped ticks.
 ChainConfiguration RunFree(Controller* controller, ChainConfiguration c, int ticks,
-                           const PointCloud& cloud, int* stops,
-                           double* min_clearance = nullptr) {
+                           const PointCloud& cloud, int* stops, double* min_clearance = nullptr) {
   Observation obs;
   obs.cloud = cloud;
   for (int step = 0; step < ticks; ++step) {
@@ -97,8 +96,8 @@ TEST(SlqMpc, ReachesAStaticToolTargetInFreeSpace) {
   ForwardKinematics(robot, end, &poses, &tool);
   const double pos = (tool.translation() - target.translation()).norm();
   const double rot = Eigen::AngleAxisd(tool.linear().transpose() * target.linear()).angle();
-  std::cout << "  tool error " << (tool0.translation() - target.translation()).norm()
-            << " m -> " << pos << " m, " << rot << " rad\n";
+  std::cout << "  tool error " << (tool0.translation() - target.translation()).norm() << " m -> "
+            << pos << " m, " << rot << " rad\n";
   EXPECT_EQ(stops, 0);
   EXPECT_LT(pos, 0.02);
   EXPECT_LT(rot, 0.05);
@@ -122,7 +121,7 @@ TEST(SlqMpc, BarrierHoldsTheBaseOffASensedWall) {
   const ChainConfiguration end = RunFree(&slq, start, 120, wall, &stops, &h);
   std::cout << "  base x " << end.x << " m, smallest h " << h << " m\n";
   EXPECT_GT(h, 0.0);
-  EXPECT_GT(end.x, 0.2);        // it did drive towards the wall
+  EXPECT_GT(end.x, 0.2);         // it did drive towards the wall
   EXPECT_LT(end.x + 0.31, 1.0);  // and its front stays in front of it
 }
 
@@ -142,8 +141,8 @@ void CoupledReachesBaseTarget(const std::string& backend) {
   int stops = 0;
   const ChainConfiguration end = RunFree(&mpc, start, 80, PointCloud(3, 0), &stops);
   const double error = (Eigen::Vector2d(end.x, end.y) - goal).norm();
-  std::cout << "  " << backend << ": base error " << goal.norm() << " m -> " << error << " m, slack "
-            << mpc.last_max_slack() << "\n";
+  std::cout << "  " << backend << ": base error " << goal.norm() << " m -> " << error
+            << " m, slack " << mpc.last_max_slack() << "\n";
   EXPECT_EQ(stops, 0);
   EXPECT_LT(error, 0.05);
   EXPECT_LT(mpc.last_max_slack(), 1e-3);  // free space: only the region boxes' planes

@@ -24,8 +24,7 @@ std::vector<TimeDomainReference> MpcHorizonReferences(ReferenceTracker* tracker,
   tracker->Next(tracked_point, stage, 0.0);  // moves the progress to the projection
   const double s0 = tracker->progress(), end = tracker->StageEnd(stage);
   const double v = task.base_task() ? options.base_speed : options.tool_speed;
-  const int k_target =
-      std::clamp(stage, 0, std::max(0, static_cast<int>(task.targets.size()) - 1));
+  const int k_target = std::clamp(stage, 0, std::max(0, static_cast<int>(task.targets.size()) - 1));
   std::vector<TimeDomainReference> refs(dts.size() + 1);
   double t = 0.0;
   for (std::size_t k = 0; k < refs.size(); ++k) {
@@ -38,8 +37,8 @@ std::vector<TimeDomainReference> MpcHorizonReferences(ReferenceTracker* tracker,
       const Eigen::Vector3d a = tracker->PointAt(std::max(0.0, s - 0.05));
       const Eigen::Vector3d b = tracker->PointAt(s + 0.05);
       const Eigen::Vector2d d = (b - a).head<2>();
-      r.path_heading = d.norm() > 1e-9 ? std::atan2(d.y(), d.x()) : (k ? refs[k - 1].path_heading
-                                                                         : task.start_base.z());
+      r.path_heading = d.norm() > 1e-9 ? std::atan2(d.y(), d.x())
+                                       : (k ? refs[k - 1].path_heading : task.start_base.z());
       r.base = Eigen::Vector3d(p.x(), p.y(), r.path_heading);
     } else {
       Eigen::Isometry3d pose = task.targets[k_target].tool_pose;

@@ -25,8 +25,7 @@ bool RecedingHorizonOptions::IsValid(std::string* why) const {
   return true;
 }
 
-RecedingHorizon::RecedingHorizon(const std::string& backend,
-                                 const RecedingHorizonOptions& options)
+RecedingHorizon::RecedingHorizon(const std::string& backend, const RecedingHorizonOptions& options)
     : backend_(backend), options_(options), solver_(MakeSolver(backend)) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("receding horizon: " + why);
@@ -60,8 +59,7 @@ void RecedingHorizon::Solve(const StagewiseProblem& problem, const std::vector<d
   const bool usable = result_.status == SolveStatus::kSolved ||
                       result_.status == SolveStatus::kIterationLimit ||
                       result_.status == SolveStatus::kTimeLimit;
-  if (!usable || result_.us.size() != nu || !result_.us.allFinite() ||
-      problem.nu(0) < robot_nu) {
+  if (!usable || result_.us.size() != nu || !result_.us.allFinite() || problem.nu(0) < robot_nu) {
     MakeStop(cmd, std::string("solver: ") + ToString(result_.status) +
                       (result_.message.empty() ? "" : ": " + result_.message));
     Reset();

@@ -88,7 +88,8 @@ struct SlqMpcController::Impl {
 // The tick-independent part of the problem: horizon, weights, barriers.
 void SlqMpcController::Impl::SetUpTask(const Task& t, const ChainConfiguration& start) {
   const int n = robot->num_joints();
-  const int stages = std::max(1, static_cast<int>(std::lround(options.horizon_s / options.stage_dt)));
+  const int stages =
+      std::max(1, static_cast<int>(std::lround(options.horizon_s / options.stage_dt)));
   task = TimeDomainTask();
   task.dts.assign(stages, options.stage_dt);
   task.integrator = TimeIntegrator::kExact;

@@ -33,7 +33,7 @@ struct CoupledMpcOptions {
   double rest_dt = 1.0;
   RecedingHorizonOptions solve{200, 200, 0.05, 0.0};
   MpcReferenceOptions reference;
-  double lag_weight = 5.5, contour_weight = 10.0, yaw_weight = 2.0;  // base tasks
+  double lag_weight = 5.5, contour_weight = 10.0, yaw_weight = 2.0;   // base tasks
   double tool_position_weight = 10.0, tool_orientation_weight = 2.0;  // tool tasks (ours)
   double posture_weight = 0.7;
   double joint_control_weight = 15.0;

@@ -35,8 +35,8 @@ struct SlqMpcOptions {
   double base_control_weight = 5.0;   // R on v_x, v_y, ω
   double joint_control_weight = 1.0;  // R on q̇
   RelaxedBarrier barrier{5e-3, 1e-4};
-  double max_distance = 2.0;  // d clamped here [m]
-  double clearance = 0.02;    // our clearance for sphere methods (BASELINES §0) [m]
+  double max_distance = 2.0;               // d clamped here [m]
+  double clearance = 0.02;                 // our clearance for sphere methods (BASELINES §0) [m]
   JointLimitBarrierOptions joint_barrier;  // μ 1e-2, δ 1e-3, 5° margin
   Ocs2SphereOptions spheres;               // maxExcess 0.10 (base) / 0.05 (arm)
   // ESDF grid: the box of the task's start, goal, reference and targets, grown by
