@@ -76,7 +76,8 @@ void PrintSpheres(const RobotModel& robot, bool json) {
     }
     j.push_back({{"method", set.method}, {"spheres", spheres}});
   }
-  if (json) std::cout << nlohmann::json({{"robot", robot.name}, {"sphere_sets", j}}).dump(2) << "\n";
+  if (!json) return;
+  std::cout << nlohmann::json({{"robot", robot.name}, {"sphere_sets", j}}).dump(2) << "\n";
 }
 
 void Run(const InspectArgs& a) {

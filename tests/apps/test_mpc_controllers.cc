@@ -172,6 +172,10 @@ TEST(MpcControllers, AreRegisteredAndRejectBadOptions) {
   ControllerSettings bad;
   bad.backend = "no-such-backend";
   EXPECT_THROW(SlqMpcController(robot, bad, PerceptionSettings{}), std::invalid_argument);
+  coupled = CoupledMpcOptions{};
+  coupled.solve.backend_options["ipopt.no_such_option"] = "1";
+  EXPECT_THROW(CoupledMpcController(robot, ControllerSettings{}, PerceptionSettings{}, coupled),
+               std::invalid_argument);
 }
 
 // One seed through the harness, capped at `max_steps`: no ground-truth contact, and solves

@@ -35,6 +35,8 @@ RecedingHorizon::RecedingHorizon(const std::string& backend, const RecedingHoriz
   solver_options_.constraint_tolerance = 1e-5;
   solver_options_.stationarity_tolerance = 1e-5;
   solver_options_.time_limit_s = options.time_limit_s;
+  solver_options_.backend = options.backend_options;
+  CheckBackendOptions(solver_options_);
 }
 
 void RecedingHorizon::Reset() {

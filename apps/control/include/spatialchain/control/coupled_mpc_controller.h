@@ -31,7 +31,9 @@ struct CoupledMpcOptions {
   double first_dt = 0.2;
   int rest_count = 10;
   double rest_dt = 1.0;
-  RecedingHorizonOptions solve{200, 200, 0.05, 0.0};
+  // ipopt keeps its default finite-difference Hessian: gauss-newton (1.5 s) and limited-memory
+  // (7 s per tick) were far slower on forest ticks than it (0.25 s).
+  RecedingHorizonOptions solve{200, 200, 0.05, 0.0, {}};
   MpcReferenceOptions reference;
   double lag_weight = 5.5, contour_weight = 10.0, yaw_weight = 2.0;   // base tasks
   double tool_position_weight = 10.0, tool_orientation_weight = 2.0;  // tool tasks (ours)

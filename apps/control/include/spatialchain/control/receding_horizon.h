@@ -4,6 +4,7 @@
 // warm start.
 #pragma once
 
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
@@ -21,6 +22,9 @@ struct RecedingHorizonOptions {
   int iterations = 4;         // every later solve (warm)
   double shift_s = 0.05;      // warm-start shift [s] (one control period)
   double time_limit_s = 0.0;  // per solve (0: none)
+  // Backend options "<id>.<name>" (SolverOptions::backend); keys of other backends are ignored
+  // by the one in use, unknown keys refused at construction.
+  std::map<std::string, std::string> backend_options;
 
   bool IsValid(std::string* why) const;
 };

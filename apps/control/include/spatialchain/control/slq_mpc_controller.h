@@ -27,7 +27,7 @@ namespace spatialchain {
 struct SlqMpcOptions {
   double horizon_s = 4.0;
   double stage_dt = 0.1;
-  RecedingHorizonOptions solve{50, 4, 0.05, 0.0};
+  RecedingHorizonOptions solve{50, 4, 0.05, 0.0, {}};
   MpcReferenceOptions reference;      // v_ref 0.4 (base) / 0.2 (tool) m/s
   double tool_weight = 10.0;          // Q = w·I₆
   double base_weight = 10.0;          // base tasks (ours): lag, contour and yaw
