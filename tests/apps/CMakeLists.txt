@@ -85,3 +85,12 @@ if(TARGET spatialchain)
   set_tests_properties(cli_inspect_spheres PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "sphere set ocs2 \\([0-9]+ spheres\\).*sphere set rough")
 endif()
+# Both MPC baselines through `experiment --controllers` (5 ticks each of one multifaceted seed).
+if(TARGET spatialchain)
+  add_test(NAME cli_experiment_mpc_controllers
+           COMMAND $<TARGET_FILE:spatialchain> experiment --protocol multifaceted
+                   --controllers slq-mpc,coupled-mpc --backends ipopt --reps 1 --max-steps 5
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/experiment_mpc)
+  set_tests_properties(cli_experiment_mpc_controllers PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "slq-mpc \\(ipopt\\).*coupled-mpc \\(ipopt\\)")
+endif()
