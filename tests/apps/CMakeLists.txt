@@ -78,3 +78,21 @@ endif()
 sc_add_test(test_neo SOURCES test_neo.cc LIBS sc_apps)
 sc_add_test(test_region_safety SOURCES test_region_safety.cc LIBS sc_apps)
 sc_add_test(test_obstacle_tracker SOURCES test_obstacle_tracker.cc LIBS sc_apps)
+sc_add_test(test_mpc_controllers SOURCES test_mpc_controllers.cc LIBS sc_apps)
+# `inspect --spheres`: both MPC sphere sets of the default robot.
+if(TARGET spatialchain)
+  add_test(NAME cli_inspect_spheres
+           COMMAND $<TARGET_FILE:spatialchain> inspect
+                   --robot ${PROJECT_SOURCE_DIR}/data/robots/gen3_mobile.urdf --spheres)
+  set_tests_properties(cli_inspect_spheres PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "sphere set ocs2 \\([0-9]+ spheres\\).*sphere set rough")
+endif()
+# Both MPC baselines through `experiment --controllers` (5 ticks each of one multifaceted seed).
+if(TARGET spatialchain)
+  add_test(NAME cli_experiment_mpc_controllers
+           COMMAND $<TARGET_FILE:spatialchain> experiment --protocol multifaceted
+                   --controllers slq-mpc,coupled-mpc --backends ipopt --reps 1 --max-steps 5
+                   --out ${CMAKE_CURRENT_BINARY_DIR}/experiment_mpc)
+  set_tests_properties(cli_experiment_mpc_controllers PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "slq-mpc \\(ipopt\\).*coupled-mpc \\(ipopt\\)")
+endif()

@@ -4,8 +4,10 @@
 #include <mutex>
 #include <stdexcept>
 
-#include "spatialchain/control/rrt_controller.h"
+#include "spatialchain/control/coupled_mpc_controller.h"
 #include "spatialchain/control/neo_controller.h"
+#include "spatialchain/control/rrt_controller.h"
+#include "spatialchain/control/slq_mpc_controller.h"
 #include "spatialchain/control/spatial_chain_controller.h"
 
 namespace spatialchain {
@@ -78,6 +80,14 @@ struct Registry {
     factories[NeoController::kId] = [](const RobotModel& r, const ControllerSettings& s,
                                        const PerceptionSettings& p) {
       return std::make_unique<NeoController>(r, s, p);
+    };
+    factories[SlqMpcController::kId] = [](const RobotModel& r, const ControllerSettings& s,
+                                          const PerceptionSettings& p) {
+      return std::make_unique<SlqMpcController>(r, s, p);
+    };
+    factories[CoupledMpcController::kId] = [](const RobotModel& r, const ControllerSettings& s,
+                                              const PerceptionSettings& p) {
+      return std::make_unique<CoupledMpcController>(r, s, p);
     };
   }
 };
