@@ -2,6 +2,7 @@
 # Schema (all keys optional; unknown keys are errors):
 #   base: {velocity_limits: [vx, vy, wz], height: z}
 #   tip: LINK
+#   home: [q1, ..., qn]                      # start posture (default: 0 / middle of limits)
 #   allowed_collisions: [[LINK, LINK], ...]   # never reported as self-collision (ground truth)
 #   links:
 #     LINK:

@@ -79,6 +79,8 @@ struct Sidecar {
   BaseLimits limits;
   bool has_height = false;
   double height = 0.0;
+  bool has_home = false;
+  std::vector<double> home;  // checked against the chain's joints later
   std::map<std::string, SidecarLink> links;
   std::vector<std::pair<std::string, std::string>> allowed_collisions;
 };
@@ -245,8 +247,13 @@ Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
     Fail(source, std::string("not valid YAML: ") + e.what());
   }
   if (!root || root.IsNull()) return sc;
-  CheckKeys(root, {"base", "tip", "links", "allowed_collisions"}, source, "top level");
+  CheckKeys(root, {"base", "tip", "home", "links", "allowed_collisions"}, source, "top level");
   if (root["tip"]) sc.tip = root["tip"].as<std::string>();
+  if (root["home"]) {
+    if (!root["home"].IsSequence()) Fail(source, "home: expected a list of joint positions");
+    sc.has_home = true;
+    sc.home = ReadNumbers(root["home"], 0, source, "home");
+  }
   if (const auto base = root["base"]) {
     CheckKeys(base, {"velocity_limits", "height"}, source, "base");
     if (base["velocity_limits"]) {
@@ -418,15 +425,21 @@ void AddUrdfShapes(const urdf::Link& link, const Eigen::Isometry3d& offset, Body
   }
 }
 
-void DefaultSegment(Body* body) {
-  if (body->shapes.empty()) return;
+// Body-frame bounding box of a body's shapes (empty box when it has none).
+Eigen::AlignedBox3d ShapesBox(const Body& body) {
   Eigen::AlignedBox3d box;
-  for (const auto& s : body->shapes) {
+  for (const auto& s : body.shapes) {
     const Eigen::AlignedBox3d local = s.shape.BoundingBox();
     for (int c = 0; c < 8; ++c) {
       box.extend(s.origin * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)));
     }
   }
+  return box;
+}
+
+void DefaultSegment(Body* body) {
+  if (body->shapes.empty()) return;
+  const Eigen::AlignedBox3d box = ShapesBox(*body);
   // The midline: through the box centre along its longest axis, shortened by the half-size of
   // the second-longest so the seed stays inside rounded ends.
   const Eigen::Vector3d size = box.sizes();
@@ -439,13 +452,44 @@ void DefaultSegment(Body* body) {
   body->segment_end = box.center();
   body->segment_start[axis] -= half;
   body->segment_end[axis] += half;
+  body->segment_source = "default (midline of the shapes' bounding box)";
 }
 
-}  // namespace
+// The paper's box (base or arm link), grown where the body's shapes reach further from the
+// segment than the box minus kRegionBoxClearance: pose-independent, since the segment frame's
+// across axes turn with the link, b = c cover the largest distance from the segment's line.
+void DefaultRegionBox(bool base, Body* body) {
+  if (body->shapes.empty()) {
+    body->region_box_source = "none (no shape: no region)";
+    return;
+  }
+  const Eigen::Vector3d p1 = body->segment_start, p2 = body->segment_end;
+  const double half = 0.5 * (p2 - p1).norm();
+  const Eigen::Vector3d mid = 0.5 * (p1 + p2);
+  const Eigen::Vector3d d = half > 0 ? Eigen::Vector3d((p2 - p1) / (2 * half))
+                                     : Eigen::Vector3d::UnitX();
+  double beyond = 0.0, across = 0.0;
+  for (const auto& s : body->shapes) {
+    const Eigen::AlignedBox3d local = s.shape.BoundingBox();
+    for (int c = 0; c < 8; ++c) {
+      const Eigen::Vector3d x =
+          s.origin * local.corner(static_cast<Eigen::AlignedBox3d::CornerType>(c)) - mid;
+      const double t = x.dot(d);
+      beyond = std::max(beyond, std::abs(t) - half);
+      across = std::max(across, (x - t * d).norm());
+    }
+  }
+  const Eigen::Vector3d paper = base ? DefaultBaseRegionBox() : DefaultArmRegionBox();
+  const Eigen::Vector3d needed =
+      Eigen::Vector3d(beyond, across, across).array() + kRegionBoxClearance;
+  body->region_box = paper.cwiseMax(needed);
+  body->region_box_source = body->region_box == paper
+                                ? std::string(base ? "default (paper base box)"
+                                                   : "default (paper arm box)")
+                                : "default (shape extents + clearance)";
+}
 
-RobotModel ParseRobotModel(const std::string& urdf_xml, const std::string& source,
-                           const std::string& tip_in, const std::string& sidecar_yaml,
-                           const std::string& sidecar_source) {
+urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source) {
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model;
@@ -460,154 +504,232 @@ RobotModel ParseRobotModel(const std::string& urdf_xml, const std::string& sourc
     Fail(source, "malformed URDF" +
                      (handler.messages().empty() ? std::string() : ": " + handler.messages()));
   }
-  const Sidecar sidecar = sidecar_yaml.empty() ? Sidecar{} : ParseSidecar(sidecar_yaml, sidecar_source);
+  return model;
+}
+
+void CheckSidecarLinks(const Sidecar& sidecar, const urdf::ModelInterface& model) {
   for (const auto& [name, l] : sidecar.links) {
-    if (!model->getLink(name)) {
-      Fail(sidecar_source, "links." + name + ": the URDF has no link named '" + name + "'");
+    if (!model.getLink(name)) {
+      Fail(sidecar.source, "links." + name + ": the URDF has no link named '" + name + "'");
     }
   }
-
   for (std::size_t i = 0; i < sidecar.allowed_collisions.size(); ++i) {
     for (const std::string& name :
          {sidecar.allowed_collisions[i].first, sidecar.allowed_collisions[i].second}) {
-      if (!model->getLink(name)) {
-        Fail(sidecar_source, "allowed_collisions[" + std::to_string(i) +
+      if (!model.getLink(name)) {
+        Fail(sidecar.source, "allowed_collisions[" + std::to_string(i) +
                                  "]: the URDF has no link named '" + name + "'");
       }
     }
   }
+}
 
-  RobotModel robot;
-  robot.name = model->getName();
-  robot.allowed_collisions = sidecar.allowed_collisions;
-  robot.source = source;
-  robot.root_link = model->getRoot()->name;
-  std::string tip = !tip_in.empty() ? tip_in : sidecar.tip;
-  if (tip.empty()) tip = ChooseTip(*model, source);
-  urdf::LinkConstSharedPtr tip_link = model->getLink(tip);
-  if (!tip_link) Fail(source, "tip link '" + tip + "' does not exist");
-  robot.tip_link = tip;
-  if (sidecar.has_limits) robot.base_limits = sidecar.limits;
-  if (sidecar.has_height) robot.base_height = sidecar.height;
+// One actuated URDF joint as a chain joint; position limits (not continuous) and a velocity
+// limit > 0 cannot be defaulted: the stage bounds come from them.
+ChainJoint MakeChainJoint(const urdf::Joint& joint, const Eigen::Isometry3d& origin,
+                          const std::string& source) {
+  if (joint.type != urdf::Joint::REVOLUTE && joint.type != urdf::Joint::CONTINUOUS &&
+      joint.type != urdf::Joint::PRISMATIC) {
+    Fail(source, "joint '" + joint.name + "' on the chain is " + UrdfJointTypeName(joint.type) +
+                     "; supported: revolute, continuous, prismatic, fixed");
+  }
+  ChainJoint cj;
+  cj.name = joint.name;
+  cj.type = joint.type == urdf::Joint::REVOLUTE     ? JointType::kRevolute
+            : joint.type == urdf::Joint::CONTINUOUS ? JointType::kContinuous
+                                                    : JointType::kPrismatic;
+  const Eigen::Vector3d axis(joint.axis.x, joint.axis.y, joint.axis.z);
+  if (!(axis.norm() > 1e-9)) Fail(source, "joint '" + joint.name + "' has a zero axis");
+  cj.axis = axis.normalized();
+  cj.origin = origin;
+  cj.parent_link = joint.parent_link_name;
+  cj.child_link = joint.child_link_name;
+  const std::string what = "joint '" + joint.name + "' (" + UrdfJointTypeName(joint.type) + ")";
+  if (!joint.limits) {
+    Fail(source, what + " has no <limit>: its " +
+                     (cj.type == JointType::kContinuous ? "velocity limit" : "position limits") +
+                     " cannot be defaulted");
+  }
+  if (cj.type != JointType::kContinuous) {
+    cj.lower = joint.limits->lower;
+    cj.upper = joint.limits->upper;
+    if (!(cj.lower <= cj.upper)) Fail(source, what + ": lower limit above upper limit");
+  }
+  if (!(joint.limits->velocity > 0) || !std::isfinite(joint.limits->velocity)) {
+    Fail(source, what + ": <limit velocity> must be > 0, got " +
+                     std::to_string(joint.limits->velocity) +
+                     " (velocity limits come from the URDF, they have no default)");
+  }
+  cj.velocity = joint.limits->velocity;
+  return cj;
+}
 
-  const auto path = PathToRoot(tip_link);  // root … tip
-  std::set<std::string> path_links;
-  for (const auto& l : path) path_links.insert(l->name);
+using LinkBodies = std::map<std::string, std::pair<int, Eigen::Isometry3d>>;  // link → (body, offset)
 
-  // Walk the path, folding fixed joints into the current body.
-  robot.bodies.push_back(Body{});
-  robot.bodies.back().name = robot.root_link;
+// Walks root … tip, folding fixed joints into the current body; fills joints, bodies and tool.
+void BuildChain(const std::vector<urdf::LinkConstSharedPtr>& path, const std::string& source,
+                RobotModel* robot, LinkBodies* link_body) {
+  robot->bodies.push_back(Body{});
+  robot->bodies.back().name = robot->root_link;
   Eigen::Isometry3d offset = Eigen::Isometry3d::Identity();  // current body ← current link
-  std::map<std::string, std::pair<int, Eigen::Isometry3d>> link_body;  // link → (body, offset)
-  link_body[robot.root_link] = {0, offset};
-  robot.bodies.back().links.push_back({robot.root_link, offset});
+  (*link_body)[robot->root_link] = {0, offset};
+  robot->bodies.back().links.push_back({robot->root_link, offset});
   for (std::size_t i = 1; i < path.size(); ++i) {
     const auto joint = path[i]->parent_joint;
     const Eigen::Isometry3d jo = ToIsometry(joint->parent_to_joint_origin_transform);
     if (!IsMoving(*joint)) {
       offset = offset * jo;
     } else {
-      if (joint->type != urdf::Joint::REVOLUTE && joint->type != urdf::Joint::CONTINUOUS &&
-          joint->type != urdf::Joint::PRISMATIC) {
-        Fail(source, "joint '" + joint->name + "' on the chain is " +
-                         UrdfJointTypeName(joint->type) +
-                         "; supported: revolute, continuous, prismatic, fixed");
-      }
-      ChainJoint cj;
-      cj.name = joint->name;
-      cj.type = joint->type == urdf::Joint::REVOLUTE     ? JointType::kRevolute
-                : joint->type == urdf::Joint::CONTINUOUS ? JointType::kContinuous
-                                                         : JointType::kPrismatic;
-      Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-      if (!(axis.norm() > 1e-9)) Fail(source, "joint '" + joint->name + "' has a zero axis");
-      cj.axis = axis.normalized();
-      cj.origin = offset * jo;
-      cj.parent_link = joint->parent_link_name;
-      cj.child_link = joint->child_link_name;
-      if (joint->limits) {
-        if (cj.type != JointType::kContinuous) {
-          cj.lower = joint->limits->lower;
-          cj.upper = joint->limits->upper;
-          if (!(cj.lower <= cj.upper)) {
-            Fail(source, "joint '" + joint->name + "': lower limit above upper limit");
-          }
-        }
-        if (joint->limits->velocity > 0) cj.velocity = joint->limits->velocity;
-      } else if (cj.type != JointType::kContinuous) {
-        Fail(source, "joint '" + joint->name + "' (" + UrdfJointTypeName(joint->type) +
-                         ") has no <limit>");
-      }
-      robot.joints.push_back(cj);
-      robot.bodies.push_back(Body{});
-      robot.bodies.back().name = path[i]->name;
+      robot->joints.push_back(MakeChainJoint(*joint, offset * jo, source));
+      robot->bodies.push_back(Body{});
+      robot->bodies.back().name = path[i]->name;
       offset = Eigen::Isometry3d::Identity();
     }
-    link_body[path[i]->name] = {static_cast<int>(robot.bodies.size()) - 1, offset};
-    robot.bodies.back().links.push_back({path[i]->name, offset});
+    (*link_body)[path[i]->name] = {static_cast<int>(robot->bodies.size()) - 1, offset};
+    robot->bodies.back().links.push_back({path[i]->name, offset});
   }
-  robot.tool = offset;
+  robot->tool = offset;
+}
 
-  // Off-path subtrees: fixed ones ride on their parent's body, moving ones are ignored.
-  std::function<void(const urdf::LinkConstSharedPtr&)> attach = [&](const urdf::LinkConstSharedPtr& link) {
-    const auto [body, link_offset] = link_body.at(link->name);
-    for (std::size_t i = 0; i < link->child_joints.size(); ++i) {
-      const auto& j = link->child_joints[i];
-      const auto& child = link->child_links[i];
-      if (path_links.count(child->name)) {
-        attach(child);
-        continue;
-      }
-      if (IsMoving(*j)) {
-        std::function<void(const urdf::LinkConstSharedPtr&)> ignore = [&](const urdf::LinkConstSharedPtr& l) {
-          robot.ignored_links.push_back(l->name);
-          for (const auto& c : l->child_links) ignore(c);
-        };
-        ignore(child);
-        continue;
-      }
-      const Eigen::Isometry3d o = link_offset * ToIsometry(j->parent_to_joint_origin_transform);
-      link_body[child->name] = {body, o};
-      robot.bodies[body].links.push_back({child->name, o});
-      attach(child);
+void IgnoreSubtree(const urdf::LinkConstSharedPtr& link, RobotModel* robot) {
+  robot->ignored_links.push_back(link->name);
+  for (const auto& c : link->child_links) IgnoreSubtree(c, robot);
+}
+
+// Off-path subtrees: fixed ones ride on their parent's body, moving ones are ignored.
+void AttachOffPath(const urdf::LinkConstSharedPtr& link, const std::set<std::string>& path_links,
+                   RobotModel* robot, LinkBodies* link_body) {
+  const auto [body, link_offset] = link_body->at(link->name);
+  for (std::size_t i = 0; i < link->child_joints.size(); ++i) {
+    const auto& j = link->child_joints[i];
+    const auto& child = link->child_links[i];
+    if (path_links.count(child->name)) {
+      AttachOffPath(child, path_links, robot, link_body);
+      continue;
     }
-  };
-  attach(model->getRoot());
-  if (!robot.ignored_links.empty()) {
-    std::string list;
-    for (const auto& l : robot.ignored_links) list += (list.empty() ? "" : ", ") + l;
-    robot.warnings.push_back("links off the chosen chain behind moving joints are ignored: " + list);
+    if (IsMoving(*j)) {
+      IgnoreSubtree(child, robot);
+      continue;
+    }
+    const Eigen::Isometry3d o = link_offset * ToIsometry(j->parent_to_joint_origin_transform);
+    (*link_body)[child->name] = {body, o};
+    robot->bodies[body].links.push_back({child->name, o});
+    AttachOffPath(child, path_links, robot, link_body);
   }
+}
 
-  // Shapes: URDF collisions unless the sidecar replaces them, plus sidecar shapes.
-  for (auto& body : robot.bodies) {
+// Shapes (URDF collisions unless the sidecar replaces them, plus sidecar shapes), segment and
+// region box of every body: the sidecar's where it gives them, else the defaults.
+void AttachShapes(const urdf::ModelInterface& model, const Sidecar& sidecar, RobotModel* robot) {
+  for (std::size_t b = 0; b < robot->bodies.size(); ++b) {
+    Body& body = robot->bodies[b];
     for (const auto& lf : body.links) {
-      const urdf::LinkConstSharedPtr link = model->getLink(lf.link);
       auto it = sidecar.links.find(lf.link);
       if (it == sidecar.links.end() || !it->second.replace) {
-        AddUrdfShapes(*link, lf.offset, &body, &robot.warnings);
+        AddUrdfShapes(*model.getLink(lf.link), lf.offset, &body, &robot->warnings);
       }
-      if (it != sidecar.links.end()) {
-        for (const auto& s : it->second.shapes) {
-          body.shapes.push_back({lf.link, sidecar.source, s.shape, lf.offset * s.origin});
-        }
+      if (it == sidecar.links.end()) continue;
+      for (const auto& s : it->second.shapes) {
+        body.shapes.push_back({lf.link, sidecar.source, s.shape, lf.offset * s.origin});
       }
     }
     DefaultSegment(&body);
     for (const auto& lf : body.links) {
       auto it = sidecar.links.find(lf.link);
-      if (it == sidecar.links.end()) continue;
-      if (it->second.has_segment) {
-        body.segment_start = lf.offset * it->second.segment_start;
-        body.segment_end = lf.offset * it->second.segment_end;
-      }
-      if ((it->second.region_box.array() > 0).all()) body.region_box = it->second.region_box;
+      if (it == sidecar.links.end() || !it->second.has_segment) continue;
+      body.segment_start = lf.offset * it->second.segment_start;
+      body.segment_end = lf.offset * it->second.segment_end;
+      body.segment_source = sidecar.source + " (links." + lf.link + ".segment)";
+    }
+    DefaultRegionBox(b == 0, &body);
+    for (const auto& lf : body.links) {
+      auto it = sidecar.links.find(lf.link);
+      if (it == sidecar.links.end() || !(it->second.region_box.array() > 0).all()) continue;
+      body.region_box = it->second.region_box;
+      body.region_box_source = sidecar.source + " (links." + lf.link + ".region_box)";
     }
   }
-  for (const auto& name : robot.ignored_links) {
+  for (const auto& name : robot->ignored_links) {
     if (sidecar.links.count(name)) {
-      robot.warnings.push_back("sidecar shapes of ignored link '" + name + "' are not used");
+      robot->warnings.push_back("sidecar shapes of ignored link '" + name + "' are not used");
     }
   }
+}
+
+// Base limits, base height and home posture: the sidecar's, else the defaults.
+void ApplyRobotSettings(const Sidecar& sidecar, RobotModel* robot) {
+  const std::string from = sidecar.source;
+  robot->sources.base_limits = sidecar.has_limits ? from : "default (0.5 m/s, 0.5 m/s, 1 rad/s)";
+  if (sidecar.has_limits) robot->base_limits = sidecar.limits;
+  robot->sources.base_height = sidecar.has_height ? from : "default (0: base frame on the floor)";
+  if (sidecar.has_height) robot->base_height = sidecar.height;
+  robot->sources.allowed_collisions =
+      sidecar.allowed_collisions.empty() ? "default (none beyond the ground truth's own)" : from;
+  robot->sources.home = "default (0, or the middle of limits that exclude 0)";
+  if (!sidecar.has_home) return;
+  if (static_cast<int>(sidecar.home.size()) != robot->num_joints()) {
+    Fail(from, "home: expected " + std::to_string(robot->num_joints()) + " joint positions (" +
+                   robot->name + "), got " + std::to_string(sidecar.home.size()));
+  }
+  robot->home = Eigen::Map<const Eigen::VectorXd>(sidecar.home.data(), robot->num_joints());
+  for (int i = 0; i < robot->num_joints(); ++i) {
+    const ChainJoint& j = robot->joints[i];
+    if (robot->home[i] < j.lower || robot->home[i] > j.upper) {
+      Fail(from, "home[" + std::to_string(i) + "]: " + std::to_string(robot->home[i]) +
+                     " is outside the limits of " + j.name + " [" + std::to_string(j.lower) +
+                     ", " + std::to_string(j.upper) + "]");
+    }
+  }
+  robot->sources.home = from;
+}
+
+}  // namespace
+
+RobotModel ParseRobotModel(const std::string& urdf_xml, const std::string& source,
+                           const std::string& tip_in, const std::string& sidecar_yaml,
+                           const std::string& sidecar_source) {
+  const urdf::ModelInterfaceSharedPtr model = ParseUrdf(urdf_xml, source);
+  const Sidecar sidecar =
+      sidecar_yaml.empty() ? Sidecar{} : ParseSidecar(sidecar_yaml, sidecar_source);
+  CheckSidecarLinks(sidecar, *model);
+
+  RobotModel robot;
+  robot.name = model->getName();
+  robot.allowed_collisions = sidecar.allowed_collisions;
+  robot.source = source;
+  robot.root_link = model->getRoot()->name;
+  std::string tip = tip_in;
+  robot.sources.tip = "option";
+  if (tip.empty()) {
+    tip = sidecar.tip;
+    robot.sources.tip = sidecar.source;
+  }
+  if (tip.empty()) {
+    tip = ChooseTip(*model, source);
+    robot.sources.tip = "default (the deepest chain)";
+  }
+  urdf::LinkConstSharedPtr tip_link = model->getLink(tip);
+  if (!tip_link) Fail(source, "tip link '" + tip + "' does not exist");
+  robot.tip_link = tip;
+
+  const auto path = PathToRoot(tip_link);  // root … tip
+  std::set<std::string> path_links;
+  for (const auto& l : path) path_links.insert(l->name);
+  LinkBodies link_body;
+  BuildChain(path, source, &robot, &link_body);
+  AttachOffPath(model->getRoot(), path_links, &robot, &link_body);
+  if (!robot.ignored_links.empty()) {
+    std::string list;
+    for (const auto& l : robot.ignored_links) list += (list.empty() ? "" : ", ") + l;
+    robot.warnings.push_back("links off the chosen chain behind moving joints are ignored: " + list);
+  }
+  AttachShapes(*model, sidecar, &robot);
+  if (robot.bodies[0].shapes.empty()) {
+    robot.warnings.push_back("the base (root link '" + robot.root_link +
+                             "') has no collision shape: it gets no region and nothing keeps "
+                             "it off obstacles (give it a <collision> box or a sidecar shape)");
+  }
+  ApplyRobotSettings(sidecar, &robot);
   return robot;
 }
 
@@ -623,8 +745,7 @@ RobotModel LoadRobotModel(const std::string& urdf_path, const RobotLoadOptions& 
     sidecar_path.clear();
   }
   const std::string sidecar = sidecar_path.empty() ? "" : ReadFile(sidecar_path, "sidecar");
-  RobotModel robot = ParseRobotModel(xml, urdf_path, options.tip, sidecar, sidecar_path);
-  return robot;
+  return ParseRobotModel(xml, urdf_path, options.tip, sidecar, sidecar_path);
 }
 
 }  // namespace spatialchain

@@ -53,6 +53,10 @@ ChainConfiguration ChainConfiguration::Parse(const std::string& text, int num_jo
 ChainConfiguration ChainConfiguration::Neutral(const RobotModel& robot) {
   ChainConfiguration c;
   c.q = Eigen::VectorXd::Zero(robot.num_joints());
+  if (robot.home.size() == robot.num_joints() && robot.num_joints() > 0) {
+    c.q = robot.home;
+    return c;
+  }
   for (int i = 0; i < robot.num_joints(); ++i) {
     const auto& j = robot.joints[i];
     if (std::isfinite(j.lower) && std::isfinite(j.upper) && (0.0 < j.lower || 0.0 > j.upper)) {

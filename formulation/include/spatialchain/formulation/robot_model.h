@@ -42,8 +42,11 @@ struct Body {
   // Skeleton segment (body frame): the link's midline, the seed of its free region.
   Eigen::Vector3d segment_start = Eigen::Vector3d::Zero();
   Eigen::Vector3d segment_end = Eigen::Vector3d::Zero();
-  // Region bounding box (a, b, c) of SPEC §4; zero = use the toolkit's default for this body.
+  // Region bounding box (a, b, c) of SPEC §4; zero = use the toolkit's default for this body
+  // (the loader fills it for every body with shapes, see robot_loader.h "Defaults").
   Eigen::Vector3d region_box = Eigen::Vector3d::Zero();
+  // Where segment and region_box came from: the sidecar's path, or "default (...)".
+  std::string segment_source, region_box_source;
 };
 
 struct BaseLimits {
@@ -66,6 +69,14 @@ struct RobotModel {
   // Sidecar `allowed_collisions`: URDF link pairs whose contact the ground truth never reports
   // as self-collision (added to the pairs it derives from the URDF itself).
   std::vector<std::pair<std::string, std::string>> allowed_collisions;
+  // Start ("home") posture of the arm: sidecar `home`, else empty (ChainConfiguration::Neutral
+  // then takes the middle of the limits).
+  Eigen::VectorXd home;
+  // Where the values a URDF cannot hold came from: the sidecar's path, "option" (tip given by
+  // the caller) or "default (...)" naming the default (robot_loader.h "Defaults").
+  struct Sources {
+    std::string tip, base_limits, base_height, home, allowed_collisions;
+  } sources;
 
   int num_joints() const { return static_cast<int>(joints.size()); }
   int num_stages() const { return 3 + num_joints(); }
@@ -82,7 +93,8 @@ struct ChainConfiguration {
 
   // Parses "x,y,yaw,q1,…,qn"; throws std::invalid_argument naming the bad entry.
   static ChainConfiguration Parse(const std::string& text, int num_joints);
-  // Zero base pose, joints at the middle of their limits (0 for continuous joints).
+  // Zero base pose, joints at robot.home when set, else 0 where 0 is within the limits and the
+  // middle of the limits where it is not.
   static ChainConfiguration Neutral(const RobotModel& robot);
   // Throws std::invalid_argument naming the field ("q[2] is NaN", "expected 6 joints, got 5").
   void Validate(const RobotModel& robot) const;
