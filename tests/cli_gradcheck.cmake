@@ -18,6 +18,10 @@ if(TARGET spatialchain AND TARGET sc_gradcheck)
   sc_gradcheck_cli_test(cli_gradcheck_sidecar_less_urdf 0
                         ARGS gradcheck --robot tests/data/test_arm.urdf --sidecar none --samples 4
                              --sos-samples 2 --json)
+  # The second shipped robot (7-DOF Panda-kinematics arm on the same base: 10 stages).
+  sc_gradcheck_cli_test(cli_gradcheck_panda 0
+                        ARGS gradcheck --robot data/robots/panda_mobile.urdf --samples 4
+                             --sos-samples 1 --json)
   # Replaying one sample checks exactly one point per model.
   sc_gradcheck_cli_test(cli_gradcheck_replay_one_sample 0 SAMPLES 1
                         ARGS gradcheck --problems collision --no-sos --seed 5 --sample 3 --json)

@@ -20,3 +20,6 @@ sc_add_test(test_time_domain SOURCES test_time_domain.cc LIBS sc_formulation)
 sc_count_allocations(test_time_domain)
 sc_add_test(test_sphere_set SOURCES test_sphere_set.cc LIBS sc_formulation)
 sc_add_test(test_stage_jacobian SOURCES test_stage_jacobian.cc LIBS sc_formulation)
+sc_add_test(test_panda SOURCES test_panda.cc LIBS sc_formulation)
+# Sidecar-less defaults; the reach check solves with the default backend.
+sc_add_test(test_robot_defaults SOURCES test_robot_defaults.cc LIBS sc_formulation sc_solvers)

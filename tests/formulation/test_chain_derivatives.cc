@@ -201,6 +201,10 @@ TEST(SpatialChainProblem, CondensedDerivativesMatchFiniteDifferencesTestArm) {
   CheckCondensedDerivatives(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", 42);
 }
 
+TEST(SpatialChainProblem, CondensedDerivativesMatchFiniteDifferencesPanda) {
+  CheckCondensedDerivatives(std::string(SC_SOURCE_DIR) + "/data/robots/panda_mobile.urdf", 43);
+}
+
 TEST(SpatialChainProblem, StageDerivativesMatchFiniteDifferences) {
   std::mt19937 rng(43);
   const PoseSpace space;

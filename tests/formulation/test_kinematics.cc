@@ -115,6 +115,11 @@ TEST(Kinematics, TestArmMatchesKdl) {
   CompareWithKdl(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", "hand", 12);
 }
 
+TEST(Kinematics, PandaMatchesKdl) {
+  CompareWithKdl(std::string(SC_SOURCE_DIR) + "/data/robots/panda_mobile.urdf", "panda_hand_tcp",
+                 13);
+}
+
 // Key identity: rolling the spatial chain out with controls u from the measured state gives
 // the link poses of forward kinematics at the configuration after one step.
 void CheckRolloutIdentity(const std::string& path, int seed) {
@@ -158,6 +163,10 @@ TEST(SpatialChain, RolloutEqualsForwardKinematicsAfterOneStepDefaultRobot) {
 
 TEST(SpatialChain, RolloutEqualsForwardKinematicsAfterOneStepTestArm) {
   CheckRolloutIdentity(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", 22);
+}
+
+TEST(SpatialChain, RolloutEqualsForwardKinematicsAfterOneStepPanda) {
+  CheckRolloutIdentity(std::string(SC_SOURCE_DIR) + "/data/robots/panda_mobile.urdf", 23);
 }
 
 }  // namespace

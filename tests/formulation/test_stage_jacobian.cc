@@ -20,6 +20,7 @@ using testing::RelativeError;
 
 const std::string kGen3 = std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf";
 const std::string kTestArm = std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf";
+const std::string kPanda = std::string(SC_SOURCE_DIR) + "/data/robots/panda_mobile.urdf";
 
 ChainConfiguration RandomConfiguration(const RobotModel& robot, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
@@ -91,6 +92,8 @@ TEST(StageJacobian, FrameAndPointJacobiansMatchNumdiffTestArmWithPrismaticLift) 
   CheckStageJacobians(kTestArm, 6);
 }
 
+TEST(StageJacobian, FrameAndPointJacobiansMatchNumdiffPanda) { CheckStageJacobians(kPanda, 6); }
+
 TEST(StageJacobian, BadSizesThrow) {
   const RobotModel robot = LoadRobotModel(kGen3);
   std::vector<Eigen::Isometry3d> poses;
@@ -133,6 +136,7 @@ void CheckManipulability(const std::string& urdf, unsigned seed) {
 }
 
 TEST(Manipulability, GradientMatchesNumdiffGen3) { CheckManipulability(kGen3, 7); }
+TEST(Manipulability, GradientMatchesNumdiffPanda) { CheckManipulability(kPanda, 9); }
 TEST(Manipulability, GradientMatchesNumdiffTestArm) { CheckManipulability(kTestArm, 8); }
 
 // ∂J/∂q_i of the arm Jacobian itself, column by column.

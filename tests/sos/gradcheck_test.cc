@@ -17,6 +17,7 @@ namespace {
 
 const std::string kGen3 = std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf";
 const std::string kTestArm = std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf";
+const std::string kPanda = std::string(SC_SOURCE_DIR) + "/data/robots/panda_mobile.urdf";
 
 std::vector<CheckableModel> AllModels(const RobotModel& robot, const GradcheckOptions& o) {
   std::vector<CheckableModel> models;
@@ -79,6 +80,19 @@ TEST(Gradcheck, SidecarLessUrdfPassesWithSosForEveryShape) {
   const std::set<std::string> names = Names(r);
   EXPECT_TRUE(names.count("constraint/collision_alpha[sos-dsdp]"));
   EXPECT_TRUE(names.count("constraint/collision_vertices[sos-dsdp]"));
+}
+
+TEST(Gradcheck, PandaPassesEveryProblemSetAndForm) {
+  GradcheckOptions o;
+  o.samples = 4;
+  o.sos_samples = 1;
+  const RobotModel robot = LoadRobotModel(kPanda);
+  ASSERT_EQ(robot.num_stages(), 10);
+  const GradcheckReport r = RunGradcheck(AllModels(robot, o), o);
+  EXPECT_TRUE(r.pass) << Failures(r);
+  std::set<int> stages;
+  for (const auto& m : r.models) stages.insert(m.stage);
+  EXPECT_GE(*stages.rbegin(), 9);  // the checks reach the last of the 10 stages
 }
 
 // A constraint whose Jacobian has the wrong sign.
