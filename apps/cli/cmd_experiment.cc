@@ -98,6 +98,11 @@ void Setup(CLI::App& top) {
   cmd->add_option("--jobs", args->options.jobs, "episodes in parallel")->capture_default_str();
   cmd->add_option("--out", args->out, "folder for episodes.csv and table.md")->capture_default_str();
   cmd->add_option("--scenarios", args->options.scenario_dir, "scenario folder (default data/scenarios)");
+  cmd->add_option("--robot", args->options.robot,
+                  "URDF of the robot for every episode, started in its home posture (default: "
+                  "the scenarios' robot)");
+  cmd->add_option("--sidecar", args->options.robot_sidecar,
+                  "with --robot: sidecar YAML (default: <urdf>.sidecar.yaml if present; 'none')");
   cmd->add_option("--max-steps", args->options.max_steps, "per-episode step limit (testing)");
   cmd->add_flag("--json", args->json, "print the rows as JSON");
   cmd->callback([args] { Run(*args); });

@@ -101,7 +101,10 @@ std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
 
 // Every (controller, backend) runs the same episodes (same seeds): rows are paired.
 std::vector<Job> MakeJobs(const ExperimentOptions& o) {
-  const std::vector<Job> protocol = ProtocolJobs(o);
+  std::vector<Job> protocol = ProtocolJobs(o);
+  if (!o.robot.empty()) {
+    for (Job& j : protocol) SetScenarioRobot(&j.scenario, o.robot, o.robot_sidecar);
+  }
   std::vector<Job> jobs;
   for (const auto& controller : o.controllers) {
     for (const auto& backend : o.backends) {
@@ -132,6 +135,9 @@ bool ExperimentOptions::IsValid(std::string* why) const {
   if (protocol == "crossing" && people.empty()) return fail("crossing: no people counts");
   for (int k : people) {
     if (k < 0 || k > 1000) return fail("crossing: people must be in 0..1000, got " + std::to_string(k));
+  }
+  if (robot.empty() && !robot_sidecar.empty()) {
+    return fail("a robot sidecar ('" + robot_sidecar + "') needs a robot (--robot URDF)");
   }
   if (reps < 1) return fail("reps must be >= 1");
   if (jobs < 1) return fail("jobs must be >= 1");

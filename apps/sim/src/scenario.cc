@@ -796,6 +796,18 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source,
   return sc;
 }
 
+void SetScenarioRobot(Scenario* sc, const std::string& urdf, const std::string& sidecar,
+                      const std::string& tip) {
+  RobotLoadOptions options;
+  options.sidecar = sidecar;
+  options.tip = tip;
+  LoadRobotModel(urdf, options);  // throws naming the file
+  sc->robot_urdf = urdf;
+  sc->robot_sidecar = sidecar;
+  sc->robot_tip = tip;
+  sc->task.start_joints.resize(0);
+}
+
 namespace {
 // The forest cubes are the tail of `obstacles`: regenerating them with the present generator,
 // start and goal gives exactly that tail (same seed), so its size tells how many to drop before

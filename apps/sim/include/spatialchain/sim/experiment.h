@@ -22,6 +22,10 @@ struct ExperimentOptions {
   std::string scenario_dir;         // empty: data/scenarios
   std::vector<double> densities = {0.4, 0.7};  // forest only
   std::vector<int> people = {3, 5};            // crossing only
+  // Robot override (SetScenarioRobot): every episode runs this URDF, started in its home
+  // posture; empty: each scenario's own robot. robot_sidecar: "" beside the URDF, "none", PATH.
+  std::string robot;
+  std::string robot_sidecar;
   int max_steps = -1;               // per episode (< 0: the scenario's time limit)
   bool keep_step_logs = false;      // keep every episode's step log in the report (tests)
   bool IsValid(std::string* why) const;

@@ -62,6 +62,14 @@ void SetBaseStartGoal(Scenario* scenario, const Eigen::Vector3d& start_base,
 // no forest generator or `pair` is out of range.
 void SetForestEpisode(Scenario* scenario, double density, int pair);
 
+// Puts another robot into a scenario: `urdf` (a path), `sidecar` ("" = beside the URDF,
+// "none", or a path) and `tip` ("" = the default). The robot is loaded once here, so a bad file
+// throws std::invalid_argument naming it. The scenario's start joints belonged to its own robot:
+// the new one starts in its home posture (ChainConfiguration::Neutral, the sidecar's `home`).
+// The world and the task (start base, goal, targets, reference) stay.
+void SetScenarioRobot(Scenario* scenario, const std::string& urdf, const std::string& sidecar = "",
+                      const std::string& tip = "");
+
 // Regenerates the crossing people and cubes after a change of scenario->crossing (they are the
 // tail of the obstacles). Throws std::invalid_argument without a crossing generator.
 void RegenerateCrossing(Scenario* scenario);
