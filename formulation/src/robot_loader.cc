@@ -466,8 +466,8 @@ void DefaultRegionBox(bool base, Body* body) {
   const Eigen::Vector3d p1 = body->segment_start, p2 = body->segment_end;
   const double half = 0.5 * (p2 - p1).norm();
   const Eigen::Vector3d mid = 0.5 * (p1 + p2);
-  const Eigen::Vector3d d = half > 0 ? Eigen::Vector3d((p2 - p1) / (2 * half))
-                                     : Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d d =
+      half > 0 ? Eigen::Vector3d((p2 - p1) / (2 * half)) : Eigen::Vector3d::UnitX();
   double beyond = 0.0, across = 0.0;
   for (const auto& s : body->shapes) {
     const Eigen::AlignedBox3d local = s.shape.BoundingBox();
@@ -483,10 +483,10 @@ void DefaultRegionBox(bool base, Body* body) {
   const Eigen::Vector3d needed =
       Eigen::Vector3d(beyond, across, across).array() + kRegionBoxClearance;
   body->region_box = paper.cwiseMax(needed);
-  body->region_box_source = body->region_box == paper
-                                ? std::string(base ? "default (paper base box)"
-                                                   : "default (paper arm box)")
-                                : "default (shape extents + clearance)";
+  body->region_box_source =
+      body->region_box == paper
+          ? std::string(base ? "default (paper base box)" : "default (paper arm box)")
+          : "default (shape extents + clearance)";
 }
 
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source) {
@@ -564,7 +564,8 @@ ChainJoint MakeChainJoint(const urdf::Joint& joint, const Eigen::Isometry3d& ori
   return cj;
 }
 
-using LinkBodies = std::map<std::string, std::pair<int, Eigen::Isometry3d>>;  // link → (body, offset)
+using LinkBodies =
+    std::map<std::string, std::pair<int, Eigen::Isometry3d>>;  // link → (body, offset)
 
 // Walks root … tip, folding fixed joints into the current body; fills joints, bodies and tool.
 void BuildChain(const std::vector<urdf::LinkConstSharedPtr>& path, const std::string& source,
@@ -676,8 +677,8 @@ void ApplyRobotSettings(const Sidecar& sidecar, RobotModel* robot) {
     const ChainJoint& j = robot->joints[i];
     if (robot->home[i] < j.lower || robot->home[i] > j.upper) {
       Fail(from, "home[" + std::to_string(i) + "]: " + std::to_string(robot->home[i]) +
-                     " is outside the limits of " + j.name + " [" + std::to_string(j.lower) +
-                     ", " + std::to_string(j.upper) + "]");
+                     " is outside the limits of " + j.name + " [" + std::to_string(j.lower) + ", " +
+                     std::to_string(j.upper) + "]");
     }
   }
   robot->sources.home = from;
@@ -721,7 +722,8 @@ RobotModel ParseRobotModel(const std::string& urdf_xml, const std::string& sourc
   if (!robot.ignored_links.empty()) {
     std::string list;
     for (const auto& l : robot.ignored_links) list += (list.empty() ? "" : ", ") + l;
-    robot.warnings.push_back("links off the chosen chain behind moving joints are ignored: " + list);
+    robot.warnings.push_back("links off the chosen chain behind moving joints are ignored: " +
+                             list);
   }
   AttachShapes(*model, sidecar, &robot);
   if (robot.bodies[0].shapes.empty()) {

@@ -47,8 +47,8 @@ TEST(PandaScenario, ForestSeedReachesGoalWithoutContact) {
   EpisodeOptions o;
   o.record_steps = false;
   const EpisodeResult r = RunEpisode(sc, o);
-  EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_kind << " " << r.contact_body
-                          << " " << r.contact_obstacle << " at " << r.contact_time << " s";
+  EXPECT_FALSE(r.contact) << r.termination << " " << r.contact_kind << " " << r.contact_body << " "
+                          << r.contact_obstacle << " at " << r.contact_time << " s";
   EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
 }
 

@@ -44,9 +44,9 @@ void ExpectBoxesCoverShapes(const RobotModel& robot) {
     ASSERT_TRUE((box.array() > 0).all()) << body.name;
     const Eigen::Vector3d mid = 0.5 * (body.segment_start + body.segment_end);
     const double half = 0.5 * (body.segment_end - body.segment_start).norm();
-    const Eigen::Vector3d d = half > 0 ? Eigen::Vector3d(
-                                             (body.segment_end - body.segment_start) / (2 * half))
-                                       : Eigen::Vector3d::UnitX();
+    const Eigen::Vector3d d =
+        half > 0 ? Eigen::Vector3d((body.segment_end - body.segment_start) / (2 * half))
+                 : Eigen::Vector3d::UnitX();
     for (const auto& s : body.shapes) {
       const Eigen::AlignedBox3d local = s.shape.BoundingBox();
       for (int c = 0; c < 8; ++c) {
@@ -86,8 +86,7 @@ TEST(RobotDefaults, ShippedUrdfWithoutSidecarGetsDocumentedDefaults) {
   // With its sidecar, the sidecar's values are recorded as such.
   const RobotModel with = LoadRobotModel(kGen3);
   EXPECT_NE(with.sources.tip.find("gen3_mobile.sidecar.yaml"), std::string::npos);
-  EXPECT_NE(with.bodies[0].region_box_source.find("links.base_link.region_box"),
-            std::string::npos);
+  EXPECT_NE(with.bodies[0].region_box_source.find("links.base_link.region_box"), std::string::npos);
 }
 
 // A long base and a fat link: the paper boxes would not hold them, the defaults grow.
@@ -118,9 +117,8 @@ TEST(RobotDefaults, MissingLimitsAreErrorsNamingFileAndField) {
   const std::string head = R"(<robot name="r"><link name="b"><collision>
       <geometry><box size="0.4 0.4 0.2"/></geometry></collision></link>)";
   auto load = [&](const std::string& joint) {
-    return ErrorOf([&] {
-      ParseRobotModel(head + joint + R"(<link name="a"/></robot>)", "arm.urdf");
-    });
+    return ErrorOf(
+        [&] { ParseRobotModel(head + joint + R"(<link name="a"/></robot>)", "arm.urdf"); });
   };
   std::string e = load(R"(<joint name="elbow" type="revolute"><parent link="b"/>
       <child link="a"/><axis xyz="0 0 1"/></joint>)");
@@ -141,9 +139,8 @@ TEST(RobotDefaults, MissingLimitsAreErrorsNamingFileAndField) {
   e = ErrorOf([&] { ParseRobotModel(xml, "g.urdf", "", "home: [0, 0]\n", "g.sidecar.yaml"); });
   EXPECT_NE(e.find("g.sidecar.yaml"), std::string::npos) << e;
   EXPECT_NE(e.find("home: expected 6"), std::string::npos) << e;
-  e = ErrorOf([&] {
-    ParseRobotModel(xml, "g.urdf", "", "home: [0, 3, 0, 0, 0, 0]\n", "g.sidecar.yaml");
-  });
+  e = ErrorOf(
+      [&] { ParseRobotModel(xml, "g.urdf", "", "home: [0, 3, 0, 0, 0, 0]\n", "g.sidecar.yaml"); });
   EXPECT_NE(e.find("home[1]"), std::string::npos) << e;
   EXPECT_NE(e.find("joint_2"), std::string::npos) << e;
   // A base without any shape is usable but warned about.
