@@ -10,10 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "common/error_of.h"
-#include "spatialchain/sim/paths.h"
-#include "spatialchain/sim/scenario.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
+#include "spatialchain/sim/paths.h"
+#include "spatialchain/sim/scenario.h"
 
 namespace spatialchain {
 namespace {
@@ -35,8 +35,9 @@ bool SameBoxes(const std::vector<WorldBox>& a, const std::vector<WorldBox>& b) {
 }
 
 TEST(Scenario, ShippedFilesLoad) {
-  const std::vector<std::string> files = {"forest_d04",   "forest_d07", "forest_columns",
-                                          "multifaceted", "dynamic",    "demo_forest", "crossing"};
+  const std::vector<std::string> files = {"forest_d04",   "forest_d07",  "forest_columns",
+                                          "multifaceted", "dynamic",     "demo_forest",
+                                          "crossing",     "forest_panda"};
   int found = 0;
   for (const auto& entry : std::filesystem::directory_iterator(kScenarios)) {
     if (entry.path().extension() != ".yaml") continue;
@@ -48,7 +49,12 @@ TEST(Scenario, ShippedFilesLoad) {
     EXPECT_TRUE(std::filesystem::is_regular_file(sc.robot_urdf)) << sc.robot_urdf;
     EXPECT_FALSE(sc.obstacles.empty());
     EXPECT_GE(sc.task.reference.size(), 2u);
-    EXPECT_EQ(sc.task.start_joints.size(), 6);
+    // Start joints fit the scenario's robot, or are left to its home posture (forest_panda).
+    const RobotModel robot = LoadRobotModel(sc.robot_urdf);
+    if (sc.task.start_joints.size() > 0) {
+      EXPECT_EQ(sc.task.start_joints.size(), robot.num_joints());
+    }
+    EXPECT_TRUE(sc.task.start_joints.size() > 0 || robot.home.size() > 0);
   }
   EXPECT_EQ(found, static_cast<int>(files.size()));
   for (const std::string& f : files) {
