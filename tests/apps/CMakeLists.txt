@@ -77,3 +77,28 @@ if(TARGET spatialchain)
 endif()
 sc_add_test(test_neo SOURCES test_neo.cc LIBS sc_apps)
 sc_add_test(test_panda_forest SOURCES test_panda_forest.cc LIBS sc_apps)
+
+# Any arm on any base (issue 11): inspect shows the defaults of a sidecar-less URDF and the
+# sources of the second robot's settings; experiment --robot runs the protocol with it.
+if(TARGET spatialchain)
+  add_test(NAME cli_inspect_sidecar_less_defaults
+           COMMAND $<TARGET_FILE:spatialchain> inspect
+                   --robot ${PROJECT_SOURCE_DIR}/data/robots/gen3_mobile.urdf --sidecar none)
+  set_tests_properties(cli_inspect_sidecar_less_defaults PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "base.velocity_limits +0.5, 0.5, 1 +\\[default")
+  add_test(NAME cli_inspect_panda_sources
+           COMMAND $<TARGET_FILE:spatialchain> inspect --json
+                   --robot ${PROJECT_SOURCE_DIR}/data/robots/panda_mobile.urdf)
+  set_tests_properties(cli_inspect_panda_sources PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "\"source\": \"[^\"]*panda_mobile.sidecar.yaml\"")
+  add_test(NAME cli_experiment_robot_override
+           COMMAND $<TARGET_FILE:spatialchain> experiment --protocol forest --densities 0.7
+                   --reps 1 --max-steps 10 --json --out ${CMAKE_CURRENT_BINARY_DIR}/exp_robot
+                   --robot ${PROJECT_SOURCE_DIR}/data/robots/panda_mobile.urdf)
+  set_tests_properties(cli_experiment_robot_override PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "\"episodes\": 3")
+  add_test(NAME cli_experiment_sidecar_needs_robot
+           COMMAND $<TARGET_FILE:spatialchain> experiment --protocol forest --sidecar none)
+  set_tests_properties(cli_experiment_sidecar_needs_robot PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "needs a robot")
+endif()
