@@ -38,7 +38,8 @@
 //       bookcase_x: X                   # bookcase open face (bookcase centred on y = 0)
 //   task:
 //     kind: base_goal | tool_targets    # default: tool_targets with targets or multifaceted
-//     start: {base: [x, y, yaw], joints: [q1, ..., qn]}  # joints default: the neutral posture
+//     start: {base: [x, y, yaw], joints: [q1, ..., qn]}  # joints default: the robot's home
+//                                       # (sidecar `home`, else the neutral posture)
 //     goal: [x, y]                      # (required for base_goal)
 //     goal_tolerance: D                 # > 0
 //     reference: [[x, y, z], ...]       # rough path, >= 2 points ([x, y] means z = 0); default:
