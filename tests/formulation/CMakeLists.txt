@@ -21,3 +21,6 @@ sc_count_allocations(test_time_domain)
 sc_add_test(test_sphere_set SOURCES test_sphere_set.cc LIBS sc_formulation)
 sc_add_test(test_stage_jacobian SOURCES test_stage_jacobian.cc LIBS sc_formulation)
 sc_add_test(test_urdf_collision SOURCES test_urdf_collision.cc LIBS sc_formulation)
+sc_add_test(test_panda SOURCES test_panda.cc LIBS sc_formulation)
+# Sidecar-less defaults; the reach check solves with the default backend.
+sc_add_test(test_robot_defaults SOURCES test_robot_defaults.cc LIBS sc_formulation sc_solvers)
