@@ -7,7 +7,12 @@
 namespace spatialchain {
 namespace {
 
-std::int64_t Key(std::int64_t ix, std::int64_t iy) { return (ix << 32) ^ (iy & 0xffffffff); }
+// Cell key: ix in the high 32 bits, iy in the low ones (unsigned shift: a negative ix shifted
+// left is undefined behaviour before C++20).
+std::int64_t Key(std::int64_t ix, std::int64_t iy) {
+  return static_cast<std::int64_t>((static_cast<std::uint64_t>(ix) << 32) ^
+                                   (static_cast<std::uint64_t>(iy) & 0xffffffffu));
+}
 
 int Find(std::vector<int>* parent, int i) {
   while ((*parent)[i] != i) {

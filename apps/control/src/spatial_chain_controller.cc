@@ -400,7 +400,10 @@ void SpatialChainController::Impl::GuideBase(const Observation& obs, Eigen::Vect
   const Eigen::Vector2d base(obs.measured.x, obs.measured.y);
   const double lookahead = (*carrot - base).norm();
   const double res = g.resolution;
-  auto key = [](std::int64_t ix, std::int64_t iy) { return (ix << 32) ^ (iy & 0xffffffff); };
+  auto key = [](std::int64_t ix, std::int64_t iy) {  // unsigned shift: negative ix is no UB
+    return static_cast<std::int64_t>((static_cast<std::uint64_t>(ix) << 32) ^
+                                     (static_cast<std::uint64_t>(iy) & 0xffffffffu));
+  };
   for (int i = 0; i < obs.cloud.cols(); ++i) {
     const double z = obs.cloud(2, i);
     if (z > g.high_top) continue;
