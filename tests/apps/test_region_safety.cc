@@ -125,6 +125,7 @@ TEST_F(RegionSafety, RecoveryPushesALinkBackOutOfTheObstacleMargin) {
                   Eigen::Vector3d(1.2, half_width + gap + 0.2, 0.6)};
   ControllerSettings recover;
   recover.guide_distance = 0.0;  // no local guide: its detour would steer away from the wall too
+  recover.enforce_period = false;  // solves to convergence: the outcome must not depend on load
   ASSERT_GT(recover.recovery_fraction, 0.0);
   ControllerSettings hold = recover;
   hold.recovery_fraction = 0.0;
