@@ -6,6 +6,7 @@
 #include <limits>
 #include <string>
 
+#include "grid_dijkstra.h"
 #include "polyline.h"
 
 namespace spatialchain {
@@ -126,29 +127,15 @@ void Rasterise(const PointCloud& cloud, const Grid& g, const LocalGuideOptions& 
 void CostToGo(const Grid& g, int goal, int base, int prev_end, const LocalGuideOptions& o,
               LocalGuideWorkspace* ws) {
   int pending = prev_end >= 0 && prev_end != base ? 2 : 1;
-  ws->cost.assign(g.cells(), std::numeric_limits<double>::infinity());
-  ws->heap.clear();
-  ws->cost[goal] = 0.0;
-  ws->heap.emplace_back(0.0, goal);
-  const auto greater = std::greater<std::pair<double, int>>();
-  while (!ws->heap.empty()) {
-    std::pop_heap(ws->heap.begin(), ws->heap.end(), greater);
-    const auto [c, idx] = ws->heap.back();
-    ws->heap.pop_back();
-    if (c > ws->cost[idx]) continue;
-    if ((idx == base || idx == prev_end) && --pending == 0) break;
+  auto neighbours = [&](int idx, auto&& relax) {
     const double factor = 1.0 + o.blocked_cost * ws->blocked[idx] * ws->blocked[idx];
     for (int k = 0; k < 8; ++k) {
       const int next = g.Neighbour(idx, k);
-      if (next < 0) continue;
-      const double nc = c + (k < 4 ? 1.0 : std::sqrt(2.0)) * g.res * factor;
-      if (nc < ws->cost[next]) {
-        ws->cost[next] = nc;
-        ws->heap.emplace_back(nc, next);
-        std::push_heap(ws->heap.begin(), ws->heap.end(), greater);
-      }
+      if (next >= 0) relax(next, (k < 4 ? 1.0 : std::sqrt(2.0)) * g.res * factor);
     }
-  }
+  };
+  auto settled = [&](int idx) { return (idx == base || idx == prev_end) && --pending == 0; };
+  internal::GridDijkstra(goal, g.cells(), &ws->cost, &ws->heap, neighbours, settled);
 }
 
 // Down the cost-to-go from a cell to the goal, appending cell centres.

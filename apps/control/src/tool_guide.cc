@@ -7,6 +7,7 @@
 #include <functional>
 #include <limits>
 
+#include "grid_dijkstra.h"
 #include "polyline.h"
 
 namespace spatialchain {
@@ -118,28 +119,15 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
 // cell on its optimal path is settled by then, and every unsettled one is dearer than the
 // tool's. A move costs its length × (1 + blocked_cost · depth²) of the cell it leaves.
 void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuideWorkspace* ws) {
-  ws->cost.assign(static_cast<std::size_t>(g.cells()), std::numeric_limits<double>::infinity());
-  ws->heap.clear();
-  ws->cost[goal] = 0.0;
-  ws->heap.emplace_back(0.0, goal);
-  const auto greater = std::greater<std::pair<double, int>>();
-  while (!ws->heap.empty()) {
-    std::pop_heap(ws->heap.begin(), ws->heap.end(), greater);
-    const auto [c, idx] = ws->heap.back();
-    ws->heap.pop_back();
-    if (c > ws->cost[idx]) continue;
-    if (idx == tool) break;
+  auto neighbours = [&](int idx, auto&& relax) {
     const double t = ws->blocked[static_cast<std::size_t>(idx)];
     const double f = 1.0 + blocked_cost * t * t;
     g.ForNeighbours(idx, [&](int next, int length2) {
-      const double nc = c + std::sqrt(static_cast<double>(length2)) * g.res * f;
-      if (nc < ws->cost[next]) {
-        ws->cost[next] = nc;
-        ws->heap.emplace_back(nc, next);
-        std::push_heap(ws->heap.begin(), ws->heap.end(), greater);
-      }
+      relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
     });
-  }
+  };
+  internal::GridDijkstra(goal, static_cast<std::size_t>(g.cells()), &ws->cost, &ws->heap,
+                         neighbours, [&](int idx) { return idx == tool; });
 }
 
 // ws->path: the tool, then down the cost-to-go to the goal cell (which is the goal itself).
