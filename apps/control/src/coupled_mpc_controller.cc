@@ -206,8 +206,8 @@ double CoupledMpcController::last_max_slack() const { return impl_->max_slack; }
 void CoupledMpcController::DoReset(const Task& task, const ChainConfiguration& start) {
   Impl& m = *impl_;
   m.kinematics.Update(TimeDomainState(start));
-  m.tracker = ReferenceTracker(task, task.base_task() ? Eigen::Vector3d(start.x, start.y, 0.0)
-                                                      : m.kinematics.tool().translation());
+  m.tracker =
+      ReferenceTracker(task, MpcTrackedPoint(task, start, m.kinematics.tool().translation()));
   m.SetUpTask(task, start);
   m.horizon.Reset();
   m.problem.reset();
@@ -230,13 +230,9 @@ ControlCommand CoupledMpcController::DoStep(const Observation& obs) {
   const auto t2 = Clock::now();
   cmd.timing.regions_us = Us(t1, t2);
 
-  const Eigen::Vector3d tracked = task().base_task()
-                                      ? Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0)
-                                      : m.kinematics.tool().translation();
-  m.task.references =
-      MpcHorizonReferences(&m.tracker, task(), obs.stage, tracked, m.task.dts, m.options.reference);
-  if (m.task.references[1].base) cmd.carrot = m.task.references[1].base->head<2>();
-  if (m.task.references[1].tool) cmd.tool_carrot = m.task.references[1].tool->translation();
+  SetMpcReferences(&m.tracker, task(), obs.stage,
+                   MpcTrackedPoint(task(), obs.measured, m.kinematics.tool().translation()),
+                   m.options.reference, &m.task, &cmd);
   m.problem = std::make_unique<StagewiseProblem>(BuildTimeDomainProblem(m.robot, s0, m.task));
   const auto t3 = Clock::now();
   cmd.timing.setup_us = Us(t2, t3);

@@ -49,4 +49,19 @@ std::vector<TimeDomainReference> MpcHorizonReferences(ReferenceTracker* tracker,
   return refs;
 }
 
+Eigen::Vector3d MpcTrackedPoint(const Task& task, const ChainConfiguration& measured,
+                                const Eigen::Vector3d& tool) {
+  return task.base_task() ? Eigen::Vector3d(measured.x, measured.y, 0.0) : tool;
+}
+
+void SetMpcReferences(ReferenceTracker* tracker, const Task& task, int stage,
+                      const Eigen::Vector3d& tracked_point, const MpcReferenceOptions& options,
+                      TimeDomainTask* time_task, ControlCommand* cmd) {
+  time_task->references =
+      MpcHorizonReferences(tracker, task, stage, tracked_point, time_task->dts, options);
+  const TimeDomainReference& next = time_task->references[1];
+  if (next.base) cmd->carrot = next.base->head<2>();
+  if (next.tool) cmd->tool_carrot = next.tool->translation();
+}
+
 }  // namespace spatialchain

@@ -161,8 +161,8 @@ void SlqMpcController::DoReset(const Task& task, const ChainConfiguration& start
   TaskBox(task, m.kinematics.tool().translation(), m.options.esdf_margin, m.options.esdf_z_min,
           m.options.esdf_z_max, &eo.lower, &eo.upper);
   m.esdf.emplace(eo);
-  m.tracker = ReferenceTracker(task, task.base_task() ? Eigen::Vector3d(start.x, start.y, 0.0)
-                                                      : m.kinematics.tool().translation());
+  m.tracker =
+      ReferenceTracker(task, MpcTrackedPoint(task, start, m.kinematics.tool().translation()));
   m.SetUpTask(task, start);
   m.horizon.Reset();
   m.problem.reset();
@@ -181,13 +181,9 @@ ControlCommand SlqMpcController::DoStep(const Observation& obs) {
 
   const Eigen::VectorXd s0 = TimeDomainState(obs.measured);
   m.min_clearance = m.MinClearance(s0);  // also leaves the kinematics at s0
-  const Eigen::Vector3d tracked = task().base_task()
-                                      ? Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0)
-                                      : m.kinematics.tool().translation();
-  m.task.references =
-      MpcHorizonReferences(&m.tracker, task(), obs.stage, tracked, m.task.dts, m.options.reference);
-  if (m.task.references[1].base) cmd.carrot = m.task.references[1].base->head<2>();
-  if (m.task.references[1].tool) cmd.tool_carrot = m.task.references[1].tool->translation();
+  SetMpcReferences(&m.tracker, task(), obs.stage,
+                   MpcTrackedPoint(task(), obs.measured, m.kinematics.tool().translation()),
+                   m.options.reference, &m.task, &cmd);
   m.problem = std::make_unique<StagewiseProblem>(BuildTimeDomainProblem(m.robot, s0, m.task));
   const auto t2 = Clock::now();
   cmd.timing.setup_us = Us(t1, t2);

@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "spatialchain/control/controller.h"
 #include "spatialchain/control/reference_tracker.h"
 #include "spatialchain/control/task.h"
 #include "spatialchain/formulation/time_domain_problem.h"
@@ -29,5 +30,15 @@ std::vector<TimeDomainReference> MpcHorizonReferences(ReferenceTracker* tracker,
                                                       const Eigen::Vector3d& tracked_point,
                                                       const std::vector<double>& dts,
                                                       const MpcReferenceOptions& options);
+
+// The point an MPC tracks: the base (xy, z = 0) in base tasks, else the tool position `tool`.
+Eigen::Vector3d MpcTrackedPoint(const Task& task, const ChainConfiguration& measured,
+                                const Eigen::Vector3d& tool);
+
+// This tick's references into `time_task->references` (MpcHorizonReferences over its dts) and
+// knot 1's base / tool point as the command's carrot diagnostics.
+void SetMpcReferences(ReferenceTracker* tracker, const Task& task, int stage,
+                      const Eigen::Vector3d& tracked_point, const MpcReferenceOptions& options,
+                      TimeDomainTask* time_task, ControlCommand* cmd);
 
 }  // namespace spatialchain
