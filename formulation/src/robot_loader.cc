@@ -15,6 +15,8 @@
 
 #include "spatialchain/formulation/pose.h"
 
+#include "urdf_pose.h"
+
 namespace spatialchain {
 namespace {
 
@@ -36,14 +38,7 @@ class CapturingHandler final : public console_bridge::OutputHandler {
   std::string messages_;
 };
 
-Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  double x, y, z, w;
-  p.rotation.getQuaternion(x, y, z, w);
-  T.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
+using internal::ToIsometry;
 
 bool IsMoving(const urdf::Joint& j) { return j.type != urdf::Joint::FIXED; }
 

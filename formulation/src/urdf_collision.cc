@@ -15,6 +15,8 @@
 
 #include "spatialchain/formulation/kinematics.h"
 
+#include "urdf_pose.h"
+
 namespace spatialchain {
 
 struct PieceGeometry {
@@ -23,14 +25,7 @@ struct PieceGeometry {
 
 namespace {
 
-Eigen::Isometry3d ToIsometry(const urdf::Pose& p) {
-  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
-  double x, y, z, w;
-  p.rotation.getQuaternion(x, y, z, w);
-  T.linear() = Eigen::Quaterniond(w, x, y, z).normalized().toRotationMatrix();
-  T.translation() = Eigen::Vector3d(p.position.x, p.position.y, p.position.z);
-  return T;
-}
+using internal::ToIsometry;
 
 fcl::Transform3d ToFcl(const Eigen::Isometry3d& T) {
   fcl::Transform3d out = fcl::Transform3d::Identity();
