@@ -69,7 +69,8 @@ void ObstacleTracker::Cluster(const PointCloud& cloud, const Eigen::Vector3d& or
   const double c = options_.cell;
   cell_label_.clear();
   parent_.clear();
-  std::vector<std::int64_t> point_cell(static_cast<std::size_t>(cloud.cols()));
+  point_cell_.resize(static_cast<std::size_t>(cloud.cols()));
+  std::vector<std::int64_t>& point_cell = point_cell_;
   for (int i = 0; i < cloud.cols(); ++i) {
     const auto ix = static_cast<std::int64_t>(std::floor(cloud(0, i) / c));
     const auto iy = static_cast<std::int64_t>(std::floor(cloud(1, i) / c));
@@ -89,7 +90,8 @@ void ObstacleTracker::Cluster(const PointCloud& cloud, const Eigen::Vector3d& or
       }
     }
   }
-  std::unordered_map<int, int> index;  // root label → obstacle
+  std::unordered_map<int, int>& index = root_obstacle_;  // root label → obstacle
+  index.clear();
   current_.clear();
   const double inf = std::numeric_limits<double>::infinity();
   for (int i = 0; i < cloud.cols(); ++i) {

@@ -56,6 +56,8 @@ class ObstacleTracker {
   // Scratch of the clustering (kept across ticks).
   std::unordered_map<std::int64_t, int> cell_label_;
   std::vector<int> parent_;
+  std::vector<std::int64_t> point_cell_;
+  std::unordered_map<int, int> root_obstacle_;
 };
 
 }  // namespace spatialchain
