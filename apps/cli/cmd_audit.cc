@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "set_option.h"
 #include "spatialchain/sim/audit.h"
 
 namespace spatialchain::cli {
@@ -20,6 +21,7 @@ struct AuditArgs {
   int seed = -1;
   int pair = -1;
   double density = 0.0;
+  std::vector<std::string> set;
 };
 
 nlohmann::json Num(double v) {
@@ -62,7 +64,7 @@ void Run(const AuditArgs& a) {
   try {
     std::optional<unsigned> seed;
     if (a.seed >= 0) seed = static_cast<unsigned>(a.seed);
-    Scenario sc = LoadScenario(a.scenario, seed);
+    Scenario sc = LoadScenario(a.scenario, seed, ScenarioOverridesOf(a.set));
     if (a.pair != -1 || a.density > 0.0) SetForestEpisode(&sc, a.density, a.pair);
     r = AuditScenarioLog(sc, a.steps);
   } catch (const std::invalid_argument& e) {
@@ -84,6 +86,7 @@ void Setup(CLI::App& top) {
                   "steps.csv of `simulate --out`, or a CSV with columns t, x, y, yaw, q1..qn first")
       ->required();
   cmd->add_flag("--json", args->json, "JSON: {contacts, min_clearance, checked_intervals}");
+  AddSetOption(cmd, &args->set);
   cmd->add_option("--seed", args->seed, "as for simulate: replaces every generator seed");
   cmd->add_option("--pair", args->pair, "as for simulate: forest start-goal pair 0-2");
   cmd->add_option("--density", args->density, "as for simulate: forest cubes per m^2")

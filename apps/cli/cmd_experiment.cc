@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "command.h"
+#include "set_option.h"
 #include "spatialchain/report/report.h"
 #include "spatialchain/sim/experiment.h"
 
@@ -22,6 +23,7 @@ struct ExperimentArgs {
   std::string controllers = "spatial-chain";
   std::string out = "out/experiment";
   bool json = false;
+  std::vector<std::string> set;
 };
 
 nlohmann::json Num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
@@ -33,6 +35,7 @@ void Run(ExperimentArgs a) {
   a.options.controllers.clear();
   std::stringstream cs(a.controllers);
   for (std::string id; std::getline(cs, id, ',');) a.options.controllers.push_back(id);
+  a.options.overrides = ScenarioOverridesOf(a.set);
   std::string why;
   if (!a.options.IsValid(&why)) throw UsageError(why);
   const ExperimentReport report = RunExperiment(a.options, [&](int done, int total) {
@@ -105,6 +108,7 @@ void Setup(CLI::App& top) {
                   "with --robot: sidecar YAML (default: <urdf>.sidecar.yaml if present; 'none')");
   cmd->add_option("--max-steps", args->options.max_steps, "per-episode step limit (testing)");
   cmd->add_flag("--json", args->json, "print the rows as JSON");
+  AddSetOption(cmd, &args->set);
   cmd->callback([args] { Run(*args); });
 }
 

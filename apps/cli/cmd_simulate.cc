@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command.h"
+#include "set_option.h"
 #include "spatialchain/sim/episode.h"
 #include "spatialchain/solvers/solver.h"
 
@@ -20,6 +21,7 @@ struct SimulateArgs {
   int max_steps = -1;
   int pair = -1;
   double density = 0.0;
+  std::vector<std::string> set;
 };
 
 void Run(const SimulateArgs& a) {
@@ -27,7 +29,7 @@ void Run(const SimulateArgs& a) {
   if (a.seed >= 0) seed = static_cast<unsigned>(a.seed);
   Scenario sc;
   try {
-    sc = LoadScenario(a.scenario, seed);
+    sc = LoadScenario(a.scenario, seed, ScenarioOverridesOf(a.set));
     if (a.pair != -1 || a.density > 0.0) SetForestEpisode(&sc, a.density, a.pair);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
@@ -66,6 +68,7 @@ void Setup(CLI::App& top) {
                   "forest scenarios: cubes per m^2 (replaces world.forest.density)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_option("--max-steps", args->max_steps, "stop after this many control periods");
+  AddSetOption(cmd, &args->set);
   cmd->callback([args] { Run(*args); });
 }
 

@@ -41,6 +41,20 @@ if(TARGET spatialchain)
                    --scenario ${PROJECT_SOURCE_DIR}/data/scenarios/demo_forest.yaml --pair 1)
   set_tests_properties(cli_simulate_pair_without_forest_message PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "no world\\.forest generator")
+  # --set changes scenario keys; the scenario's own validation names a wrong key and the override.
+  add_test(NAME cli_simulate_set_overrides
+           COMMAND $<TARGET_FILE:spatialchain> simulate
+                   --scenario ${PROJECT_SOURCE_DIR}/data/scenarios/forest_d04.yaml --max-steps 3
+                   --set controller.collision_form=faces --set controller.id=neo)
+  set_tests_properties(cli_simulate_set_overrides PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "with neo \\(alddp\\): step limit")
+  add_test(NAME cli_simulate_set_unknown_key
+           COMMAND $<TARGET_FILE:spatialchain> simulate
+                   --scenario ${PROJECT_SOURCE_DIR}/data/scenarios/forest_d04.yaml
+                   --set controller.colision=faces)
+  set_tests_properties(cli_simulate_set_unknown_key PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION
+                       "controller\\.colision: unknown key.*with overrides controller\\.colision=faces")
 endif()
 sc_add_test(test_harness SOURCES test_harness.cc LIBS sc_apps)
 sc_add_test(test_moving_obstacles SOURCES test_moving_obstacles.cc LIBS sc_apps)

@@ -484,6 +484,55 @@ TEST(Scenario, SeedOverrideReplacesEverySeed) {
       mf9.task.targets[1].tool_pose.translation()));
 }
 
+TEST(Scenario, OverridesChangeKeysBeforeValidation) {
+  const std::string file = kScenarios + "forest_d04.yaml";
+  const Scenario base = LoadScenario(file);
+  const Scenario changed =
+      LoadScenario(file, {}, {{"controller.collision_form", "faces"},
+                              {"controller.guide_distance", "0"},
+                              {"world.forest.density", "0.2"},
+                              {"simulation.delay_steps", "2"}});
+  EXPECT_EQ(changed.controller.collision_form, CollisionForm::kFaces);
+  EXPECT_EQ(changed.controller.guide_distance, 0.0);
+  EXPECT_EQ(changed.forest->density, 0.2);
+  EXPECT_EQ(changed.simulation.delay_steps, 2);
+  EXPECT_LT(changed.obstacles.size(), base.obstacles.size());
+  EXPECT_NE(base.controller.collision_form, CollisionForm::kFaces);
+  // Later overrides win; a missing section is created.
+  const Scenario twice = ParseScenario("task: {goal: [3, 0]}\n", "case.yaml", {},
+                                       {{"controller.dt", "0.2"}, {"controller.dt", "0.05"}});
+  EXPECT_EQ(twice.controller.dt, 0.05);
+  const Scenario mf = LoadScenario(kScenarios + "multifaceted.yaml", {},
+                                   {{"controller.region_method", "box"}});
+  EXPECT_EQ(mf.controller.region_method, RegionMethod::kBox);
+}
+
+TEST(Scenario, BadOverridesNameTheKey) {
+  const std::string file = kScenarios + "forest_d04.yaml";
+  auto error = [&](const std::string& key, const std::string& value) {
+    return ErrorOf([&] { LoadScenario(file, {}, {{key, value}}); });
+  };
+  std::string e = error("controller.colision_form", "faces");
+  EXPECT_NE(e.find("colision_form"), std::string::npos) << e;
+  EXPECT_NE(e.find("with overrides controller.colision_form=faces"), std::string::npos) << e;
+  e = error("controller.collision_form", "sometimes");
+  EXPECT_NE(e.find("controller.collision_form"), std::string::npos) << e;
+  e = error("controller.dt", "[1, 2");
+  EXPECT_NE(e.find("override controller.dt=[1, 2: YAML syntax error"), std::string::npos) << e;
+  e = error("name.x", "1");
+  EXPECT_NE(e.find("name is 'forest_d04'"), std::string::npos) << e;
+  e = error("controller..dt", "1");
+  EXPECT_NE(e.find("empty part"), std::string::npos) << e;
+  e = error("world.forest.size.5", "3");
+  EXPECT_NE(e.find("'5' is not an index of a list of 2"), std::string::npos) << e;
+  EXPECT_EQ(LoadScenario(file, {}, {{"world.forest.size.1", "8"}}).forest->size.y(), 8.0);
+  EXPECT_NE(ErrorOf([] { ParseScenarioOverride("controller.dt"); }).find("expected KEY=VALUE"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf([] { ParseScenarioOverride("=3"); }).find("expected KEY=VALUE"),
+            std::string::npos);
+  EXPECT_EQ(ParseScenarioOverride("a.b=c=d").value, "c=d");
+}
+
 TEST(Scenario, SetBaseStartGoalRegeneratesTheForest) {
   Scenario sc = ParseScenario(R"(
 world:

@@ -45,7 +45,7 @@ std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
           j.row.rep = rep;
           // Every (density, pair, rep) has its own forest.
           j.row.seed = static_cast<unsigned>(o.seed_base + 10000 * d + 1000 * p + rep);
-          j.scenario = LoadScenario(file, j.row.seed);
+          j.scenario = LoadScenario(file, j.row.seed, o.overrides);
           SetForestEpisode(&j.scenario, density, static_cast<int>(p));
           jobs.push_back(std::move(j));
         }
@@ -62,7 +62,7 @@ std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
         j.row.density = o.people[k];
         j.row.rep = rep;
         j.row.seed = static_cast<unsigned>(o.seed_base + 10000 * k + rep);
-        j.scenario = LoadScenario(ScenarioFile(o, "crossing.yaml"), j.row.seed);
+        j.scenario = LoadScenario(ScenarioFile(o, "crossing.yaml"), j.row.seed, o.overrides);
         if (!j.scenario.crossing) throw std::invalid_argument("crossing.yaml has no world.crossing");
         j.scenario.crossing->people = o.people[k];
         RegenerateCrossing(&j.scenario);
@@ -79,7 +79,7 @@ std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
         j.row.pair = static_cast<int>(p);
         j.row.rep = rep;
         j.row.seed = static_cast<unsigned>(o.seed_base + 1000 * p + rep);
-        j.scenario = LoadScenario(ScenarioFile(o, "forest_columns.yaml"), j.row.seed);
+        j.scenario = LoadScenario(ScenarioFile(o, "forest_columns.yaml"), j.row.seed, o.overrides);
         SetForestEpisode(&j.scenario, 0.0, static_cast<int>(p));
         j.row.density = j.scenario.forest->density;
         jobs.push_back(std::move(j));
@@ -93,7 +93,7 @@ std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
     j.row.protocol = o.protocol;
     j.row.rep = rep;
     j.row.seed = static_cast<unsigned>(o.seed_base + rep);
-    j.scenario = LoadScenario(file, j.row.seed);
+    j.scenario = LoadScenario(file, j.row.seed, o.overrides);
     jobs.push_back(std::move(j));
   }
   return jobs;

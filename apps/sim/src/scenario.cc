@@ -742,18 +742,81 @@ void ParseSimulation(const Reader& r, const YAML::Node& n, SimulationSettings* s
   if (n["seed"]) s->seed = r.Seed(n["seed"], p + ".seed");
 }
 
-}  // namespace
-
-Scenario ParseScenario(const std::string& yaml, const std::string& source,
-                       std::optional<unsigned> seed_override) {
-  const Reader r(source);
-  YAML::Node root;
-  try {
-    root = YAML::Load(yaml);
-  } catch (const YAML::ParserException& e) {
-    throw std::invalid_argument(source + ": YAML syntax error: " + e.msg + " (line " +
-                                std::to_string(e.mark.line + 1) + ")");
+std::vector<std::string> SplitKey(const std::string& key, const std::string& where) {
+  std::vector<std::string> parts;
+  std::size_t begin = 0;
+  while (true) {
+    const std::size_t dot = key.find('.', begin);
+    parts.push_back(key.substr(begin, dot == std::string::npos ? std::string::npos : dot - begin));
+    if (parts.back().empty()) throw std::invalid_argument(where + ": empty part in the key path");
+    if (dot == std::string::npos) return parts;
+    begin = dot + 1;
   }
+}
+
+// A list index in a key path: digits only, below the list's size.
+std::size_t ListIndex(const YAML::Node& list, const std::string& part, const std::string& where) {
+  const bool digits = part.find_first_not_of("0123456789") == std::string::npos;
+  const std::size_t i = digits && part.size() < 9 ? std::stoul(part) : list.size();
+  if (i >= list.size()) {
+    throw std::invalid_argument(where + ": '" + part + "' is not an index of a list of " +
+                                std::to_string(list.size()));
+  }
+  return i;
+}
+
+// Sets root[key path] = value. yaml-cpp nodes are references: `reset` moves the cursor, plain
+// assignment would overwrite the node it points at.
+void ApplyOverride(YAML::Node* root, const ScenarioOverride& o, const std::string& source) {
+  const std::string where = source + ": override " + o.key + "=" + o.value;
+  YAML::Node value;
+  try {
+    value = YAML::Load(o.value);
+  } catch (const YAML::ParserException& e) {
+    throw std::invalid_argument(where + ": YAML syntax error in the value: " + e.msg);
+  }
+  const std::vector<std::string> parts = SplitKey(o.key, where);
+  YAML::Node cursor;
+  cursor.reset(*root);
+  std::string path;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string& part = parts[i];
+    const bool last = i + 1 == parts.size();
+    if (cursor.IsSequence()) {
+      const std::size_t index = ListIndex(cursor, part, where);
+      if (last) {
+        cursor[index] = value;
+        return;
+      }
+      YAML::Node next = cursor[index];
+      cursor.reset(next);
+    } else if (cursor.IsMap() || cursor.IsNull()) {
+      if (last) {
+        cursor[part] = value;
+        return;
+      }
+      if (!cursor[part] || cursor[part].IsNull()) cursor[part] = YAML::Node(YAML::NodeType::Map);
+      YAML::Node next = cursor[part];
+      cursor.reset(next);
+    } else {
+      throw std::invalid_argument(where + ": " + path + " is " + Describe(cursor) +
+                                  ", not a mapping or a list");
+    }
+    path = Child(path, part);
+  }
+}
+
+std::string DescribeOverrides(const ScenarioOverrides& overrides) {
+  std::string text;
+  for (const ScenarioOverride& o : overrides) {
+    text += (text.empty() ? "" : ", ") + o.key + "=" + o.value;
+  }
+  return text;
+}
+
+Scenario ParseScenarioTree(const YAML::Node& root, const std::string& source,
+                           std::optional<unsigned> seed_override) {
+  const Reader r(source);
   if (!root.IsMap()) r.Fail(root, "", "expected a mapping at the top level, got " + Describe(root));
   r.Keys(root, "", {"name", "robot", "world", "task", "perception", "controller", "simulation"});
 
@@ -802,6 +865,38 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source,
     throw std::invalid_argument(source + ": world." + e.what());
   }
   return sc;
+}
+
+}  // namespace
+
+ScenarioOverride ParseScenarioOverride(const std::string& text) {
+  const std::size_t eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw std::invalid_argument(
+        "--set: expected KEY=VALUE (e.g. controller.collision_form=faces), got '" + text + "'");
+  }
+  return {text.substr(0, eq), text.substr(eq + 1)};
+}
+
+Scenario ParseScenario(const std::string& yaml, const std::string& source,
+                       std::optional<unsigned> seed_override, const ScenarioOverrides& overrides) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(yaml);
+  } catch (const YAML::ParserException& e) {
+    throw std::invalid_argument(source + ": YAML syntax error: " + e.msg + " (line " +
+                                std::to_string(e.mark.line + 1) + ")");
+  }
+  if (overrides.empty()) return ParseScenarioTree(root, source, seed_override);
+  if (root.IsNull()) root = YAML::Node(YAML::NodeType::Map);
+  for (const ScenarioOverride& o : overrides) ApplyOverride(&root, o, source);
+  try {
+    return ParseScenarioTree(root, source, seed_override);
+  } catch (const std::invalid_argument& e) {
+    // Line numbers of overridden values point into the override text, not the file.
+    throw std::invalid_argument(std::string(e.what()) + " [with overrides " +
+                                DescribeOverrides(overrides) + "]");
+  }
 }
 
 void SetScenarioRobot(Scenario* sc, const std::string& urdf, const std::string& sidecar,
@@ -875,12 +970,13 @@ void SetForestEpisode(Scenario* sc, double density, int pair) {
   SetBaseStartGoal(sc, Eigen::Vector3d(start.x(), start.y(), std::atan2(d.y(), d.x())), goal);
 }
 
-Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override) {
+Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override,
+                      const ScenarioOverrides& overrides) {
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open the scenario file");
   std::stringstream text;
   text << in.rdbuf();
-  return ParseScenario(text.str(), path, seed_override);
+  return ParseScenario(text.str(), path, seed_override, overrides);
 }
 
 void RegenerateCrossing(Scenario* sc) {

@@ -26,6 +26,9 @@ struct ExperimentOptions {
   // posture; empty: each scenario's own robot. robot_sidecar: "" beside the URDF, "none", PATH.
   std::string robot;
   std::string robot_sidecar;
+  // Scenario key-path overrides (--set), applied to every scenario file as it is read, before the
+  // protocol's own per-episode changes (forest density and start-goal pair, crossing people).
+  ScenarioOverrides overrides;
   int max_steps = -1;               // per episode (< 0: the scenario's time limit)
   bool keep_step_logs = false;      // keep every episode's step log in the report (tests)
   bool IsValid(std::string* why) const;

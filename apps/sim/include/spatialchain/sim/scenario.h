@@ -20,13 +20,13 @@ namespace spatialchain {
 struct SimulationSettings {
   int substeps = 5;  // min. ground-truth samples per period of pairs that could touch (≥ 5)
   double command_noise = 0.0;  // std of additive Gaussian noise on each command [unit/s]
-  int delay_steps = 0;       // commands applied this many periods late
+  int delay_steps = 0;         // commands applied this many periods late
   unsigned seed = 1;
 };
 
 struct Scenario {
   std::string name;
-  std::string source;  // file it came from
+  std::string source;      // file it came from
   std::string robot_urdf;  // resolved path
   std::string robot_sidecar;
   std::string robot_tip;
@@ -41,13 +41,30 @@ struct Scenario {
   SimulationSettings simulation;
 };
 
+// One change to a scenario file before it is read: `key` is a dotted path into the YAML tree
+// ("controller.collision_form", "world.forest.density", "task.targets.0.position"; numbers index
+// lists), `value` YAML text ("alpha", "0.7", "[1, 2, 0.5]", "{enabled: false}"). Missing maps on
+// the path are created; the result is validated like the file itself.
+struct ScenarioOverride {
+  std::string key;
+  std::string value;
+};
+using ScenarioOverrides = std::vector<ScenarioOverride>;
+
+// "KEY=VALUE" → override (the command line's --set). Throws std::invalid_argument without '='
+// or with an empty key.
+ScenarioOverride ParseScenarioOverride(const std::string& text);
+
 // Reads and validates a scenario (unknown keys and bad values → std::invalid_argument naming the
 // file and the field). Relative robot paths resolve against the scenario file's folder, then
 // against data/. Generators run here with their seeds: `seed_override` (when set) replaces every
-// generator and simulation seed, so that repetitions differ only by seed.
-Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override = {});
+// generator and simulation seed, so that repetitions differ only by seed. `overrides` apply in
+// order before validation; an error caused by one names it.
+Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override = {},
+                      const ScenarioOverrides& overrides = {});
 Scenario ParseScenario(const std::string& yaml, const std::string& source,
-                       std::optional<unsigned> seed_override = {});
+                       std::optional<unsigned> seed_override = {},
+                       const ScenarioOverrides& overrides = {});
 
 // Moves a base_goal scenario to another start–goal pair (e.g. one of ForestStartGoalPairs()):
 // sets start base and goal, resets the reference to the straight segment start → goal and
@@ -58,8 +75,8 @@ void SetBaseStartGoal(Scenario* scenario, const Eigen::Vector3d& start_base,
 
 // One episode of the forest protocol from a forest scenario: the density (when > 0) replaces the
 // generator's, the start–goal pair `pair` of ForestStartGoalPairs() replaces the task's (base
-// facing the goal; −1 keeps the task's), explicit obstacles stay. Throws std::invalid_argument when the scenario has
-// no forest generator or `pair` is out of range.
+// facing the goal; −1 keeps the task's), explicit obstacles stay. Throws std::invalid_argument when
+// the scenario has no forest generator or `pair` is out of range.
 void SetForestEpisode(Scenario* scenario, double density, int pair);
 
 // Puts another robot into a scenario: `urdf` (a path), `sidecar` ("" = beside the URDF,
