@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "common/error_of.h"
+#include "common/finite_differences.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
 #include "spatialchain/sim/audit.h"
@@ -266,18 +267,26 @@ TEST(GroundTruth, SpeedBoundBoundsEveryPointOfTheLink) {
     b.yaw = a.yaw + 2 * u(rng);
     const Motion m = LinearMotion(a, 0.0, b, 1.0);
     const double bound = truth.SpeedBound("link_2", m);
-    const double t = 0.5 + 0.4 * u(rng), h = 1e-6;
-    ChainConfiguration c0, c1;
-    m.at(t - h, &c0);
-    m.at(t + h, &c1);
-    std::vector<Eigen::Isometry3d> p0, p1;
-    ForwardKinematics(robot, c0, &p0, nullptr);
-    ForwardKinematics(robot, c1, &p1, nullptr);
+    const double t = 0.5 + 0.4 * u(rng);
+    // The eight corners of link_2 at time t, stacked; their velocities by the checker.
+    const auto corners = [&](const Eigen::VectorXd& time) {
+      ChainConfiguration c;
+      m.at(time[0], &c);
+      std::vector<Eigen::Isometry3d> poses;
+      ForwardKinematics(robot, c, &poses, nullptr);
+      Eigen::VectorXd points(24);
+      for (int corner = 0; corner < 8; ++corner) {
+        const Eigen::Vector3d local((corner & 1 ? 0.03 : -0.03), (corner & 2 ? 0.03 : -0.03),
+                                    (corner & 4 ? 0.4 : 0.0));
+        points.segment<3>(3 * corner) = poses[2] * local;
+      }
+      return points;
+    };
+    const Eigen::MatrixXd velocity =
+        testing_util::EuclideanDifferences(corners, Eigen::VectorXd::Constant(1, t)).Central();
     for (int corner = 0; corner < 8; ++corner) {
-      const Eigen::Vector3d local((corner & 1 ? 0.03 : -0.03), (corner & 2 ? 0.03 : -0.03),
-                                  (corner & 4 ? 0.4 : 0.0));
-      const double speed = (p1[2] * local - p0[2] * local).norm() / (2 * h);
-      EXPECT_LE(speed, bound * (1 + 1e-6)) << "trial " << trial;
+      EXPECT_LE(velocity.col(0).segment(3 * corner, 3).norm(), bound * (1 + 1e-6))
+          << "trial " << trial;
     }
   }
 }

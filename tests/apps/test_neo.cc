@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/finite_differences.h"
 #include "spatialchain/control/neo_controller.h"
 #include "spatialchain/control/velocity_dampers.h"
 #include "spatialchain/formulation/closest_point.h"
@@ -94,22 +95,28 @@ TEST(NeoDampers, RowsAreMinusTheDistanceRateByFiniteDifferences) {
     dampers.Build(poses, tree);
     Eigen::VectorXd u(n);
     for (int k = 0; k < n; ++k) u[k] = U(rng, -1, 1);
-    const double h = 1e-6;
-    std::vector<Eigen::Isometry3d> plus, minus;
-    ForwardKinematics(robot, StepConfiguration(robot, c, u, h), &plus, nullptr);
-    ForwardKinematics(robot, StepConfiguration(robot, c, u, -h), &minus, nullptr);
+    // d(t): every row's distance after moving along u for time t; −ḋ(0) by the checker.
+    const auto distances = [&](const Eigen::VectorXd& t) {
+      std::vector<Eigen::Isometry3d> moved;
+      ForwardKinematics(robot, StepConfiguration(robot, c, u, t[0]), &moved, nullptr);
+      Eigen::VectorXd d(dampers.rows());
+      for (int r = 0; r < dampers.rows(); ++r) {
+        const DamperRow& row = dampers.info()[r];
+        d[r] = DistanceToShape(dampers.shape(row.shape), moved[dampers.shape_body(row.shape)],
+                               row.point_xyz)
+                   .distance;
+      }
+      return d;
+    };
+    const Eigen::MatrixXd rate = -(dampers.A().topRows(dampers.rows()) * u);  // ḋ = −A u
+    EXPECT_TRUE(testing_util::MatchesDifferences(rate, distances, Eigen::VectorXd::Zero(1),
+                                                 1e-5, false, "d'"))
+        << "trial " << trial;
     for (int r = 0; r < dampers.rows(); ++r) {
       const DamperRow& row = dampers.info()[r];
-      const PlacedShape& shape = dampers.shape(row.shape);
       const int b = dampers.shape_body(row.shape);
       EXPECT_LT(row.distance, 0.3);
       EXPECT_NEAR(dampers.b()[r], (row.distance - 0.05) / 0.25, 1e-12);
-      const double rate = (DistanceToShape(shape, plus[b], row.point_xyz).distance -
-                           DistanceToShape(shape, minus[b], row.point_xyz).distance) /
-                          (2 * h);
-      const double lhs = dampers.A().row(r).dot(u);
-      EXPECT_NEAR(lhs, -rate, 1e-5 * std::max(1.0, std::abs(rate)))
-          << "row " << r << " shape " << row.shape << " d " << row.distance;
       Eigen::MatrixXd Jp(3, n);
       StagePointJacobian(robot, poses, b, row.closest, Jp);
       EXPECT_LT((dampers.A().row(r) - row.normal.transpose() * Jp).cwiseAbs().maxCoeff(), 1e-9);

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "common/finite_differences.h"
 #include "spatialchain/control/rrt_controller.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
@@ -89,29 +90,35 @@ TEST(RrtIk, ToolJacobianMatchesCentralDifferences) {
   const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
   const RobotModel robot = Robot(sc);
   std::mt19937 rng(3);
-  const double h = 1e-6;
+  const int n = robot.num_stages();
+  // The tool pose as a function of the coordinates (x, y, yaw, q), in PoseSpace coordinates.
+  const auto tool_pose = [&](const ChainConfiguration& c0, const Eigen::VectorXd& coordinates,
+                             Eigen::VectorXd* pose) {
+    ChainConfiguration s = c0;
+    s.x = coordinates[0];
+    s.y = coordinates[1];
+    s.yaw = coordinates[2];
+    s.q = coordinates.tail(n - 3);
+    Eigen::Isometry3d tool;
+    std::vector<Eigen::Isometry3d> bodies;
+    ForwardKinematics(robot, s, &bodies, &tool);
+    pose->resize(7);
+    *pose << tool.translation(), Eigen::Quaterniond(tool.linear()).coeffs();
+  };
   for (int trial = 0; trial < 50; ++trial) {
     const ChainConfiguration c = RandomConfig(robot, {-2, -2}, {2, 2}, &rng);
-    const Eigen::MatrixXd J = ToolJacobian(robot, c);
-    for (int k = 0; k < robot.num_stages(); ++k) {
-      auto shifted = [&](double d) {
-        ChainConfiguration s = c;
-        if (k == 0) s.x += d;
-        if (k == 1) s.y += d;
-        if (k == 2) s.yaw += d;
-        if (k >= 3) s.q[k - 3] += d;
-        Eigen::Isometry3d tool;
-        std::vector<Eigen::Isometry3d> bodies;
-        ForwardKinematics(robot, s, &bodies, &tool);
-        return tool;
-      };
-      const Eigen::Isometry3d a = shifted(h), b = shifted(-h);
-      const Eigen::Vector3d dp = (a.translation() - b.translation()) / (2 * h);
-      const Eigen::AngleAxisd rot(a.linear() * b.linear().transpose());
-      const Eigen::Vector3d dw = rot.angle() * rot.axis() / (2 * h);
-      EXPECT_LT((J.block<3, 1>(0, k) - dp).norm(), 1e-6) << "position column " << k;
-      EXPECT_LT((J.block<3, 1>(3, k) - dw).norm(), 1e-6) << "rotation column " << k;
-    }
+    Eigen::MatrixXd J = ToolJacobian(robot, c);
+    Eigen::VectorXd coordinates(n), pose;
+    coordinates << c.x, c.y, c.yaw, c.q;
+    tool_pose(c, coordinates, &pose);
+    // PoseSpace's rotation tangent is in tool axes; ToolJacobian's angular rows are world.
+    const Eigen::Matrix3d R = Eigen::Quaterniond(pose.tail<4>()).toRotationMatrix();
+    J.bottomRows(3) = R.transpose() * J.bottomRows(3);
+    const FiniteDifferences fd = NumDiff(
+        EuclideanSpace(n), PoseSpaceInstance().get(), coordinates, 7,
+        [&](const Eigen::VectorXd& x, Eigen::VectorXd* v) { tool_pose(c, x, v); }, 1e-6);
+    EXPECT_TRUE(testing_util::Matches(CompareJacobian(J, fd, testing_util::Tolerance(1e-6))))
+        << "trial " << trial;
   }
 }
 

@@ -352,8 +352,15 @@ ExampleProblem MixedSpaces() {
   const Eigen::VectorXd x0 = Vec({0.0, 0.0});
   int nu_total = 0;
   for (const auto& f : dyn) nu_total += f->nu();
-  Eigen::VectorXd u_star(nu_total);
-  u_star << 0.4, -0.2, 0.5, 0.2, 0.1, -0.4, 0.6, 0.3, 0.2, -0.3, 0.4, 0.5, -0.2;
+  // One value per control: the universal joint's two were missing (a release build does not
+  // check a comma initializer's length) and read uninitialised memory, in practice the zeros of
+  // a fresh process, which they now are.
+  const Eigen::VectorXd u_star =
+      Vec({0.4, -0.2, 0.5, 0.2, 0.1, -0.4, 0.6, 0.3, 0.2, -0.3, 0.4, 0.5, -0.2, 0.0, 0.0});
+  if (u_star.size() != nu_total) {
+    throw std::logic_error("MixedSpaces: expected " + std::to_string(nu_total) +
+                           " target controls, got " + std::to_string(u_star.size()));
+  }
   const auto xs0 = RolloutModels(dyn, x0, Eigen::VectorXd::Zero(nu_total));
   const auto xs1 = RolloutModels(dyn, x0, u_star);
 

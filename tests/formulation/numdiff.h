@@ -10,31 +10,14 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "common/finite_differences.h"
 #include "spatialchain/ocp/numdiff_check.h"
 
 namespace spatialchain::testing {
 
-// Options with the given relative tolerance (the rest as the library's defaults).
-inline NumDiffOptions Tolerance(double tol) {
-  NumDiffOptions o;
-  o.tolerance = tol;
-  return o;
-}
+using testing_util::Matches;
+using testing_util::Tolerance;
 
-// Passes when every entry is within the tolerance and, unless allowed, no entry needed the kink
-// exemption (smooth models must match everywhere).
-inline ::testing::AssertionResult Matches(const JacobianCheck& c, bool allow_kinks = false) {
-  if (!c.pass) {
-    return ::testing::AssertionFailure()
-           << "worst entry " << c.worst << ": relative error " << c.max_rel_error;
-  }
-  if (!allow_kinks && c.kinks > 0) {
-    return ::testing::AssertionFailure() << c.kinks << " entries only match at a kink";
-  }
-  return ::testing::AssertionSuccess();
-}
-
-// Random unit quaternion; every fourth one has w ≈ 0 (rotations near π), the hard case.
 // max |a − b| relative to max(1, max |b|): the checker's row measure for a plain comparison.
 inline double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   NumDiffOptions o;
@@ -42,6 +25,7 @@ inline double RelativeError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) 
   return CompareMatrices(a, b, o).max_rel_error;
 }
 
+// Random unit quaternion; every fourth one has w ≈ 0 (rotations near π), the hard case.
 inline Eigen::Quaterniond RandomQuaternion(std::mt19937& rng, int index) {
   std::normal_distribution<double> n(0.0, 1.0);
   Eigen::Vector4d v(n(rng), n(rng), n(rng), n(rng));

@@ -37,12 +37,11 @@ ChainConfiguration RandomConfiguration(const RobotModel& robot, std::mt19937& rn
   return c;
 }
 
-// [dp; dθ (frame axes)] from pose a to pose b.
-Eigen::Matrix<double, 6, 1> PoseDifference(const Eigen::Isometry3d& a, const Eigen::Isometry3d& b) {
-  const Eigen::AngleAxisd r(a.linear().transpose() * b.linear());
-  Eigen::Matrix<double, 6, 1> d;
-  d << b.translation() - a.translation(), r.angle() * r.axis();
-  return d;
+// Pose coordinates [p; qx qy qz qw] (the PoseSpace's, whose tangent is [dp; dθ frame axes]).
+Eigen::VectorXd PoseCoordinates(const Eigen::Isometry3d& pose) {
+  Eigen::VectorXd x(7);
+  x << pose.translation(), Eigen::Quaterniond(pose.linear()).coeffs();
+  return x;
 }
 
 // A frame on `body` (a random offset from its body frame) after stage velocities u for time t.
@@ -68,18 +67,22 @@ void CheckStageJacobians(const std::string& urdf, unsigned seed) {
       offset.linear() = testing::RandomQuaternion(rng, trial + b).toRotationMatrix();
       offset.translation() = 0.3 * Eigen::Vector3d(u(rng), u(rng), u(rng));
       const Eigen::Isometry3d frame = poses[b] * offset;
-      Eigen::MatrixXd J(6, n), Jp(3, n), numeric(6, n);
+      Eigen::MatrixXd J(6, n), Jp(3, n);
       StageFrameJacobian(robot, poses, b, frame, J);
       StagePointJacobian(robot, poses, b, frame.translation(), Jp);
-      for (int k = 0; k < n; ++k) {
-        const Eigen::VectorXd e = Eigen::VectorXd::Unit(n, k);
-        const auto plus = PoseDifference(frame, FrameAfter(robot, c, b, offset, e, h));
-        const auto minus = PoseDifference(frame, FrameAfter(robot, c, b, offset, e, -h));
-        numeric.col(k) = (plus - minus) / (2 * h);
-      }
-      EXPECT_LT(RelativeError(J, numeric), 1e-6) << "body " << b << " trial " << trial << "\n"
-                                                 << J << "\nvs\n"
-                                                 << numeric;
+      // Column k: the frame's velocity under unit stage velocity k, by the checker's central
+      // differences in the pose tangent of the stage velocities' time integral (at 0).
+      const EuclideanSpace velocities(n);
+      const FiniteDifferences fd = NumDiff(
+          velocities, PoseSpaceInstance().get(), Eigen::VectorXd::Zero(n), 7,
+          [&](const Eigen::VectorXd& v, Eigen::VectorXd* x) {
+            *x = PoseCoordinates(FrameAfter(robot, c, b, offset, v, 1.0));
+          },
+          h);
+      EXPECT_TRUE(testing::Matches(CompareJacobian(J, fd, testing::Tolerance(1e-6))))
+          << "body " << b << " trial " << trial << "\n"
+          << J << "\nvs\n"
+          << fd.Central();
       EXPECT_LT(RelativeError(Jp, J.topRows(3)), 1e-12);
       // Columns of the joints beyond the body are zero.
       for (int i = b; i < robot.num_joints(); ++i) EXPECT_EQ(J.col(3 + i).norm(), 0.0);
@@ -108,7 +111,6 @@ TEST(StageJacobian, BadSizesThrow) {
 void CheckManipulability(const std::string& urdf, unsigned seed) {
   const RobotModel robot = LoadRobotModel(urdf);
   std::mt19937 rng(seed);
-  const double h = 1e-6;
   int nonzero = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const ChainConfiguration c = RandomConfiguration(robot, rng);
@@ -121,15 +123,13 @@ void CheckManipulability(const std::string& urdf, unsigned seed) {
     const double det =
         J.cols() >= 6 ? (J * J.transpose()).determinant() : (J.transpose() * J).determinant();
     EXPECT_NEAR(m, std::sqrt(std::max(det, 0.0)), 1e-9);
-    Eigen::VectorXd numeric(robot.num_joints());
-    for (int i = 0; i < robot.num_joints(); ++i) {
-      ChainConfiguration p = c, q = c;
-      p.q[i] += h;
-      q.q[i] -= h;
-      numeric[i] = (Manipulability(robot, p) - Manipulability(robot, q)) / (2 * h);
-    }
-    EXPECT_LT(RelativeError(g, numeric), 1e-6)
-        << "trial " << trial << ": " << g.transpose() << " vs " << numeric.transpose();
+    const auto manipulability = [&](const Eigen::VectorXd& q) {
+      ChainConfiguration p = c;
+      p.q = q;
+      return Eigen::VectorXd::Constant(1, Manipulability(robot, p));
+    };
+    EXPECT_TRUE(testing_util::MatchesDifferences(g.transpose(), manipulability, c.q, 1e-6))
+        << "trial " << trial << ": " << g.transpose();
     nonzero += g.norm() > 1e-3;
   }
   EXPECT_GT(nonzero, 150);  // the test is not vacuous

@@ -47,18 +47,10 @@ Eigen::VectorXd RandomState(std::mt19937& rng, int nq) {
   return s;
 }
 
-// Central differences of f over a vector argument.
-Eigen::MatrixXd NumDiff(const std::function<Eigen::VectorXd(const Eigen::VectorXd&)>& f,
-                        const Eigen::VectorXd& x, double h = 1e-6) {
-  const Eigen::VectorXd f0 = f(x);
-  Eigen::MatrixXd J(f0.size(), x.size());
-  for (int i = 0; i < x.size(); ++i) {
-    Eigen::VectorXd xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    J.col(i) = (f(xp) - f(xm)) / (2 * h);
-  }
-  return J;
+// Central differences of f over a vector argument (the library's checker).
+Eigen::MatrixXd NumDiff(const testing_util::VectorFunction& f, const Eigen::VectorXd& x,
+                        double h = 1e-6) {
+  return testing_util::EuclideanDifferences(f, x, h).Central();
 }
 
 TEST(BaseArmPropagation, JacobiansMatchFiniteDifferences) {

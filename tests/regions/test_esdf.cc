@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/finite_differences.h"
 #include "spatialchain/regions/esdf.h"
 
 namespace spatialchain {
@@ -73,7 +74,6 @@ TEST(Esdf, GradientMatchesFiniteDifferencesInsideCells) {
   esdf.Update(RandomCloud(rng, 40, Eigen::Vector3d(-1, -1, 0.2), Eigen::Vector3d(1, 1, 1.2)),
               Eigen::Vector3d::Zero());
   std::uniform_real_distribution<double> u(0.0, 1.0);
-  const double h = 1e-6;
   int checked = 0;
   for (int i = 0; i < 2000; ++i) {
     const Eigen::Vector3d p = o.lower + Eigen::Vector3d::Constant(0.1) +
@@ -84,14 +84,11 @@ TEST(Esdf, GradientMatchesFiniteDifferencesInsideCells) {
     if (((f.array() - f.array().round()).abs() < 1e-4).any()) continue;
     Eigen::Vector3d g;
     esdf.Distance(p, &g);
-    Eigen::Vector3d fd;
-    for (int a = 0; a < 3; ++a) {
-      Eigen::Vector3d pp = p, pm = p;
-      pp[a] += h;
-      pm[a] -= h;
-      fd[a] = (esdf.Distance(pp) - esdf.Distance(pm)) / (2 * h);
-    }
-    EXPECT_LT((g - fd).norm(), 1e-5) << p.transpose();
+    const auto distance = [&](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd::Constant(1, esdf.Distance(Eigen::Vector3d(x)));
+    };
+    EXPECT_TRUE(testing_util::MatchesDifferences(g.transpose(), distance, p, 1e-5))
+        << p.transpose();
     ++checked;
   }
   EXPECT_GT(checked, 1500);

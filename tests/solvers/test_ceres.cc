@@ -12,6 +12,7 @@
 
 #include "ceres_residuals.h"
 #include "common/example_problems.h"
+#include "common/finite_differences.h"
 #include "common/mpc_examples.h"
 #include "spatialchain/solvers/solver.h"
 
@@ -316,23 +317,15 @@ TEST_P(LeastSquaresForm, JacobianMatchesFiniteDifferences) {
     Eigen::VectorXd res(rows);
     Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(rows, n);
     ASSERT_TRUE(ls.Evaluate(u.data(), lambda, rho, res.data(), jac.data()));
-    const Eigen::VectorXd shifted =
-        ls.data().constraints + lambda / rho;  // penalty rows kink where this is 0
-    const double h = 1e-6;
-    Eigen::VectorXd rp(rows), rm(rows);
-    for (int j = 0; j < n; ++j) {
-      Eigen::VectorXd up = u, um = u;
-      up[j] += h;
-      um[j] -= h;
-      ASSERT_TRUE(ls.Evaluate(up.data(), lambda, rho, rp.data(), nullptr));
-      ASSERT_TRUE(ls.Evaluate(um.data(), lambda, rho, rm.data(), nullptr));
-      const Eigen::VectorXd fd = (rp - rm) / (2 * h);
-      for (int i = 0; i < rows; ++i) {
-        if (i >= ls.num_cost_rows() && std::abs(shifted[i - ls.num_cost_rows()]) < 1e-4) continue;
-        EXPECT_NEAR(jac(i, j), fd[i], 1e-5 * (1.0 + std::abs(fd[i])))
-            << "row " << i << " col " << j << " trial " << trial;
-      }
-    }
+    // The penalty rows kink where constraint + λ/ρ = 0: the checker tells those apart.
+    const auto residuals = [&](const Eigen::VectorXd& v) {
+      Eigen::VectorXd r(rows);
+      EXPECT_TRUE(ls.Evaluate(v.data(), lambda, rho, r.data(), nullptr));
+      return r;
+    };
+    EXPECT_TRUE(testing_util::MatchesDifferences(jac, residuals, u,
+                                                 testing_util::EntryTolerance(1e-5), true))
+        << "trial " << trial;
   }
 }
 

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "common/example_problems.h"
+#include "common/finite_differences.h"
 #include "ipopt_transcription.h"
 #include "spatialchain/solvers/solver.h"
 
@@ -312,59 +313,45 @@ Eigen::MatrixXd DenseHessian(NlpTranscription* nlp, const Eigen::VectorXd& z, do
   return h;
 }
 
-double Lagrangian(NlpTranscription* nlp, const Eigen::VectorXd& z, double sigma,
-                  const Eigen::VectorXd& lambda) {
-  double f = 0.0;
-  Eigen::VectorXd g(nlp->m());
-  EXPECT_TRUE(nlp->Objective(z.data(), &f));
-  EXPECT_TRUE(nlp->Constraints(z.data(), g.data()));
-  return sigma * f + lambda.dot(g);
-}
-
-// Gradient, Jacobian (values and structure) and the finite-difference Hessian against
-// finite differences of the values alone.
+// Gradient and Jacobian (values and structure) against the checker's differences of the values;
+// the finite-difference Hessian against differences of the Lagrangian's gradient.
 void CheckDerivatives(NlpTranscription* nlp, const Eigen::VectorXd& z, std::mt19937* rng) {
   const int n = nlp->n(), m = nlp->m();
   Eigen::VectorXd grad(n);
   ASSERT_TRUE(nlp->Gradient(z.data(), grad.data()));
   const Eigen::MatrixXd jac = DenseJacobian(nlp, z);
-  const double h = 1e-6;
-  Eigen::VectorXd gp(m), gm(m);
-  for (int j = 0; j < n; ++j) {
-    Eigen::VectorXd zp = z, zm = z;
-    zp[j] += h;
-    zm[j] -= h;
-    double fp = 0, fm = 0;
-    ASSERT_TRUE(nlp->Objective(zp.data(), &fp));
-    ASSERT_TRUE(nlp->Objective(zm.data(), &fm));
-    EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-5 * (1.0 + std::abs(grad[j]))) << "grad " << j;
-    ASSERT_TRUE(nlp->Constraints(zp.data(), gp.data()));
-    ASSERT_TRUE(nlp->Constraints(zm.data(), gm.data()));
-    const Eigen::VectorXd fd = (gp - gm) / (2 * h);
-    for (int i = 0; i < m; ++i) {
-      // Entries outside the structure have value 0 in `jac`: this also checks the sparsity.
-      EXPECT_NEAR(jac(i, j), fd[i], 1e-5 * (1.0 + std::abs(fd[i]))) << "jac " << i << "," << j;
-    }
-  }
+  const auto objective = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd f(1);
+    EXPECT_TRUE(nlp->Objective(v.data(), f.data()));
+    return f;
+  };
+  const auto constraints = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd g(m);
+    EXPECT_TRUE(nlp->Constraints(v.data(), g.data()));
+    return g;
+  };
+  using testing_util::EntryTolerance;
+  EXPECT_TRUE(testing_util::MatchesDifferences(grad.transpose(), objective, z, EntryTolerance(1e-5),
+                                               false, "grad"));
+  // Entries outside the structure are 0 in `jac`: this also checks the sparsity.
+  EXPECT_TRUE(testing_util::MatchesDifferences(jac, constraints, z, EntryTolerance(1e-5), false,
+                                               "jac"));
   if (nlp->hessian_mode() != HessianMode::kFiniteDifference) return;
   std::normal_distribution<double> nd(0.0, 1.0);
   Eigen::VectorXd lambda(m);
   for (int i = 0; i < m; ++i) lambda[i] = nd(*rng);
   const double sigma = 0.7;
   const Eigen::MatrixXd hess = DenseHessian(nlp, z, sigma, lambda);
-  const double e = 1e-4;
-  for (int i = 0; i < n; ++i) {
-    for (int j = 0; j <= i; ++j) {
-      auto at = [&](double si, double sj) {
-        Eigen::VectorXd zz = z;
-        zz[i] += si * e;
-        zz[j] += sj * e;
-        return Lagrangian(nlp, zz, sigma, lambda);
-      };
-      const double fd = (at(1, 1) - at(1, -1) - at(-1, 1) + at(-1, -1)) / (4 * e * e);
-      EXPECT_NEAR(hess(i, j), fd, 2e-4 * (1.0 + std::abs(fd))) << "hess " << i << "," << j;
-    }
-  }
+  // The Lagrangian's gradient σ∇f + Jᵀλ from the (checked) first derivatives.
+  const auto lagrangian_gradient = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd g(n);
+    EXPECT_TRUE(nlp->Gradient(v.data(), g.data()));
+    return Eigen::VectorXd(sigma * g + DenseJacobian(nlp, v).transpose() * lambda);
+  };
+  NumDiffOptions hessian_options = EntryTolerance(2e-4);
+  hessian_options.step = 1e-5;
+  EXPECT_TRUE(testing_util::MatchesDifferences(hess, lagrangian_gradient, z, hessian_options,
+                                               false, "hess"));
 }
 
 Eigen::VectorXd RandomControls(const StagewiseProblem& p, std::mt19937* rng) {

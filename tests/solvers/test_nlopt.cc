@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "common/example_problems.h"
+#include "common/finite_differences.h"
 #include "nlopt_problem.h"
 #include "spatialchain/solvers/solver.h"
 
@@ -192,27 +193,24 @@ TEST_P(ScaledCallbacks, GradientsMatchFiniteDifferences) {
   EXPECT_GT(scale.maxCoeff() / scale.minCoeff(), 1.5);  // a non-trivial scaling is tested
   internal::ScaledCondensedProblem sp(p, scale);
   const Eigen::VectorXd y = u.cwiseProduct(scale);
-  Eigen::VectorXd grad(n), c(m), cp(m), cm(m);
+  Eigen::VectorXd grad(n), c(m), cp(m);
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> jac(m, n);
   const double f = internal::ScaledCondensedProblem::Objective(n, y.data(), grad.data(), &sp);
   internal::ScaledCondensedProblem::Constraints(m, c.data(), n, y.data(), jac.data(), &sp);
   ProblemData data = CreateProblemData(p);
   EXPECT_NEAR(f, Evaluate(p, u, &data, false), 1e-12 * (1.0 + std::abs(f)));
-  const double h = 1e-6;
-  for (int j = 0; j < n; ++j) {
-    Eigen::VectorXd yp = y, ym = y;
-    yp[j] += h;
-    ym[j] -= h;
-    const double fp = internal::ScaledCondensedProblem::Objective(n, yp.data(), nullptr, &sp);
-    internal::ScaledCondensedProblem::Constraints(m, cp.data(), n, yp.data(), nullptr, &sp);
-    const double fm = internal::ScaledCondensedProblem::Objective(n, ym.data(), nullptr, &sp);
-    internal::ScaledCondensedProblem::Constraints(m, cm.data(), n, ym.data(), nullptr, &sp);
-    EXPECT_NEAR(grad[j], (fp - fm) / (2 * h), 1e-5 * (1.0 + std::abs(grad[j]))) << j;
-    for (int i = 0; i < m; ++i) {
-      EXPECT_NEAR(jac(i, j), (cp[i] - cm[i]) / (2 * h), 1e-5 * (1.0 + std::abs(jac(i, j))))
-          << i << "," << j;
-    }
-  }
+  const auto objective = [&](const Eigen::VectorXd& v) {
+    return Eigen::VectorXd::Constant(
+        1, internal::ScaledCondensedProblem::Objective(n, v.data(), nullptr, &sp));
+  };
+  const auto constraints = [&](const Eigen::VectorXd& v) {
+    internal::ScaledCondensedProblem::Constraints(m, cp.data(), n, v.data(), nullptr, &sp);
+    return Eigen::VectorXd(cp);
+  };
+  EXPECT_TRUE(testing_util::MatchesDifferences(grad.transpose(), objective, y,
+                                               testing_util::EntryTolerance(1e-5), false, "grad"));
+  EXPECT_TRUE(testing_util::MatchesDifferences(jac, constraints, y,
+                                               testing_util::EntryTolerance(1e-5), false, "jac"));
   // Re-asking at the same point does not re-evaluate.
   const int evaluations = sp.evaluations();
   internal::ScaledCondensedProblem::Objective(n, y.data(), grad.data(), &sp);
