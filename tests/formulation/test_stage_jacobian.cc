@@ -146,17 +146,22 @@ TEST(Manipulability, ArmJacobianDerivativesMatchNumdiff) {
     std::mt19937 rng(9);
     for (int trial = 0; trial < 30; ++trial) {
       const ChainConfiguration c = RandomConfiguration(robot, rng);
-      Eigen::MatrixXd J, Jp, Jm;
+      Eigen::MatrixXd J;
       std::vector<Eigen::MatrixXd> H;
       ArmJacobian(robot, c, &J, &H);
+      // Column i: ∂J/∂q_i flattened, against the checker's differences of q → J(q) flattened.
+      Eigen::MatrixXd dJ(J.size(), robot.num_joints());
       for (int i = 0; i < robot.num_joints(); ++i) {
-        ChainConfiguration p = c, q = c;
-        p.q[i] += 1e-6;
-        q.q[i] -= 1e-6;
-        ArmJacobian(robot, p, &Jp);
-        ArmJacobian(robot, q, &Jm);
-        EXPECT_LT(RelativeError(H[i], (Jp - Jm) / 2e-6), 1e-6) << urdf << " joint " << i;
+        dJ.col(i) = Eigen::Map<const Eigen::VectorXd>(H[i].data(), H[i].size());
       }
+      const auto jacobian = [&](const Eigen::VectorXd& q) {
+        ChainConfiguration p = c;
+        p.q = q;
+        Eigen::MatrixXd Jq;
+        ArmJacobian(robot, p, &Jq);
+        return Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(Jq.data(), Jq.size()));
+      };
+      EXPECT_TRUE(testing_util::MatchesDifferences(dJ, jacobian, c.q, 1e-6)) << urdf;
       // The arm Jacobian is the stage Jacobian's arm block at the tool point (world ω).
       std::vector<Eigen::Isometry3d> poses;
       Eigen::Isometry3d tool;

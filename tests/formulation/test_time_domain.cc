@@ -256,10 +256,18 @@ TEST(RelaxedBarrier, ContinuousWithFiniteDifferenceDerivatives) {
   for (int i = 0; i < 200; ++i) {
     const double h = u(rng);
     if (std::abs(h - b.delta) < 1e-5) continue;
-    const double e = 1e-7;
-    EXPECT_NEAR(b.Derivative(h), (b.Value(h + e) - b.Value(h - e)) / (2 * e), 1e-6);
-    EXPECT_NEAR(b.SecondDerivative(h), (b.Derivative(h + e) - b.Derivative(h - e)) / (2 * e),
-                1e-4 * b.SecondDerivative(h));
+    const Eigen::VectorXd at = Eigen::VectorXd::Constant(1, h);
+    const auto value = [&](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd::Constant(1, b.Value(x[0]));
+    };
+    const auto slope = [&](const Eigen::VectorXd& x) {
+      return Eigen::VectorXd::Constant(1, b.Derivative(x[0]));
+    };
+    EXPECT_TRUE(testing_util::MatchesDifferences(Eigen::MatrixXd::Constant(1, 1, b.Derivative(h)),
+                                                 value, at, 1e-6));
+    EXPECT_TRUE(testing_util::MatchesDifferences(
+        Eigen::MatrixXd::Constant(1, 1, b.SecondDerivative(h)), slope, at,
+        testing_util::EntryTolerance(1e-4)));
   }
   // C² at δ: both branches agree in value, slope and curvature.
   for (const double e : {1e-9}) {
