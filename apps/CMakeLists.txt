@@ -11,6 +11,12 @@ add_subdirectory(compare)
 add_subdirectory(cli)
 # Report pages (spatialchain report) and the replay writer: reads files only.
 add_subdirectory(report)
+# Python bindings (`import spatialchain`, apps/python): pybind11 and Python 3 with NumPy are
+# required while the option is on.
+option(SPATIALCHAIN_BUILD_PYTHON "Build the Python module (pybind11) and its tests" ON)
+if(SPATIALCHAIN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # Everything above, for tests and benchmarks that use the whole closed loop.
 add_library(sc_apps INTERFACE)

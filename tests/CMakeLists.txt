@@ -31,7 +31,7 @@ function(sc_count_allocations target)
   endif()
 endfunction()
 
-foreach(dir common formulation solvers sos regions apps control report)
+foreach(dir common formulation solvers sos regions apps control report python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST SC_SKIP_DIRS)
     add_subdirectory(${dir})
   endif()
