@@ -121,8 +121,16 @@ SolveResult RunSolve(const Solver& solver, const ProblemHandle& h, const py::dic
   } else {
     guess = h.initial_guess;
   }
-  py::gil_scoped_release release;
-  return solver.Solve(*problem, guess, o, has_warm ? &warm : nullptr);
+  SolveResult result;
+  {
+    py::gil_scoped_release release;
+    result = solver.Solve(*problem, guess, o, has_warm ? &warm : nullptr);
+  }
+  // Bad input is an exception in Python (the C++ API reports it as a status).
+  if (result.status == SolveStatus::kInvalidInput) {
+    throw std::invalid_argument(solver.id() + ": " + result.message);
+  }
+  return result;
 }
 
 SolverPtr Make(const std::string& id) { return SolverPtr(MakeSolver(id)); }
@@ -208,7 +216,8 @@ void BindSolvers(py::module_& m) {
 
 options: common keys constraint_tolerance, stationarity_tolerance, cost_change_tolerance,
 max_iterations, time_limit_s, warm_start, verbosity, profile; the backend's own options by name
-("mu_init") or as "<backend>.<name>". initial_guess: stacked controls (default: the problem's,
+("mu_init") or as "<backend>.<name>" (bools as 1 / 0). Bad options or guesses raise ValueError;
+numerical outcomes are the result's status. initial_guess: stacked controls (default: the problem's,
 or the warm start's controls). warm_start: a SolveResult, its .warm_start, or controls.)");
 }
 
