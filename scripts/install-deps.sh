@@ -30,6 +30,12 @@ PACKAGES=(
   libjs-chart.js
   chromium
   libdynamicedt3d-dev
+  python3-dev
+  pybind11-dev
+  python3-pybind11
+  python3-numpy
+  python3-pytest
+  python3-matplotlib
 )
 
 missing=()
