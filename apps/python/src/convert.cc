@@ -85,8 +85,10 @@ Eigen::Isometry3d PoseArg(const py::handle& value, const std::string& field) {
     return out;
   }
   if (a.ndim() != 1 || a.size() != 7) {
-    throw std::invalid_argument(field + ": expected a pose [px, py, pz, qx, qy, qz, qw] or a 4x4 "
-                                "matrix, got " + ShapeText(a));
+    throw std::invalid_argument(field +
+                                ": expected a pose [px, py, pz, qx, qy, qz, qw] or a 4x4 "
+                                "matrix, got " +
+                                ShapeText(a));
   }
   Eigen::VectorXd x = VectorArg(value, field, 7);
   const double n = x.tail<4>().norm();
@@ -103,9 +105,9 @@ Eigen::Vector3d Vector3Arg(const py::handle& value, const std::string& field) {
 }
 
 double NumberArg(const py::handle& value, const std::string& field) {
-  if (py::isinstance<py::bool_>(value) || !(py::isinstance<py::int_>(value) ||
-                                            py::isinstance<py::float_>(value) ||
-                                            py::hasattr(value, "__float__"))) {
+  if (py::isinstance<py::bool_>(value) ||
+      !(py::isinstance<py::int_>(value) || py::isinstance<py::float_>(value) ||
+        py::hasattr(value, "__float__"))) {
     throw std::invalid_argument(field + ": expected a number, got " +
                                 std::string(py::str(py::repr(value))));
   }

@@ -4,10 +4,10 @@
 
 #include <string>
 
-#include <Eigen/Core>
-#include <Eigen/Geometry>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "spatialchain/formulation/pose.h"
 #include "spatialchain/formulation/robot_model.h"

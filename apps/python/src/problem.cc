@@ -65,7 +65,8 @@ PoseTarget Target(const py::handle& pose, const py::handle& weights, const std::
   t.pose = PoseArg(pose, field + ".pose");
   t.components = ParseComponents(components, field + ".components");
   const int n = t.components == PoseComponents::kBoth ? 6 : 3;
-  t.weights = weights.is_none() ? Eigen::VectorXd::Ones(n) : VectorArg(weights, field + ".weights", n);
+  t.weights =
+      weights.is_none() ? Eigen::VectorXd::Ones(n) : VectorArg(weights, field + ".weights", n);
   if ((t.weights.array() < 0.0).any()) {
     throw std::invalid_argument(field + ".weights: expected entries >= 0");
   }
@@ -90,13 +91,14 @@ void AddHalfSpace(const RobotModel& robot, const py::dict& d, const std::string&
   RejectUnknownKeys(d, {"knot", "body", "normal", "offset", "point", "label"}, field);
   const int knot = KnotOf(robot, d, field);
   if (!d.contains("normal") || !d.contains("offset")) {
-    throw std::invalid_argument(field + ": expected 'normal' and 'offset' (n.(p + R point) <= offset)");
+    throw std::invalid_argument(field +
+                                ": expected 'normal' and 'offset' (n.(p + R point) <= offset)");
   }
   const Eigen::Vector3d n = Vector3Arg(d["normal"], field + ".normal");
   const double offset = NumberArg(d["offset"], field + ".offset");
   const py::object point = DictGet(d, "point");
-  const Eigen::Vector3d p = point.is_none() ? Eigen::Vector3d::Zero()
-                                            : Vector3Arg(point, field + ".point");
+  const Eigen::Vector3d p =
+      point.is_none() ? Eigen::Vector3d::Zero() : Vector3Arg(point, field + ".point");
   const py::object label = DictGet(d, "label");
   task->constraints.push_back(
       {knot, std::make_shared<HalfSpaceConstraint>(
@@ -132,8 +134,9 @@ ConvexRegion RegionOf(const py::dict& d, const std::string& field) {
 
 void AddRegion(const RobotModel& robot, const py::dict& d, const std::string& field,
                SpatialChainTask* task) {
-  RejectUnknownKeys(d, {"knot", "body", "A", "b", "center", "region", "form", "margin",
-                        "smoothing", "method", "shapes"},
+  RejectUnknownKeys(d,
+                    {"knot", "body", "A", "b", "center", "region", "form", "margin", "smoothing",
+                     "method", "shapes"},
                     field);
   const int knot = KnotOf(robot, d, field);
   const int body = knot - 3;
@@ -156,9 +159,8 @@ void AddRegion(const RobotModel& robot, const py::dict& d, const std::string& fi
     }
   }
   CollisionConstraintOptions options;
-  options.form = ParseCollisionForm(DictGet(d, "form").is_none()
-                                        ? "vertices"
-                                        : StringArg(d["form"], field + ".form"));
+  options.form = ParseCollisionForm(
+      DictGet(d, "form").is_none() ? "vertices" : StringArg(d["form"], field + ".form"));
   if (d.contains("margin")) options.margin = NumberArg(d["margin"], field + ".margin");
   if (d.contains("smoothing")) options.smoothing = NumberArg(d["smoothing"], field + ".smoothing");
   std::string why;
@@ -197,8 +199,10 @@ HandlePtr MakeProblem(const RobotPtr& robot, const py::handle& config, double dt
     }
   }
   const int n = r.num_stages();
-  if (!control_reference.is_none()) task.control_reference = VectorArg(control_reference, "control_reference", n);
-  if (!control_weights.is_none()) task.control_weights = VectorArg(control_weights, "control_weights", n);
+  if (!control_reference.is_none())
+    task.control_reference = VectorArg(control_reference, "control_reference", n);
+  if (!control_weights.is_none())
+    task.control_weights = VectorArg(control_weights, "control_weights", n);
   if (!halfspaces.is_none()) {
     int i = 0;
     for (const auto& h : halfspaces) {
@@ -215,7 +219,8 @@ HandlePtr MakeProblem(const RobotPtr& robot, const py::handle& config, double dt
   }
   auto problem = std::make_shared<const StagewiseProblem>(BuildSpatialChainProblem(r, c, task));
   Eigen::VectorXd guess;
-  if (!initial_guess.is_none()) guess = VectorArg(initial_guess, "initial_guess", problem->nu_total());
+  if (!initial_guess.is_none())
+    guess = VectorArg(initial_guess, "initial_guess", problem->nu_total());
   return std::make_shared<ProblemHandle>(problem, "problem", "", guess, true);
 }
 
@@ -290,8 +295,8 @@ py::list StageDerivatives(ProblemHandle& h, const py::handle& us) {
 py::list ProblemSet(const RobotPtr& robot, const std::string& set) {
   py::list out;
   for (NamedProblem& p : MakeProblemSet(*robot, set)) {
-    out.append(std::make_shared<ProblemHandle>(p.problem, p.name, p.description,
-                                               p.initial_guess, p.expect_feasible));
+    out.append(std::make_shared<ProblemHandle>(p.problem, p.name, p.description, p.initial_guess,
+                                               p.expect_feasible));
   }
   return out;
 }
@@ -299,7 +304,8 @@ py::list ProblemSet(const RobotPtr& robot, const std::string& set) {
 }  // namespace
 
 void BindProblem(py::module_& m) {
-  py::class_<ProblemHandle, HandlePtr> cls(m, "Problem", R"(The spatial-chain problem of one control tick.
+  py::class_<ProblemHandle, HandlePtr> cls(m, "Problem",
+                                           R"(The spatial-chain problem of one control tick.
 
 Problem(robot, config, dt=0.05, tool_target=None, tool_weights=None, tool_components="both",
         knot_targets=None, control_reference=None, control_weights=None, halfspaces=None,
@@ -324,46 +330,70 @@ Controls us are stacked: base v_x, v_y, omega, then the joint rates.)");
       .def_readonly("expect_feasible", &ProblemHandle::expect_feasible)
       .def_property_readonly("initial_guess",
                              [](const ProblemHandle& h) { return h.initial_guess; })
-      .def_property_readonly("num_stages", [](const ProblemHandle& h) { return h.problem->num_stages(); })
-      .def_property_readonly("nu", [](const ProblemHandle& h) { return h.problem->nu_total(); },
-                             "Number of stacked controls.")
-      .def_property_readonly("nc", [](const ProblemHandle& h) { return h.problem->nc_total(); },
-                             "Number of constraint rows c <= 0.")
+      .def_property_readonly("num_stages",
+                             [](const ProblemHandle& h) { return h.problem->num_stages(); })
+      .def_property_readonly(
+          "nu", [](const ProblemHandle& h) { return h.problem->nu_total(); },
+          "Number of stacked controls.")
+      .def_property_readonly(
+          "nc", [](const ProblemHandle& h) { return h.problem->nc_total(); },
+          "Number of constraint rows c <= 0.")
       .def_property_readonly("x0", [](const ProblemHandle& h) { return h.problem->x0(); })
-      .def_property_readonly("lower", [](const ProblemHandle& h) { return h.problem->StackedLowerBounds(); })
-      .def_property_readonly("upper", [](const ProblemHandle& h) { return h.problem->StackedUpperBounds(); })
+      .def_property_readonly("lower",
+                             [](const ProblemHandle& h) { return h.problem->StackedLowerBounds(); })
+      .def_property_readonly("upper",
+                             [](const ProblemHandle& h) { return h.problem->StackedUpperBounds(); })
       .def_property_readonly("constraint_names",
                              [](const ProblemHandle& h) { return h.problem->ConstraintRowNames(); })
-      .def_property_readonly("stage_names", [](const ProblemHandle& h) {
-        std::vector<std::string> names;
-        for (const auto& s : h.problem->stages()) names.push_back(s.name);
-        return names;
-      })
+      .def_property_readonly("stage_names",
+                             [](const ProblemHandle& h) {
+                               std::vector<std::string> names;
+                               for (const auto& s : h.problem->stages()) names.push_back(s.name);
+                               return names;
+                             })
       .def("cost", &Cost, py::arg("us"), "Total cost at the stacked controls us.")
-      .def("constraints", [](ProblemHandle& h, const py::handle& us) {
-        EvaluateDict(h, us, false);
-        return h.data.constraints;
-      }, py::arg("us"), "Stacked constraint values c(us) (feasible: all <= 0).")
-      .def("violation", [](ProblemHandle& h, const py::handle& us) {
-        Cost(h, us);
-        return MaxConstraintViolation(h.data);
-      }, py::arg("us"), "max(0, max_i c_i).")
-      .def("knots", [](ProblemHandle& h, const py::handle& us) {
-        Rollout(*h.problem, Controls(h, us), &h.data);
-        return KnotRows(h.data.xs);
-      }, py::arg("us"), "Rolled-out knots x_0 .. x_N, (N+1) x 7.")
-      .def("gradient", [](ProblemHandle& h, const py::handle& us) {
-        Evaluate(*h.problem, Controls(h, us), &h.data, true, true);
-        return h.data.gradient;
-      }, py::arg("us"), "dJ/dU (condensed: through the rollout).")
-      .def("hessian_gn", [](ProblemHandle& h, const py::handle& us) {
-        Evaluate(*h.problem, Controls(h, us), &h.data, true, true);
-        return h.data.hessian_gn;
-      }, py::arg("us"), "Gauss-Newton d2J/dU2.")
-      .def("constraint_jacobian", [](ProblemHandle& h, const py::handle& us) {
-        Evaluate(*h.problem, Controls(h, us), &h.data, true, true);
-        return h.data.constraint_jacobian;
-      }, py::arg("us"), "dc/dU, nc x nu.")
+      .def(
+          "constraints",
+          [](ProblemHandle& h, const py::handle& us) {
+            EvaluateDict(h, us, false);
+            return h.data.constraints;
+          },
+          py::arg("us"), "Stacked constraint values c(us) (feasible: all <= 0).")
+      .def(
+          "violation",
+          [](ProblemHandle& h, const py::handle& us) {
+            Cost(h, us);
+            return MaxConstraintViolation(h.data);
+          },
+          py::arg("us"), "max(0, max_i c_i).")
+      .def(
+          "knots",
+          [](ProblemHandle& h, const py::handle& us) {
+            Rollout(*h.problem, Controls(h, us), &h.data);
+            return KnotRows(h.data.xs);
+          },
+          py::arg("us"), "Rolled-out knots x_0 .. x_N, (N+1) x 7.")
+      .def(
+          "gradient",
+          [](ProblemHandle& h, const py::handle& us) {
+            Evaluate(*h.problem, Controls(h, us), &h.data, true, true);
+            return h.data.gradient;
+          },
+          py::arg("us"), "dJ/dU (condensed: through the rollout).")
+      .def(
+          "hessian_gn",
+          [](ProblemHandle& h, const py::handle& us) {
+            Evaluate(*h.problem, Controls(h, us), &h.data, true, true);
+            return h.data.hessian_gn;
+          },
+          py::arg("us"), "Gauss-Newton d2J/dU2.")
+      .def(
+          "constraint_jacobian",
+          [](ProblemHandle& h, const py::handle& us) {
+            Evaluate(*h.problem, Controls(h, us), &h.data, true, true);
+            return h.data.constraint_jacobian;
+          },
+          py::arg("us"), "dc/dU, nc x nu.")
       .def("evaluate", &EvaluateDict, py::arg("us"), py::arg("derivatives") = true,
            "dict: cost, constraints, violation, knots and (derivatives) gradient, hessian_gn, "
            "constraint_jacobian.")
@@ -371,8 +401,9 @@ Controls us are stacked: base v_x, v_y, omega, then the joint rates.)");
            "Per stage and terminal: x, u, cost, Lx, Lu, Lxx, Luu, Lux, c, Cx, Cu and (stages) "
            "x_next, Fx, Fu, in the knots' tangent spaces [dp world; dtheta body].")
       .def("__repr__", [](const ProblemHandle& h) {
-        return "<spatialchain.Problem '" + h.name + "': " + std::to_string(h.problem->num_stages()) +
-               " stages, nu " + std::to_string(h.problem->nu_total()) + ", nc " +
+        return "<spatialchain.Problem '" + h.name +
+               "': " + std::to_string(h.problem->num_stages()) + " stages, nu " +
+               std::to_string(h.problem->nu_total()) + ", nc " +
                std::to_string(h.problem->nc_total()) + ">";
       });
 

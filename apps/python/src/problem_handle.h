@@ -18,8 +18,7 @@ struct ProblemHandle {
       : problem(std::move(p)),
         name(std::move(n)),
         description(std::move(d)),
-        initial_guess(guess.size() ? std::move(guess)
-                                   : Eigen::VectorXd::Zero(problem->nu_total())),
+        initial_guess(guess.size() ? std::move(guess) : Eigen::VectorXd::Zero(problem->nu_total())),
         expect_feasible(feasible),
         data(CreateProblemData(*problem)) {}
 

@@ -68,7 +68,8 @@ std::vector<PlacedShape> ShapesArg(const py::handle& shape, const py::handle& or
     int i = 0;
     for (const auto& s : shape) specs.push_back(StringArg(s, "shape[" + std::to_string(i++) + "]"));
   } else {
-    throw std::invalid_argument("shape: expected a SPEC string such as 'box:0.1,0.1,0.2' or a list");
+    throw std::invalid_argument(
+        "shape: expected a SPEC string such as 'box:0.1,0.1,0.2' or a list");
   }
   if (specs.empty()) throw std::invalid_argument("shape: expected at least one shape");
   const Eigen::Isometry3d T =
@@ -131,9 +132,9 @@ LinkSeed SeedArg(const py::handle& segment, const py::handle& box, const py::han
   seed.box = Vector3Arg(box, "box");
   if (!keep_points.is_none()) {
     seed.keep_points = MatrixArg(keep_points, "keep_points", -1, 3).transpose();
-    seed.keep_radii = keep_radii.is_none()
-                          ? Eigen::VectorXd::Zero(seed.keep_points.cols())
-                          : VectorArg(keep_radii, "keep_radii", static_cast<int>(seed.keep_points.cols()));
+    seed.keep_radii = keep_radii.is_none() ? Eigen::VectorXd::Zero(seed.keep_points.cols())
+                                           : VectorArg(keep_radii, "keep_radii",
+                                                       static_cast<int>(seed.keep_points.cols()));
   }
   std::string why;
   if (!seed.IsValid(&why)) throw std::invalid_argument("segment/box: " + why);
@@ -201,7 +202,8 @@ Eigen::MatrixXd VertexRows(const Region& r) { return r.vertices.transpose(); }
 
 void BindRegions(py::module_& m) {
   py::class_<Region>(m, "FreeRegion", "A convex free region {x : A x <= b} (free_region).")
-      .def_property_readonly("status", [](const Region& r) { return std::string(ToString(r.status)); })
+      .def_property_readonly("status",
+                             [](const Region& r) { return std::string(ToString(r.status)); })
       .def_property_readonly("message", [](const Region& r) { return r.message; })
       .def_property_readonly("usable", &Region::usable)
       .def_property_readonly("safe", &Region::safe)
@@ -210,16 +212,20 @@ void BindRegions(py::module_& m) {
       .def_property_readonly("vertices", &VertexRows, "V-representation, (M, 3).")
       .def_property_readonly("faces", [](const Region& r) { return r.faces; })
       .def_property_readonly("volume", [](const Region& r) { return r.volume; })
-      .def_property_readonly("center", [](const Region& r) { return Eigen::VectorXd(r.center); },
-                             "Centroid: the origin of the alpha frame.")
+      .def_property_readonly(
+          "center", [](const Region& r) { return Eigen::VectorXd(r.center); },
+          "Centroid: the origin of the alpha frame.")
       .def_property_readonly("min_clearance", [](const Region& r) { return r.min_clearance; })
       .def_property_readonly("cloud_points", [](const Region& r) { return r.cloud_points; })
       .def_property_readonly("obstacle_planes", [](const Region& r) { return r.obstacle_planes; })
       .def_property_readonly("clamped_planes", [](const Region& r) { return r.clamped_planes; })
       .def_property_readonly("build_time_us", [](const Region& r) { return r.build_time_us; })
-      .def("contains", [](const Region& r, const py::handle& x, double tol) {
-        return r.Contains(Vector3Arg(x, "x"), tol);
-      }, py::arg("x"), py::arg("tolerance") = 0.0)
+      .def(
+          "contains",
+          [](const Region& r, const py::handle& x, double tol) {
+            return r.Contains(Vector3Arg(x, "x"), tol);
+          },
+          py::arg("x"), py::arg("tolerance") = 0.0)
       .def("__repr__", [](const Region& r) {
         return "<spatialchain.FreeRegion " + std::string(ToString(r.status)) + ": " +
                std::to_string(r.A.rows()) + " faces, volume " + std::to_string(r.volume) + ">";

@@ -101,6 +101,21 @@ py::dict ForwardKinematicsDict(const RobotModel& r, const py::handle& config) {
   return out;
 }
 
+// World segment (region seed) of every body at one configuration: B x 2 x 3 as a list of 2 x 3.
+std::vector<Eigen::MatrixXd> BodySegments(const RobotModel& r, const py::handle& config) {
+  std::vector<Eigen::Isometry3d> bodies;
+  Eigen::Isometry3d tool;
+  ForwardKinematics(r, ConfigArg(r, config), &bodies, &tool);
+  std::vector<Eigen::MatrixXd> out;
+  for (std::size_t b = 0; b < bodies.size(); ++b) {
+    Eigen::MatrixXd seg(2, 3);
+    seg.row(0) = (bodies[b] * r.bodies[b].segment_start).transpose();
+    seg.row(1) = (bodies[b] * r.bodies[b].segment_end).transpose();
+    out.push_back(seg);
+  }
+  return out;
+}
+
 py::tuple ControlBounds(const RobotModel& r, const py::handle& config, double dt) {
   if (!(dt > 0.0) || !std::isfinite(dt)) {
     throw std::invalid_argument("dt: expected a finite number > 0, got " + std::to_string(dt));
@@ -127,7 +142,8 @@ RobotPtr Load(const std::string& urdf, const std::string& sidecar, const std::st
 }  // namespace
 
 void BindRobot(py::module_& m) {
-  py::class_<RobotModel, RobotPtr> robot(m, "Robot", R"(A mobile manipulator read from URDF (+ sidecar).
+  py::class_<RobotModel, RobotPtr> robot(m, "Robot",
+                                         R"(A mobile manipulator read from URDF (+ sidecar).
 
 Configurations are arrays [x, y, yaw, q1, ..., qn]; poses are [px, py, pz, qx, qy, qz, qw]
 (quaternion last). Stages: base_x, base_y, base_yaw, then one per arm joint.)");
@@ -150,16 +166,19 @@ Configurations are arrays [x, y, yaw, q1, ..., qn]; poses are [px, py, pz, qx, q
                                                       r.base_limits.wz);
                              })
       .def_property_readonly("base_height", [](const RobotModel& r) { return r.base_height; })
-      .def_property_readonly("tool", [](const RobotModel& r) {
-        return Eigen::VectorXd(ToPoseVector(r.tool));
-      }, "The tool frame in the last body's frame.")
+      .def_property_readonly(
+          "tool", [](const RobotModel& r) { return Eigen::VectorXd(ToPoseVector(r.tool)); },
+          "The tool frame in the last body's frame.")
       .def_property_readonly("warnings", [](const RobotModel& r) { return r.warnings; })
-      .def("neutral", [](const RobotModel& r) {
-        return ConfigArray(ChainConfiguration::Neutral(r));
-      }, "Zero base pose, the arm at home (sidecar), else at 0 or the middle of the limits.")
+      .def(
+          "neutral",
+          [](const RobotModel& r) { return ConfigArray(ChainConfiguration::Neutral(r)); },
+          "Zero base pose, the arm at home (sidecar), else at 0 or the middle of the limits.")
       .def("forward_kinematics", &ForwardKinematicsDict, py::arg("config"),
            "World poses at `config`: dict with link_names, link_poses (L x 7, every URDF link "
            "on the robot), body_poses (B x 7) and tool (7).")
+      .def("body_segments", &BodySegments, py::arg("config"),
+           "World skeleton segment (region seed, 2 x 3) of every body at `config`.")
       .def("control_bounds", &ControlBounds, py::arg("config"), py::arg("dt") = 0.05,
            "(lower, upper) of the stacked controls for one step of dt from `config`.")
       .def("step", &Step, py::arg("config"), py::arg("u"), py::arg("dt") = 0.05,
@@ -176,8 +195,8 @@ Configurations are arrays [x, y, yaw, q1, ..., qn]; poses are [px, py, pz, qx, q
       "parse_robot",
       [](const std::string& xml, const std::string& source, const std::string& tip,
          const std::string& sidecar_yaml) {
-        return RobotPtr(std::make_shared<RobotModel>(
-            ParseRobotModel(xml, source, tip, sidecar_yaml, sidecar_yaml.empty() ? "" : "<sidecar>")));
+        return RobotPtr(std::make_shared<RobotModel>(ParseRobotModel(
+            xml, source, tip, sidecar_yaml, sidecar_yaml.empty() ? "" : "<sidecar>")));
       },
       py::arg("urdf_xml"), py::arg("source") = "<string>", py::arg("tip") = "",
       py::arg("sidecar_yaml") = "", "A robot from URDF text (and sidecar YAML text).");

@@ -127,8 +127,8 @@ std::optional<unsigned> SeedArg(const py::handle& seed, const std::string& field
 
 py::tuple Simulate(const std::string& scenario_path, const py::handle& overrides,
                    const std::optional<std::string>& controller,
-                   const std::optional<std::string>& backend, const py::handle& seed,
-                   int max_steps, int pair, double density, const std::optional<std::string>& out) {
+                   const std::optional<std::string>& backend, const py::handle& seed, int max_steps,
+                   int pair, double density, const std::optional<std::string>& out) {
   const ScenarioOverrides o = OverridesArg(overrides);
   const std::optional<unsigned> s = SeedArg(seed, "seed");
   EpisodeOptions options;
@@ -248,9 +248,9 @@ arrays, one entry per control tick (t, x, y, yaw, q, u, status, iterations, clea
         py::arg("reps") = 1, py::arg("controllers") = std::vector<std::string>{"spatial-chain"},
         py::arg("backends") = std::vector<std::string>{"alddp"},
         py::arg("densities") = std::vector<double>{0.4, 0.7},
-        py::arg("people") = std::vector<int>{3, 5}, py::arg("seed_base") = 1,
-        py::arg("jobs") = 1, py::arg("max_steps") = -1, py::arg("overrides") = py::none(),
-        py::arg("robot") = "", py::arg("robot_sidecar") = "", py::arg("scenario_dir") = "",
+        py::arg("people") = std::vector<int>{3, 5}, py::arg("seed_base") = 1, py::arg("jobs") = 1,
+        py::arg("max_steps") = -1, py::arg("overrides") = py::none(), py::arg("robot") = "",
+        py::arg("robot_sidecar") = "", py::arg("scenario_dir") = "",
         R"(A protocol of `spatialchain experiment`; returns (rows, episodes).
 
 rows: one dict per (controller, backend, density) with success_rate, contacts, path_length,

@@ -23,10 +23,14 @@ namespace {
 using SolverPtr = std::shared_ptr<Solver>;
 
 const std::vector<std::string>& CommonOptionNames() {
-  static const std::vector<std::string> names = {
-      "constraint_tolerance", "stationarity_tolerance", "cost_change_tolerance",
-      "max_iterations",       "time_limit_s",           "warm_start",
-      "verbosity",            "profile"};
+  static const std::vector<std::string> names = {"constraint_tolerance",
+                                                 "stationarity_tolerance",
+                                                 "cost_change_tolerance",
+                                                 "max_iterations",
+                                                 "time_limit_s",
+                                                 "warm_start",
+                                                 "verbosity",
+                                                 "profile"};
   return names;
 }
 
@@ -72,21 +76,30 @@ SolverOptions ParseOptions(const py::dict& d, const Solver& solver) {
     const std::string key = py::str(item.first);
     const std::string field = "options['" + key + "']";
     const py::handle v = item.second;
-    if (key == "constraint_tolerance") o.constraint_tolerance = NumberArg(v, field);
-    else if (key == "stationarity_tolerance") o.stationarity_tolerance = NumberArg(v, field);
-    else if (key == "cost_change_tolerance") o.cost_change_tolerance = NumberArg(v, field);
-    else if (key == "max_iterations") o.max_iterations = IntOption(v, field);
-    else if (key == "time_limit_s") o.time_limit_s = NumberArg(v, field);
-    else if (key == "warm_start") o.warm_start = BoolOption(v, field);
-    else if (key == "verbosity") o.verbosity = IntOption(v, field);
-    else if (key == "profile") o.profile = BoolOption(v, field);
-    else if (key.find('.') != std::string::npos) o.backend[key] = OptionText(v, field);
+    if (key == "constraint_tolerance")
+      o.constraint_tolerance = NumberArg(v, field);
+    else if (key == "stationarity_tolerance")
+      o.stationarity_tolerance = NumberArg(v, field);
+    else if (key == "cost_change_tolerance")
+      o.cost_change_tolerance = NumberArg(v, field);
+    else if (key == "max_iterations")
+      o.max_iterations = IntOption(v, field);
+    else if (key == "time_limit_s")
+      o.time_limit_s = NumberArg(v, field);
+    else if (key == "warm_start")
+      o.warm_start = BoolOption(v, field);
+    else if (key == "verbosity")
+      o.verbosity = IntOption(v, field);
+    else if (key == "profile")
+      o.profile = BoolOption(v, field);
+    else if (key.find('.') != std::string::npos)
+      o.backend[key] = OptionText(v, field);
     else if (std::find(own.begin(), own.end(), key) != own.end()) {
       o.backend[solver.id() + "." + key] = OptionText(v, field);
     } else {
-      throw std::invalid_argument("options: unknown key '" + key + "' (common: " +
-                                  Joined(CommonOptionNames()) + "; " + solver.id() + ": " +
-                                  (own.empty() ? std::string("none") : Joined(own)) + ")");
+      throw std::invalid_argument("options: unknown key '" + key +
+                                  "' (common: " + Joined(CommonOptionNames()) + "; " + solver.id() +
+                                  ": " + (own.empty() ? std::string("none") : Joined(own)) + ")");
     }
   }
   std::string why;
@@ -157,34 +170,43 @@ void BindResult(py::module_& m) {
       .def_property_readonly("controls", [](const WarmStart& w) { return w.us; })
       .def_property_readonly("constraint_multipliers",
                              [](const WarmStart& w) { return w.constraint_multipliers; })
-      .def_property_readonly("bound_multipliers", [](const WarmStart& w) { return w.bound_multipliers; })
+      .def_property_readonly("bound_multipliers",
+                             [](const WarmStart& w) { return w.bound_multipliers; })
       .def_property_readonly("scalars", [](const WarmStart& w) { return w.scalars; })
       .def_property_readonly("empty", &WarmStart::empty);
 
   py::class_<SolveResult>(m, "SolveResult")
       .def_property_readonly("backend", [](const SolveResult& r) { return r.solver_id; })
-      .def_property_readonly("status", [](const SolveResult& r) { return std::string(ToString(r.status)); },
-                             "solved, iteration_limit, time_limit, infeasible, numerical_failure, "
-                             "unsupported, invalid_input or unavailable.")
+      .def_property_readonly(
+          "status", [](const SolveResult& r) { return std::string(ToString(r.status)); },
+          "solved, iteration_limit, time_limit, infeasible, numerical_failure, "
+          "unsupported, invalid_input or unavailable.")
       .def_property_readonly("solved", &SolveResult::solved)
       .def_property_readonly("message", [](const SolveResult& r) { return r.message; })
       .def_property_readonly("controls", [](const SolveResult& r) { return r.us; })
       .def_property_readonly("poses", &Poses, "Rolled-out knots x_0 .. x_N, (N+1) x 7.")
       .def_property_readonly("cost", [](const SolveResult& r) { return r.cost; })
-      .def_property_readonly("violation", [](const SolveResult& r) { return r.max_violation; },
-                             "max(0, c_i) and bound violation, measured by the problem itself.")
+      .def_property_readonly(
+          "violation", [](const SolveResult& r) { return r.max_violation; },
+          "max(0, c_i) and bound violation, measured by the problem itself.")
       .def_property_readonly("stationarity", [](const SolveResult& r) { return r.stationarity; })
       .def_property_readonly("iterations", [](const SolveResult& r) { return r.iterations; })
-      .def_property_readonly("time", [](const SolveResult& r) { return r.solve_time_s; },
-                             "Wall time of the backend's solve [s].")
-      .def_property_readonly("function_evaluations", [](const SolveResult& r) { return r.function_evaluations; })
-      .def_property_readonly("derivative_evaluations", [](const SolveResult& r) { return r.derivative_evaluations; })
-      .def_property_readonly("callback_time", [](const SolveResult& r) { return r.callback_time_s; },
-                             "Time in the problem's evaluations [s] (options profile=True), else -1.")
+      .def_property_readonly(
+          "time", [](const SolveResult& r) { return r.solve_time_s; },
+          "Wall time of the backend's solve [s].")
+      .def_property_readonly("function_evaluations",
+                             [](const SolveResult& r) { return r.function_evaluations; })
+      .def_property_readonly("derivative_evaluations",
+                             [](const SolveResult& r) { return r.derivative_evaluations; })
+      .def_property_readonly(
+          "callback_time", [](const SolveResult& r) { return r.callback_time_s; },
+          "Time in the problem's evaluations [s] (options profile=True), else -1.")
       .def_property_readonly("details", [](const SolveResult& r) { return r.details; })
       .def_property_readonly("warm_start", [](const SolveResult& r) { return r.warm_start; })
       .def("report", &SolveResult::FullReport)
-      .def("__repr__", [](const SolveResult& r) { return "<spatialchain.SolveResult " + r.BriefReport() + ">"; });
+      .def("__repr__", [](const SolveResult& r) {
+        return "<spatialchain.SolveResult " + r.BriefReport() + ">";
+      });
 }
 
 }  // namespace
@@ -202,7 +224,8 @@ void BindSolvers(py::module_& m) {
       .def("solve", &RunSolve, py::arg("problem"), py::arg("options") = py::dict(),
            py::arg("initial_guess") = py::none(), py::arg("warm_start") = py::none());
 
-  m.def("backends", &SolverIds, "Every backend id of this build: alddp, ipopt, ipopt-ss, ceres, nlopt.");
+  m.def("backends", &SolverIds,
+        "Every backend id of this build: alddp, ipopt, ipopt-ss, ceres, nlopt.");
   m.def(
       "solve",
       [](const ProblemHandle& h, const std::string& backend, const py::dict& options,

@@ -11,11 +11,20 @@ std::string Quoted(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     switch (c) {
-      case '"': out += "\\\""; break;
-      case '\\': out += "\\\\"; break;
-      case '\n': out += "\\n"; break;
-      case '\t': out += "\\t"; break;
-      default: out += c;
+      case '"':
+        out += "\\\"";
+        break;
+      case '\\':
+        out += "\\\\";
+        break;
+      case '\n':
+        out += "\\n";
+        break;
+      case '\t':
+        out += "\\t";
+        break;
+      default:
+        out += c;
     }
   }
   return out + "\"";
@@ -31,14 +40,14 @@ std::string Yaml(const py::handle& v, const std::string& field, bool top) {
     if (std::isinf(d)) return d > 0 ? ".inf" : "-.inf";
     return std::string(py::repr(v));
   }
-  if (py::isinstance<py::str>(v)) return top ? v.cast<std::string>() : Quoted(v.cast<std::string>());
+  if (py::isinstance<py::str>(v))
+    return top ? v.cast<std::string>() : Quoted(v.cast<std::string>());
   if (py::isinstance<py::dict>(v)) {
     std::string out = "{";
     bool first = true;
     for (const auto& item : py::reinterpret_borrow<py::dict>(v)) {
       const std::string key = py::str(item.first);
-      out += (first ? "" : ", ") + Quoted(key) + ": " +
-             Yaml(item.second, field + "." + key, false);
+      out += (first ? "" : ", ") + Quoted(key) + ": " + Yaml(item.second, field + "." + key, false);
       first = false;
     }
     return out + "}";

@@ -69,3 +69,16 @@ def test_sidecar_none_loads_the_plain_urdf():
     assert r.num_stages == 9
     kinds = {s["kind"] for b in r.bodies for s in b["shapes"]}
     assert "capsule" not in kinds  # capsules come from the sidecar only
+
+
+def test_body_segments_are_the_body_frame_segments_placed_by_forward_kinematics(robot, rng):
+    from conftest import quat_rotate
+    for _ in range(5):
+        c = start_config(robot)
+        c[3:] += rng.uniform(-0.3, 0.3, robot.num_joints)
+        poses = robot.forward_kinematics(c)["body_poses"]
+        segs = robot.body_segments(c)
+        assert len(segs) == len(poses)
+        for pose, body, seg in zip(poses, robot.bodies, segs):
+            expected = [pose[:3] + quat_rotate(pose[3:], s) for s in body["segment"]]
+            assert np.allclose(seg, expected, atol=1e-12)
