@@ -71,3 +71,29 @@ def test_small_experiment_pairs_the_backends():
         assert sorted(episodes["seed"][mine]) == [1, 1001, 2001]  # 1 + 1000·pair
         assert np.all(episodes["steps"][mine] == 3)
     assert set(episodes["termination"]) == {"step limit"}
+
+
+def test_the_gil_is_released_while_an_episode_runs():
+    """A Python thread keeps running while another thread is inside simulate(): the longest
+    pause between its loop iterations stays well below the episode's duration (with the GIL
+    held it would span the whole call)."""
+    import threading
+    import time
+    done = threading.Event()
+    span = {}
+
+    def episode():
+        t0 = time.perf_counter()
+        sc.simulate(DEMO, QUIET, max_steps=300)
+        span["s"] = time.perf_counter() - t0
+        done.set()
+
+    worker = threading.Thread(target=episode)
+    stamps = [time.perf_counter()]
+    worker.start()
+    while not done.is_set():
+        stamps.append(time.perf_counter())
+    worker.join()
+    gaps = np.diff(stamps)
+    assert span["s"] > 0.05
+    assert gaps.max() < 0.5 * span["s"], (gaps.max(), span["s"])
