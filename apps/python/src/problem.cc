@@ -301,11 +301,7 @@ py::list ProblemSet(const RobotPtr& robot, const std::string& set) {
   return out;
 }
 
-}  // namespace
-
-void BindProblem(py::module_& m) {
-  py::class_<ProblemHandle, HandlePtr> cls(m, "Problem",
-                                           R"(The spatial-chain problem of one control tick.
+constexpr char kProblemDoc[] = R"(The spatial-chain problem of one control tick.
 
 Problem(robot, config, dt=0.05, tool_target=None, tool_weights=None, tool_components="both",
         knot_targets=None, control_reference=None, control_weights=None, halfspaces=None,
@@ -318,40 +314,11 @@ control_reference, control_weights: one entry per stage (defaults 0 and 1e-3).
 halfspaces: dicts {knot | body, normal, offset, point=(0,0,0), label}: n.(p + R point) <= offset.
 regions: dicts {knot | body, A, b, center | region, form="vertices" (alpha|faces|vertices),
 margin=0, smoothing=0, method="closed" (closed|sos-csdp|sos-dsdp), shapes=the body's}.
-Controls us are stacked: base v_x, v_y, omega, then the joint rates.)");
-  cls.def(py::init(&MakeProblem), py::arg("robot"), py::arg("config"), py::kw_only(),
-          py::arg("dt") = 0.05, py::arg("tool_target") = py::none(),
-          py::arg("tool_weights") = py::none(), py::arg("tool_components") = "both",
-          py::arg("knot_targets") = py::none(), py::arg("control_reference") = py::none(),
-          py::arg("control_weights") = py::none(), py::arg("halfspaces") = py::none(),
-          py::arg("regions") = py::none(), py::arg("initial_guess") = py::none())
-      .def_readonly("name", &ProblemHandle::name)
-      .def_readonly("description", &ProblemHandle::description)
-      .def_readonly("expect_feasible", &ProblemHandle::expect_feasible)
-      .def_property_readonly("initial_guess",
-                             [](const ProblemHandle& h) { return h.initial_guess; })
-      .def_property_readonly("num_stages",
-                             [](const ProblemHandle& h) { return h.problem->num_stages(); })
-      .def_property_readonly(
-          "nu", [](const ProblemHandle& h) { return h.problem->nu_total(); },
-          "Number of stacked controls.")
-      .def_property_readonly(
-          "nc", [](const ProblemHandle& h) { return h.problem->nc_total(); },
-          "Number of constraint rows c <= 0.")
-      .def_property_readonly("x0", [](const ProblemHandle& h) { return h.problem->x0(); })
-      .def_property_readonly("lower",
-                             [](const ProblemHandle& h) { return h.problem->StackedLowerBounds(); })
-      .def_property_readonly("upper",
-                             [](const ProblemHandle& h) { return h.problem->StackedUpperBounds(); })
-      .def_property_readonly("constraint_names",
-                             [](const ProblemHandle& h) { return h.problem->ConstraintRowNames(); })
-      .def_property_readonly("stage_names",
-                             [](const ProblemHandle& h) {
-                               std::vector<std::string> names;
-                               for (const auto& s : h.problem->stages()) names.push_back(s.name);
-                               return names;
-                             })
-      .def("cost", &Cost, py::arg("us"), "Total cost at the stacked controls us.")
+Controls us are stacked: base v_x, v_y, omega, then the joint rates.)";
+
+// The evaluation methods: cost, constraints and their derivatives at stacked controls.
+void BindEvaluation(py::class_<ProblemHandle, HandlePtr>* cls) {
+  cls->def("cost", &Cost, py::arg("us"), "Total cost at the stacked controls us.")
       .def(
           "constraints",
           [](ProblemHandle& h, const py::handle& us) {
@@ -399,13 +366,50 @@ Controls us are stacked: base v_x, v_y, omega, then the joint rates.)");
            "constraint_jacobian.")
       .def("stage_derivatives", &StageDerivatives, py::arg("us"),
            "Per stage and terminal: x, u, cost, Lx, Lu, Lxx, Luu, Lux, c, Cx, Cu and (stages) "
-           "x_next, Fx, Fu, in the knots' tangent spaces [dp world; dtheta body].")
-      .def("__repr__", [](const ProblemHandle& h) {
-        return "<spatialchain.Problem '" + h.name +
-               "': " + std::to_string(h.problem->num_stages()) + " stages, nu " +
-               std::to_string(h.problem->nu_total()) + ", nc " +
-               std::to_string(h.problem->nc_total()) + ">";
+           "x_next, Fx, Fu, in the knots' tangent spaces [dp world; dtheta body].");
+}
+
+}  // namespace
+
+void BindProblem(py::module_& m) {
+  py::class_<ProblemHandle, HandlePtr> cls(m, "Problem", kProblemDoc);
+  cls.def(py::init(&MakeProblem), py::arg("robot"), py::arg("config"), py::kw_only(),
+          py::arg("dt") = 0.05, py::arg("tool_target") = py::none(),
+          py::arg("tool_weights") = py::none(), py::arg("tool_components") = "both",
+          py::arg("knot_targets") = py::none(), py::arg("control_reference") = py::none(),
+          py::arg("control_weights") = py::none(), py::arg("halfspaces") = py::none(),
+          py::arg("regions") = py::none(), py::arg("initial_guess") = py::none())
+      .def_readonly("name", &ProblemHandle::name)
+      .def_readonly("description", &ProblemHandle::description)
+      .def_readonly("expect_feasible", &ProblemHandle::expect_feasible)
+      .def_property_readonly("initial_guess",
+                             [](const ProblemHandle& h) { return h.initial_guess; })
+      .def_property_readonly("num_stages",
+                             [](const ProblemHandle& h) { return h.problem->num_stages(); })
+      .def_property_readonly(
+          "nu", [](const ProblemHandle& h) { return h.problem->nu_total(); },
+          "Number of stacked controls.")
+      .def_property_readonly(
+          "nc", [](const ProblemHandle& h) { return h.problem->nc_total(); },
+          "Number of constraint rows c <= 0.")
+      .def_property_readonly("x0", [](const ProblemHandle& h) { return h.problem->x0(); })
+      .def_property_readonly("lower",
+                             [](const ProblemHandle& h) { return h.problem->StackedLowerBounds(); })
+      .def_property_readonly("upper",
+                             [](const ProblemHandle& h) { return h.problem->StackedUpperBounds(); })
+      .def_property_readonly("constraint_names",
+                             [](const ProblemHandle& h) { return h.problem->ConstraintRowNames(); })
+      .def_property_readonly("stage_names", [](const ProblemHandle& h) {
+        std::vector<std::string> names;
+        for (const auto& s : h.problem->stages()) names.push_back(s.name);
+        return names;
       });
+  BindEvaluation(&cls);
+  cls.def("__repr__", [](const ProblemHandle& h) {
+    return "<spatialchain.Problem '" + h.name + "': " + std::to_string(h.problem->num_stages()) +
+           " stages, nu " + std::to_string(h.problem->nu_total()) + ", nc " +
+           std::to_string(h.problem->nc_total()) + ">";
+  });
 
   m.def("problem_set", &ProblemSet, py::arg("robot"), py::arg("set") = "default",
         "The named problems of `spatialchain compare` for this robot: 'default' (reach, bounds, "
