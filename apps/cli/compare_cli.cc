@@ -16,11 +16,15 @@ namespace spatialchain::cli {
 void AddCompareOptions(CLI::App* cmd, CompareArgs* a) {
   cmd->add_option("--robot", a->robot, "URDF (default: data/robots/gen3_mobile.urdf)");
   cmd->add_option("--problems", a->problems,
-                  "problem set: default, or closed-loop (snapped from a closed-loop run)")
+                  "problem set: default, collision, all, closed-loop (snapped from a closed-loop "
+                  "run) or mpc (closed-loop with --controller slq-mpc)")
       ->capture_default_str();
   cmd->add_option("--scenario", a->scenario,
                   "closed-loop: scenario to run (default: forest_d07.yaml, pair 0, seed 1)");
   cmd->add_option("--seed", a->seed, "closed-loop: replaces the scenario's seeds");
+  cmd->add_option("--controller", a->controller,
+                  "closed-loop: controller whose problems are snapped: spatial-chain (the "
+                  "scenario's default), slq-mpc or coupled-mpc");
   cmd->add_option("--pair", a->pair, "closed-loop, forest scenarios: start-goal pair 0-2");
   cmd->add_option("--every", a->every, "closed-loop: snap every N-th control tick")
       ->capture_default_str()
@@ -51,7 +55,12 @@ void AddCompareOptions(CLI::App* cmd, CompareArgs* a) {
 
 ComparisonReport RunCompareArgs(const CompareArgs& a) {
   std::vector<NamedProblem> problems;
-  if (a.problems == "closed-loop") {
+  const bool mpc = a.problems == "mpc";
+  if (a.problems == "closed-loop" || mpc) {
+    if (mpc && !a.controller.empty() && a.controller != "slq-mpc") {
+      throw UsageError("--problems mpc snaps slq-mpc; use --problems closed-loop --controller " +
+                       a.controller);
+    }
     if (!a.robot.empty())
       throw UsageError("--robot: closed-loop problems use the scenario's robot");
     try {
@@ -65,17 +74,22 @@ ComparisonReport RunCompareArgs(const CompareArgs& a) {
       so.every = a.every;
       so.first = a.first;
       so.max_problems = a.snaps;
+      so.controller = mpc ? "slq-mpc" : a.controller;
       problems = SnapClosedLoopProblems(sc, so);
     } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--problems closed-loop: ") + e.what());
+      throw UsageError("--problems " + a.problems + ": " + e.what());
     }
-    if (problems.empty()) throw UsageError("--problems closed-loop: the run produced no problems");
+    if (problems.empty()) {
+      throw UsageError("--problems " + a.problems + ": the run produced no problems");
+    }
+  } else if (!a.controller.empty()) {
+    throw UsageError("--controller: only with --problems closed-loop");
   } else {
     const RobotModel robot = LoadRobotModel(a.robot.empty() ? DefaultRobotPath() : a.robot);
     try {
       problems = MakeProblemSet(robot, a.problems);
     } catch (const std::invalid_argument& e) {
-      throw UsageError(std::string("--problems: ") + e.what() + " or closed-loop");
+      throw UsageError(std::string("--problems: ") + e.what() + ", closed-loop or mpc");
     }
   }
   ComparisonOptions options;

@@ -125,24 +125,28 @@ double Esdf::CellDistance(const Eigen::Vector3i& cell) const {
   return impl_->Value(cell.x(), cell.y(), cell.z());
 }
 
-double Esdf::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
-  const Impl& m = *impl_;
-  const double res = m.options.resolution;
+namespace {
+
+// Trilinear interpolation of the cell-centre values value(x, y, z) of an n-cell grid at p.
+template <class CellValue>
+double Interpolate(const EsdfOptions& options, const Eigen::Vector3i& n, const Eigen::Vector3d& p,
+                   Eigen::Vector3d* gradient, const CellValue& cell_value) {
+  const double res = options.resolution;
   int i0[3];
   double t[3];
   bool clamped[3];
   for (int a = 0; a < 3; ++a) {
-    const double top = m.n[a] - 1;
-    double f = (p[a] - m.options.lower[a]) / res - 0.5;
+    const double top = n[a] - 1;
+    double f = (p[a] - options.lower[a]) / res - 0.5;
     clamped[a] = !(f > 0.0 && f < top);
     f = std::clamp(std::isfinite(f) ? f : 0.0, 0.0, top);
-    i0[a] = std::min(static_cast<int>(std::floor(f)), m.n[a] - 2);
+    i0[a] = std::min(static_cast<int>(std::floor(f)), n[a] - 2);
     t[a] = f - i0[a];
   }
   double v[2][2][2];
   for (int dx = 0; dx < 2; ++dx) {
     for (int dy = 0; dy < 2; ++dy) {
-      for (int dz = 0; dz < 2; ++dz) v[dx][dy][dz] = m.Value(i0[0] + dx, i0[1] + dy, i0[2] + dz);
+      for (int dz = 0; dz < 2; ++dz) v[dx][dy][dz] = cell_value(i0[0] + dx, i0[1] + dy, i0[2] + dz);
     }
   }
   // Along z, then y, then x.
@@ -169,6 +173,35 @@ double Esdf::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const
         Eigen::Vector3d(clamped[0] ? 0.0 : gx, clamped[1] ? 0.0 : gy, clamped[2] ? 0.0 : gz) / res;
   }
   return value;
+}
+
+}  // namespace
+
+double Esdf::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  const Impl& m = *impl_;
+  return Interpolate(m.options, m.n, p, gradient,
+                     [&m](int x, int y, int z) { return m.Value(x, y, z); });
+}
+
+std::shared_ptr<const EsdfSnapshot> Esdf::Snapshot() const {
+  const Impl& m = *impl_;
+  std::vector<double> values(static_cast<std::size_t>(m.n.x()) * m.n.y() * m.n.z());
+  for (int z = 0; z < m.n.z(); ++z) {
+    for (int y = 0; y < m.n.y(); ++y) {
+      for (int x = 0; x < m.n.x(); ++x) values[m.Index(Eigen::Vector3i(x, y, z))] = m.Value(x, y, z);
+    }
+  }
+  return std::shared_ptr<const EsdfSnapshot>(new EsdfSnapshot(m.options, m.n, std::move(values)));
+}
+
+EsdfSnapshot::EsdfSnapshot(const EsdfOptions& options, const Eigen::Vector3i& n,
+                           std::vector<double> values)
+    : options_(options), n_(n), values_(std::move(values)) {}
+
+double EsdfSnapshot::Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient) const {
+  return Interpolate(options_, n_, p, gradient, [this](int x, int y, int z) {
+    return values_[static_cast<std::size_t>((z * n_.y() + y) * n_.x() + x)];
+  });
 }
 
 }  // namespace spatialchain

@@ -19,6 +19,22 @@ if(TARGET spatialchain)
                    --every 10 --snaps 3 --backends alddp,nlopt --json)
   set_tests_properties(cli_compare_closed_loop_json PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "\"problems\": 3")
+  # The MPC baselines' time-domain problems, snapped from an slq-mpc / coupled-mpc run.
+  add_test(NAME cli_compare_mpc_problems
+           COMMAND $<TARGET_FILE:spatialchain> compare --problems mpc --every 10 --snaps 2
+                   --backends alddp,ipopt --repeats 1 --json)
+  set_tests_properties(cli_compare_mpc_problems PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "\"problems\": 2")
+  add_test(NAME cli_compare_coupled_mpc_problems
+           COMMAND $<TARGET_FILE:spatialchain> compare --problems closed-loop
+                   --controller coupled-mpc --every 10 --snaps 1 --backends ipopt --repeats 1
+                   --json)
+  set_tests_properties(cli_compare_coupled_mpc_problems PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "\"problems\": 1")
+  add_test(NAME cli_compare_unsnappable_controller
+           COMMAND $<TARGET_FILE:spatialchain> compare --problems closed-loop --controller neo)
+  set_tests_properties(cli_compare_unsnappable_controller PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "controller must be one of spatial-chain, slq-mpc")
   add_test(NAME cli_simulate_forest_pair
            COMMAND $<TARGET_FILE:spatialchain> simulate
                    --scenario ${PROJECT_SOURCE_DIR}/data/scenarios/forest_d04.yaml

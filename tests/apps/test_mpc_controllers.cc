@@ -125,6 +125,35 @@ TEST(SlqMpc, BarrierHoldsTheBaseOffASensedWall) {
   EXPECT_LT(end.x + 0.31, 1.0);  // and its front stays in front of it
 }
 
+// The snapshot of a tick's problem costs what the live one does at that tick, and still does
+// after the controller's distance field has moved on (the wall gone from the cloud).
+TEST(SlqMpc, SnapshotProblemKeepsItsTicksField) {
+  const RobotModel robot = LoadRobotModel(kRobot);
+  SlqMpcController slq(robot, ControllerSettings{}, PerceptionSettings{}, LightSlq());
+  const ChainConfiguration start = ChainConfiguration::Neutral(robot);
+  slq.Reset(BaseTask(start, Eigen::Vector2d(2.0, 0.0)), start);
+  EXPECT_EQ(slq.SnapshotProblem(), nullptr);
+  std::vector<Eigen::Vector3d> pts;
+  for (double y = -1.0; y <= 1.0 + 1e-9; y += 0.05) {
+    for (double z = 0.0; z <= 1.5 + 1e-9; z += 0.05) pts.emplace_back(0.7, y, z);
+  }
+  PointCloud wall(3, static_cast<int>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) wall.col(static_cast<int>(i)) = pts[i];
+  int stops = 0;
+  const ChainConfiguration c = RunFree(&slq, start, 3, wall, &stops);
+  const std::shared_ptr<const StagewiseProblem> snapshot = slq.SnapshotProblem();
+  ASSERT_NE(snapshot, nullptr);
+  const Eigen::VectorXd guess = slq.last_guess();
+  ProblemData live_data = CreateProblemData(*slq.last_problem());
+  ProblemData snap_data = CreateProblemData(*snapshot);
+  const double live = Evaluate(*slq.last_problem(), guess, &live_data, false);
+  EXPECT_EQ(Evaluate(*snapshot, guess, &snap_data, false), live);
+  const StagewiseProblem shallow = *slq.last_problem();  // still reads the live field
+  RunFree(&slq, c, 2, PointCloud(3, 0), &stops);  // the wall is no longer seen: cleared
+  EXPECT_EQ(Evaluate(*snapshot, guess, &snap_data, false), live);
+  EXPECT_NE(Evaluate(shallow, guess, &live_data, false), live);  // why the snapshot is needed
+}
+
 // Coupled-MPC with periods of 0.2 s (shift 0.2 s, its first stage) keeps the loop within the
 // test budget; the approach is slow (base velocity weights 31 against lag 5.5), so 16 s.
 void CoupledReachesBaseTarget(const std::string& backend) {

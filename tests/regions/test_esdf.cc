@@ -111,6 +111,40 @@ void ExpectSameField(const Esdf& a, const Esdf& b) {
 
 // A sequence of ticks equals one fresh build of what should remain: the last tick's points plus
 // earlier points outside the last sensing sphere.
+// A snapshot gives exactly the live distances and gradients of its tick, and keeps them after
+// the field moves on.
+TEST(Esdf, SnapshotFreezesTheTick) {
+  std::mt19937 rng(44);
+  const EsdfOptions o = Options();
+  Esdf esdf(o);
+  esdf.Update(RandomCloud(rng, 40, Eigen::Vector3d(-1, -1, 0.2), Eigen::Vector3d(1, 1, 1.2)),
+              Eigen::Vector3d::Zero());
+  const std::shared_ptr<const EsdfSnapshot> snapshot = esdf.Snapshot();
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> points;
+  std::vector<double> before;
+  for (int i = 0; i < 500; ++i) {
+    // Some points outside the grid: the clamping is the same too.
+    const Eigen::Vector3d p = o.lower - Eigen::Vector3d::Constant(0.2) +
+                              (o.upper - o.lower + Eigen::Vector3d::Constant(0.4))
+                                  .cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng)));
+    Eigen::Vector3d g_live, g_snap;
+    const double live = esdf.Distance(p, &g_live);
+    EXPECT_EQ(snapshot->Distance(p, &g_snap), live);
+    EXPECT_EQ(g_snap, g_live);
+    points.push_back(p);
+    before.push_back(live);
+  }
+  esdf.Update(RandomCloud(rng, 40, Eigen::Vector3d(-1, -1, 0.2), Eigen::Vector3d(1, 1, 1.2)),
+              Eigen::Vector3d::Zero());
+  int changed = 0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    EXPECT_EQ(snapshot->Distance(points[i]), before[i]);
+    changed += esdf.Distance(points[i]) != before[i];
+  }
+  EXPECT_GT(changed, 100);  // the live field did move on
+}
+
 TEST(Esdf, IncrementalUpdatesEqualAFreshBuild) {
   std::mt19937 rng(43);
   EsdfOptions o = Options();

@@ -66,6 +66,7 @@ struct SlqMpcController::Impl {
   std::optional<Esdf> esdf;
   ReferenceTracker tracker;
   std::unique_ptr<StagewiseProblem> problem;
+  Eigen::VectorXd problem_state;  // the measured state the problem starts from
   double min_clearance = std::numeric_limits<double>::infinity();
 
   Impl(const RobotModel& r, const ControllerSettings& s, const PerceptionSettings& p,
@@ -147,6 +148,18 @@ SlqMpcController::~SlqMpcController() = default;
 const SlqMpcOptions& SlqMpcController::options() const { return impl_->options; }
 const SphereSet& SlqMpcController::spheres() const { return *impl_->spheres; }
 const StagewiseProblem* SlqMpcController::last_problem() const { return impl_->problem.get(); }
+
+std::shared_ptr<const StagewiseProblem> SlqMpcController::SnapshotProblem() const {
+  const Impl& m = *impl_;
+  if (!m.problem) return nullptr;
+  TimeDomainTask frozen = m.task;
+  std::shared_ptr<const EsdfSnapshot> map = m.esdf->Snapshot();
+  frozen.distance_field = [map](const Eigen::Vector3d& p, Eigen::Vector3d* g) {
+    return map->Distance(p, g);
+  };
+  return std::make_shared<const StagewiseProblem>(
+      BuildTimeDomainProblem(m.robot, m.problem_state, frozen));
+}
 const Eigen::VectorXd& SlqMpcController::last_guess() const { return impl_->horizon.last_guess(); }
 double SlqMpcController::last_min_clearance() const { return impl_->min_clearance; }
 
@@ -185,6 +198,7 @@ ControlCommand SlqMpcController::DoStep(const Observation& obs) {
                    MpcTrackedPoint(task(), obs.measured, m.kinematics.tool().translation()),
                    m.options.reference, &m.task, &cmd);
   m.problem = std::make_unique<StagewiseProblem>(BuildTimeDomainProblem(m.robot, s0, m.task));
+  m.problem_state = s0;
   const auto t2 = Clock::now();
   cmd.timing.setup_us = Us(t1, t2);
 

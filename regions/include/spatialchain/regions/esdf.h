@@ -10,6 +10,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -24,6 +25,8 @@ struct EsdfOptions {
 
   bool IsValid(std::string* why) const;
 };
+
+class EsdfSnapshot;
 
 class Esdf {
  public:
@@ -47,10 +50,26 @@ class Esdf {
   // Distance stored at a cell [m].
   double CellDistance(const Eigen::Vector3i& cell) const;
   int num_occupied() const;
+  // An immutable copy of the present distances (Distance() gives the same values): what a
+  // problem built on this tick's field keeps when the field moves on (problem snapshots).
+  std::shared_ptr<const EsdfSnapshot> Snapshot() const;
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
+};
+
+// The distances of one tick, frozen (Esdf::Snapshot).
+class EsdfSnapshot {
+ public:
+  double Distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradient = nullptr) const;
+
+ private:
+  friend class Esdf;
+  EsdfSnapshot(const EsdfOptions& options, const Eigen::Vector3i& n, std::vector<double> values);
+  EsdfOptions options_;
+  Eigen::Vector3i n_;
+  std::vector<double> values_;
 };
 
 }  // namespace spatialchain

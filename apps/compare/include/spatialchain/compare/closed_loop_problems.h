@@ -16,12 +16,18 @@ struct SnapOptions {
   int first = 0;          // from this tick on
   int max_problems = 20;  // stop the episode after this many snaps
   std::string backend;    // the controller's backend during the run (empty: the scenario's)
+  // The controller whose problems are snapped (empty: the scenario's controller.id): one that
+  // solves a stage-wise problem per tick — spatial-chain, slq-mpc or coupled-mpc.
+  std::string controller;
   bool IsValid(std::string* why) const;
 };
 
+// The ids SnapOptions::controller accepts.
+std::vector<std::string> SnappableControllerIds();
+
 // Runs an episode of `scenario` and returns the problems of the snapped ticks, each with the
 // initial guess the controller's solve started from. Ticks that stopped before a problem was
-// built are skipped. Names are "t=<time>s". Throws std::invalid_argument for bad options or a
+// built are skipped; a controller without a stage-wise problem is an error. Names are "t=<time>s". Throws std::invalid_argument for bad options or a
 // scenario the episode refuses (start in collision).
 std::vector<NamedProblem> SnapClosedLoopProblems(const Scenario& scenario, const SnapOptions& options);
 

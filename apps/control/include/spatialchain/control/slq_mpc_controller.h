@@ -64,7 +64,11 @@ class SlqMpcController final : public Controller {
   const SphereSet& spheres() const;
   // Diagnostics of the last tick (null / empty before the first): problem, initial guess,
   // smallest h over the spheres at the measured configuration [m].
+  // last_problem() reads the controller's live ESDF, which the next tick changes (and which
+  // dies with the controller); SnapshotProblem() is the same problem on a frozen copy of this
+  // tick's distances (null before the first tick), e.g. to solve it offline.
   const StagewiseProblem* last_problem() const;
+  std::shared_ptr<const StagewiseProblem> SnapshotProblem() const;
   const Eigen::VectorXd& last_guess() const;
   double last_min_clearance() const;
 
