@@ -14,7 +14,7 @@ file(GLOB SC_REPORT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.
 add_library(sc_report ${SC_REPORT_SOURCES} ${SC_REPORT_ASSETS_CC})
 target_include_directories(sc_report PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(sc_report PRIVATE nlohmann_json::nlohmann_json fmt::fmt
+target_link_libraries(sc_report PUBLIC sc_statistics PRIVATE nlohmann_json::nlohmann_json fmt::fmt
                       spatialchain_warnings)
 
 # The robot side of the replay from a RobotModel (formulation only; no simulator).

@@ -609,7 +609,8 @@ void SpatialChainController::Impl::KeepWarmStart(const SolveResult& res) {
   if (res.status == SolveStatus::kSolved) {
     warm = res.warm_start;
     last_u = res.us;
-  } else if ((res.status == SolveStatus::kIterationLimit ||
+  } else if (settings.cut_short_resume &&
+             (res.status == SolveStatus::kIterationLimit ||
               res.status == SolveStatus::kTimeLimit) &&
              res.warm_start.us.size() == n && res.warm_start.us.allFinite()) {
     // Cut short: the next tick's solve resumes where this one stopped (its problem differs

@@ -27,81 +27,21 @@ std::string ScenarioFile(const ExperimentOptions& o, const std::string& name) {
   return (o.scenario_dir.empty() ? DataPath("scenarios/" + name) : o.scenario_dir + "/" + name);
 }
 
-// The protocol's episodes for one (controller, backend): the scenario with its seed.
-std::vector<Job> ProtocolJobs(const ExperimentOptions& o) {
-  std::vector<Job> jobs;
-  if (o.protocol == "forest") {
-    const auto pairs = ForestStartGoalPairs();
-    for (std::size_t d = 0; d < o.densities.size(); ++d) {
-      const double density = o.densities[d];
-      const std::string file =
-          ScenarioFile(o, density < 0.55 ? "forest_d04.yaml" : "forest_d07.yaml");
-      for (std::size_t p = 0; p < pairs.size(); ++p) {
-        for (int rep = 0; rep < o.reps; ++rep) {
-          Job j;
-          j.row.protocol = o.protocol;
-          j.row.density = density;
-          j.row.pair = static_cast<int>(p);
-          j.row.rep = rep;
-          // Every (density, pair, rep) has its own forest.
-          j.row.seed = static_cast<unsigned>(o.seed_base + 10000 * d + 1000 * p + rep);
-          j.scenario = LoadScenario(file, j.row.seed, o.overrides);
-          SetForestEpisode(&j.scenario, density, static_cast<int>(p));
-          jobs.push_back(std::move(j));
-        }
-      }
-    }
-    return jobs;
-  }
-  if (o.protocol == "crossing") {
-    // The row's "density" column holds the number of people k.
-    for (std::size_t k = 0; k < o.people.size(); ++k) {
-      for (int rep = 0; rep < o.reps; ++rep) {
-        Job j;
-        j.row.protocol = o.protocol;
-        j.row.density = o.people[k];
-        j.row.rep = rep;
-        j.row.seed = static_cast<unsigned>(o.seed_base + 10000 * k + rep);
-        j.scenario = LoadScenario(ScenarioFile(o, "crossing.yaml"), j.row.seed, o.overrides);
-        if (!j.scenario.crossing) throw std::invalid_argument("crossing.yaml has no world.crossing");
-        j.scenario.crossing->people = o.people[k];
-        RegenerateCrossing(&j.scenario);
-        jobs.push_back(std::move(j));
-      }
-    }
-    return jobs;
-  }
-  if (o.protocol == "columns") {
-    for (int rep = 0; rep < o.reps; ++rep) {
-      for (std::size_t p = 0; p < ForestStartGoalPairs().size(); ++p) {
-        Job j;
-        j.row.protocol = o.protocol;
-        j.row.pair = static_cast<int>(p);
-        j.row.rep = rep;
-        j.row.seed = static_cast<unsigned>(o.seed_base + 1000 * p + rep);
-        j.scenario = LoadScenario(ScenarioFile(o, "forest_columns.yaml"), j.row.seed, o.overrides);
-        SetForestEpisode(&j.scenario, 0.0, static_cast<int>(p));
-        j.row.density = j.scenario.forest->density;
-        jobs.push_back(std::move(j));
-      }
-    }
-    return jobs;
-  }
-  const std::string file = ScenarioFile(o, "multifaceted.yaml");
-  for (int rep = 0; rep < o.reps; ++rep) {
-    Job j;
-    j.row.protocol = o.protocol;
-    j.row.rep = rep;
-    j.row.seed = static_cast<unsigned>(o.seed_base + rep);
-    j.scenario = LoadScenario(file, j.row.seed, o.overrides);
-    jobs.push_back(std::move(j));
-  }
-  return jobs;
-}
-
 // Every (controller, backend) runs the same episodes (same seeds): rows are paired.
 std::vector<Job> MakeJobs(const ExperimentOptions& o) {
-  std::vector<Job> protocol = ProtocolJobs(o);
+  std::vector<Job> protocol;
+  for (const EpisodeSpec& spec : ProtocolEpisodes(o)) {
+    Job j;
+    j.scenario = EpisodeScenario(spec, o.overrides);
+    j.row.protocol = spec.protocol;
+    j.row.density = spec.density;
+    // Columns: the density column holds the file's column density.
+    if (spec.protocol == "columns") j.row.density = j.scenario.forest->density;
+    j.row.pair = spec.pair;
+    j.row.rep = spec.rep;
+    j.row.seed = spec.seed;
+    protocol.push_back(std::move(j));
+  }
   if (!o.robot.empty()) {
     for (Job& j : protocol) SetScenarioRobot(&j.scenario, o.robot, o.robot_sidecar);
   }
@@ -122,15 +62,80 @@ std::vector<Job> MakeJobs(const ExperimentOptions& o) {
 
 }  // namespace
 
+std::vector<EpisodeSpec> ProtocolEpisodes(const ExperimentOptions& o) {
+  std::vector<EpisodeSpec> specs;
+  auto add = [&](const std::string& file, double density, std::size_t pair, int rep,
+                 unsigned seed) {
+    specs.push_back({o.protocol, file, density, static_cast<int>(pair), rep, seed});
+  };
+  const std::size_t pairs = ForestStartGoalPairs().size();
+  if (o.protocol == "forest") {
+    for (std::size_t d = 0; d < o.densities.size(); ++d) {
+      const double density = o.densities[d];
+      const std::string file =
+          ScenarioFile(o, density < 0.55 ? "forest_d04.yaml" : "forest_d07.yaml");
+      // Every (density, pair, rep) has its own forest.
+      for (std::size_t p = 0; p < pairs; ++p) {
+        for (int rep = 0; rep < o.reps; ++rep) {
+          add(file, density, p, rep, static_cast<unsigned>(o.seed_base + 10000 * d + 1000 * p + rep));
+        }
+      }
+    }
+  } else if (o.protocol == "crossing") {
+    for (std::size_t k = 0; k < o.people.size(); ++k) {
+      for (int rep = 0; rep < o.reps; ++rep) {
+        add(ScenarioFile(o, "crossing.yaml"), o.people[k], 0, rep,
+            static_cast<unsigned>(o.seed_base + 10000 * k + rep));
+      }
+    }
+  } else if (o.protocol == "columns") {
+    for (int rep = 0; rep < o.reps; ++rep) {
+      for (std::size_t p = 0; p < pairs; ++p) {
+        add(ScenarioFile(o, "forest_columns.yaml"), 0.0, p, rep,
+            static_cast<unsigned>(o.seed_base + 1000 * p + rep));
+      }
+    }
+  } else {
+    const std::string file =
+        o.protocol == "scenario" ? o.scenario_file : ScenarioFile(o, "multifaceted.yaml");
+    for (int rep = 0; rep < o.reps; ++rep) add(file, 0.0, 0, rep, o.seed_base + rep);
+  }
+  return specs;
+}
+
+Scenario EpisodeScenario(const EpisodeSpec& spec, const ScenarioOverrides& overrides) {
+  Scenario sc = LoadScenario(spec.scenario_file, spec.seed, overrides);
+  if (spec.protocol == "forest") {
+    SetForestEpisode(&sc, spec.density, spec.pair);
+  } else if (spec.protocol == "columns") {
+    SetForestEpisode(&sc, 0.0, spec.pair);
+  } else if (spec.protocol == "crossing") {
+    if (!sc.crossing) throw std::invalid_argument(spec.scenario_file + " has no world.crossing");
+    sc.crossing->people = static_cast<int>(spec.density);
+    RegenerateCrossing(&sc);
+  }
+  return sc;
+}
+
 bool ExperimentOptions::IsValid(std::string* why) const {
   auto fail = [&](const std::string& m) {
     if (why) *why = m;
     return false;
   };
   if (protocol != "forest" && protocol != "multifaceted" && protocol != "crossing" &&
-      protocol != "columns") {
-    return fail("protocol must be forest, multifaceted, crossing or columns, got '" + protocol +
-                "'");
+      protocol != "columns" && protocol != "scenario") {
+    return fail("protocol must be forest, multifaceted, crossing, columns or scenario, got '" +
+                protocol + "'");
+  }
+  if ((protocol == "scenario") != !scenario_file.empty()) {
+    return fail("a scenario file goes with protocol scenario (and only with it), got protocol '" +
+                protocol + "' and file '" + scenario_file + "'");
+  }
+  for (const ScenarioOverride& s : overrides) {
+    if (s.key == "controller.id" || s.key == "controller.backend") {
+      return fail("override " + s.key + " would be replaced by every row's controller and "
+                  "backend: use the controllers / backends lists (--controllers, --backends)");
+    }
   }
   if (protocol == "crossing" && people.empty()) return fail("crossing: no people counts");
   for (int k : people) {

@@ -79,6 +79,7 @@
 //     tool_guide_resolution: D          # its grid cell [m], > 0
 //     tool_guide_inflation, tool_guide_margin: D   # clearance kept, grid box margin, >= 0 [m]
 //     max_iterations: N                 # >= 1
+//     cut_short_resume: B               # warm start from a solve cut short (default true)
 //     floor_margin: M                   # arm links stay M above z = 0 (negative: no floor plane)
 //     recovery_fraction: F              # share of lost clearance won back per tick, [0, 1]
 //     stuck_time, stuck_progress, recovery_time, backoff_distance, pocket_radius: X
@@ -648,7 +649,7 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
           "region_margin", "max_iterations", "base_weight", "tool_position_weight",
           "tool_orientation_weight", "control_weight", "posture_weight", "enforce_period",
           "period_reserve", "recovery_fraction", "stuck_time", "stuck_progress",
-          "recovery_time", "backoff_distance", "pocket_radius", "floor_margin"});
+          "recovery_time", "backoff_distance", "pocket_radius", "floor_margin", "cut_short_resume"});
   if (n["floor_margin"]) s->floor_margin = r.Double(n["floor_margin"], p + ".floor_margin");
   for (const auto& [key, value] :
        {std::pair<const char*, double*>{"stuck_progress", &s->stuck_progress},
@@ -713,6 +714,9 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
     s->period_reserve = r.NonNegative(n["period_reserve"], p + ".period_reserve");
   }
   if (n["keep_link_inside"]) s->keep_link_inside = r.Bool(n["keep_link_inside"], p + ".keep_link_inside");
+  if (n["cut_short_resume"]) {
+    s->cut_short_resume = r.Bool(n["cut_short_resume"], p + ".cut_short_resume");
+  }
   if (n["max_iterations"]) {
     s->max_iterations =
         static_cast<int>(r.Integer(n["max_iterations"], p + ".max_iterations", 1, 1000000));

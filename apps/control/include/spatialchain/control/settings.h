@@ -63,6 +63,10 @@ struct ControllerSettings {
   double tool_guide_inflation = 0.1;    // clearance the plan keeps from perceived points [m]
   double tool_guide_margin = 0.5;       // grid box beyond tool and goal [m]
   int max_iterations = 100;
+  // A solve cut short by its iteration or time limit: the next tick warm starts from where it
+  // stopped (true), or starts over as after a failure (false: the ablation of README
+  // "Cut-short solves"; alddp still answers with its best feasible iterate).
+  bool cut_short_resume = true;
   // Stuck detection (every task): progress along the reference below stuck_progress [m] for
   // stuck_time [s] while commands are not stops. Recovery (base tasks): the pocket ahead of
   // the base becomes an obstacle of the guide (radius pocket_radius [m], for guide_memory),

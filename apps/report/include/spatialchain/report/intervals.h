@@ -1,20 +1,18 @@
-// The 95 % intervals of the experiment page.
+// The 95 % intervals of the experiment page (the shared ones of sc_statistics).
 #pragma once
 
 #include <vector>
 
+#include "spatialchain/sim/statistics.h"
+
 namespace spatialchain::report {
 
-struct Interval {
-  double lo = 0.0, hi = 0.0;
-};
+using ::spatialchain::Interval;
+using ::spatialchain::StudentT975;
+using ::spatialchain::WilsonInterval;
 
-// Wilson score interval of a success rate (successes of n; n = 0 → [0, 1]).
-Interval WilsonInterval(int successes, int n, double z = 1.959963984540054);
-// Student-t interval of the mean (NaN bounds for fewer than 2 finite values).
+// Student-t interval of the mean (NaN bounds for no finite value; the value itself for one).
 Interval MeanInterval(const std::vector<double>& values);
-// Two-sided 97.5 % quantile of Student's t with `dof` degrees of freedom (dof ≥ 1).
-double StudentT975(int dof);
 // Linear-interpolated quantile (q in [0, 1]) of the finite values; NaN when none.
 double QuantileOf(std::vector<double> values, double q);
 

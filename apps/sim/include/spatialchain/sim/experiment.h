@@ -11,7 +11,8 @@
 namespace spatialchain {
 
 struct ExperimentOptions {
-  std::string protocol = "forest";  // forest | multifaceted | crossing | columns
+  std::string protocol = "forest";  // forest | multifaceted | crossing | columns | scenario
+  std::string scenario_file;        // protocol "scenario": this file, seeds seed_base + rep
   int reps = 20;
   std::vector<std::string> controllers = {"spatial-chain"};
   std::vector<std::string> backends = {"alddp"};
@@ -28,11 +29,31 @@ struct ExperimentOptions {
   std::string robot_sidecar;
   // Scenario key-path overrides (--set), applied to every scenario file as it is read, before the
   // protocol's own per-episode changes (forest density and start-goal pair, crossing people).
+  // controller.id and controller.backend are refused here: `controllers` × `backends` name
+  // them (the ablation runner, ablation.h, takes them as overrides instead).
   ScenarioOverrides overrides;
   int max_steps = -1;               // per episode (< 0: the scenario's time limit)
   bool keep_step_logs = false;      // keep every episode's step log in the report (tests)
   bool IsValid(std::string* why) const;
 };
+
+// One episode of a protocol before its controller and backend are chosen: the experiment and
+// the ablation runner both enumerate these, so they run the same episodes with the same seeds.
+struct EpisodeSpec {
+  std::string protocol;       // forest | multifaceted | crossing | columns | scenario
+  std::string scenario_file;  // resolved path
+  double density = 0.0;       // forest: cubes per m²; crossing: people k; else 0
+  int pair = 0, rep = 0;      // pair: forest and columns start-goal pair
+  unsigned seed = 0;
+};
+
+// The protocol's episodes in their fixed order (forest: density, pair, rep; columns: rep,
+// pair; crossing: k, rep; multifaceted and scenario: rep). Reads no file.
+std::vector<EpisodeSpec> ProtocolEpisodes(const ExperimentOptions& options);
+// The episode's scenario: the file read with the seed and `overrides`, then the protocol's own
+// changes (forest density and pair, crossing people). Throws std::invalid_argument as
+// LoadScenario does.
+Scenario EpisodeScenario(const EpisodeSpec& spec, const ScenarioOverrides& overrides);
 
 struct EpisodeRow {
   std::string protocol, controller, backend;

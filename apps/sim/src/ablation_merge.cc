@@ -1,0 +1,259 @@
+// MergeAblation: run folders of one grid → sorted episode lines and the tables.
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <stdexcept>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "ablation_io.h"
+#include "spatialchain/sim/ablation.h"
+#include "spatialchain/sim/statistics.h"
+
+namespace spatialchain {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
+
+double Num(const json& line, const char* key) {
+  const auto it = line.find(key);
+  return it != line.end() && it->is_number() ? it->get<double>() : kNan;
+}
+bool Ok(const json& line) { return line.is_object() && line.value("error", "").empty(); }
+bool Flag(const json& line, const char* key) { return Ok(line) && line.value(key, false); }
+
+json Finite(double v) { return std::isfinite(v) ? json(v) : json(); }
+json CiJson(const MeanCi& m) { return {{"n", m.n}, {"mean", Finite(m.mean)}, {"ci", {Finite(m.ci.lo), Finite(m.ci.hi)}}}; }
+
+// Pooled step-time quantile of the lines' histograms (bin centres, 2.3 % bins).
+double HistogramQuantile(const std::vector<const json*>& lines, double q) {
+  std::map<int, long long> bins;
+  long long total = 0;
+  for (const json* l : lines) {
+    const auto it = l->find("step_hist");
+    if (it == l->end()) continue;
+    for (const auto& b : *it) {
+      bins[b.at(0).get<int>()] += b.at(1).get<long long>();
+      total += b.at(1).get<long long>();
+    }
+  }
+  if (total == 0) return kNan;
+  const double rank = std::max(1.0, std::ceil(q * static_cast<double>(total)));
+  long long seen = 0;
+  for (const auto& [bin, count] : bins) {
+    seen += count;
+    if (static_cast<double>(seen) >= rank) return std::pow(10.0, (bin + 0.5) / 100.0) * 1e-3;
+  }
+  return kNan;
+}
+
+// One cell of one group: `lines[e]` null when the episode is missing.
+json CellJson(const std::string& name, const std::vector<const json*>& lines,
+              const std::vector<const json*>& base, bool is_baseline, bool timing) {
+  int n = 0, successes = 0, contacts = 0, errors = 0;
+  std::vector<double> lengths, failures, stuck, p50, base_p50, path, base_path;
+  std::vector<const json*> present;
+  int b = 0, c = 0, pairs = 0;
+  for (std::size_t e = 0; e < lines.size(); ++e) {
+    const json* l = lines[e];
+    if (!l) continue;
+    ++n;
+    present.push_back(l);
+    if (!Ok(*l)) {
+      ++errors;
+      continue;
+    }
+    successes += Flag(*l, "success");
+    contacts += Flag(*l, "contact");
+    if (Flag(*l, "success")) lengths.push_back(Num(*l, "path_length_m"));
+    failures.push_back(Num(*l, "solve_failures"));
+    stuck.push_back(Num(*l, "stuck_time_s"));
+    const json* k = base[e];
+    if (is_baseline || !k || !Ok(*k)) continue;
+    ++pairs;
+    const bool sb = Flag(*k, "success"), sc = Flag(*l, "success");
+    b += sb && !sc;
+    c += !sb && sc;
+    path.push_back(sc && sb ? Num(*l, "path_length_m") : kNan);
+    base_path.push_back(sc && sb ? Num(*k, "path_length_m") : kNan);
+    p50.push_back(Num(*l, "step_p50_ms"));
+    base_p50.push_back(Num(*k, "step_p50_ms"));
+  }
+  const Interval w = WilsonInterval(successes, n - errors);
+  json j = {{"cell", name},
+            {"episodes", n},
+            {"expected", lines.size()},
+            {"errors", errors},
+            {"successes", successes},
+            {"success_rate", Finite(n - errors > 0 ? static_cast<double>(successes) / (n - errors) : kNan)},
+            {"success_ci", {w.lo, w.hi}},
+            {"contacts", contacts},
+            {"path_length_m", CiJson(MeanWithInterval(lengths))},
+            {"solve_failures_mean", Finite(MeanWithInterval(failures).mean)},
+            {"stuck_time_mean_s", Finite(MeanWithInterval(stuck).mean)}};
+  if (timing) {
+    j["step_p50_ms"] = Finite(HistogramQuantile(present, 0.5));
+    j["step_p99_ms"] = Finite(HistogramQuantile(present, 0.99));
+  }
+  if (!is_baseline) {
+    json v = {{"pairs", pairs}, {"b", b}, {"c", c}, {"mcnemar_p", McNemarExactP(b, c)},
+              {"path_length_diff_m", CiJson(PairedDifference(base_path, path))}};
+    if (timing) v["step_p50_diff_ms"] = CiJson(PairedDifference(base_p50, p50));
+    j["vs_baseline"] = v;
+  }
+  return j;
+}
+
+std::string Fixed(const json& v, int digits) {
+  return v.is_number() ? fmt::format("{:.{}f}", v.get<double>(), digits) : "n/a";
+}
+std::string MeanCiText(const json& m, int digits) {
+  if (!m.at("mean").is_number()) return "n/a";
+  if (m.at("n").get<int>() < 2) return Fixed(m.at("mean"), digits) + " (n=1)";
+  const double half = (m.at("ci").at(1).get<double>() - m.at("ci").at(0).get<double>()) / 2;
+  return fmt::format("{} ± {:.{}f}", Fixed(m.at("mean"), digits), half, digits);
+}
+std::string DiffText(const json& m, int digits) {
+  if (!m.at("mean").is_number()) return "n/a";
+  return fmt::format("{:+.{}f} [{}, {}] (n={})", m.at("mean").get<double>(), digits,
+                     Fixed(m.at("ci").at(0), digits), Fixed(m.at("ci").at(1), digits),
+                     m.at("n").get<int>());
+}
+
+std::string TableMarkdown(const json& t) {
+  const bool timing = t.at("timing").get<bool>();
+  std::string md = fmt::format("# Ablation `{}` (grid {})\n\n", t.at("grid").get<std::string>(),
+                               t.at("hash").get<std::string>());
+  md += fmt::format("{} of {} runs present", t.at("present").get<std::size_t>(), t.at("runs").get<std::size_t>());
+  md += t.at("present") == t.at("runs") ? ".\n" : " — INCOMPLETE: rows count only what ran.\n";
+  md += "Success: 95 % Wilson interval; path length over successful episodes, mean ± 95 % "
+        "Student-t half-width; vs baseline: exact McNemar on success (b = baseline only, c = "
+        "cell only), paired differences (cell − baseline) with 95 % t intervals over the "
+        "episodes both ran (path length: both successful).\n";
+  if (!timing) md += "Timing left out of this run (--no-timing).\n";
+  for (const json& g : t.at("groups")) {
+    md += fmt::format("\n## {}\n\n", g.at("group").get<std::string>());
+    md += "| Cell | Episodes | Success [95 % CI] | Contacts | Errors | Path length [m] |";
+    md += timing ? " Step p50 / p99 [ms] |" : "";
+    md += " Solve failures / ep. | Stuck time / ep. [s] | McNemar b / c, p | Δ path [m] |";
+    md += timing ? " Δ step p50 [ms] |\n" : "\n";
+    md += timing ? "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
+                 : "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const json& c : g.at("cells")) {
+      md += fmt::format("| {} | {}/{} | {} [{:.2f}, {:.2f}] | {} | {} | {} |",
+                        c.at("cell").get<std::string>(), c.at("episodes").get<int>(),
+                        c.at("expected").get<int>(), Fixed(c.at("success_rate"), 2),
+                        c.at("success_ci").at(0).get<double>(), c.at("success_ci").at(1).get<double>(),
+                        c.at("contacts").get<int>(), c.at("errors").get<int>(),
+                        MeanCiText(c.at("path_length_m"), 2));
+      if (timing) md += fmt::format(" {} / {} |", Fixed(c.at("step_p50_ms"), 2), Fixed(c.at("step_p99_ms"), 2));
+      md += fmt::format(" {} | {} |", Fixed(c.at("solve_failures_mean"), 1),
+                        Fixed(c.at("stuck_time_mean_s"), 2));
+      if (!c.contains("vs_baseline")) {
+        md += timing ? " baseline | | |\n" : " baseline | |\n";
+        continue;
+      }
+      const json& v = c.at("vs_baseline");
+      md += fmt::format(" {} / {}, p = {:.4f} | {} |", v.at("b").get<int>(), v.at("c").get<int>(),
+                        v.at("mcnemar_p").get<double>(), DiffText(v.at("path_length_diff_m"), 2));
+      md += timing ? " " + DiffText(v.at("step_p50_diff_ms"), 3) + " |\n" : "\n";
+    }
+  }
+  return md;
+}
+
+void WriteFile(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  if (!out) throw std::runtime_error(path + ": cannot write");
+  out << text;
+}
+
+}  // namespace
+
+AblationMergeSummary MergeAblation(const std::vector<std::string>& dirs, const std::string& out,
+                                   bool json_out) {
+  if (dirs.empty()) throw std::invalid_argument("merge: no run folders");
+  json manifest;
+  std::string first;
+  for (const std::string& d : dirs) {
+    const json m = ablation::ReadManifest(d);
+    if (m.is_null()) throw std::invalid_argument(d + ": no " + std::string(ablation::kManifest) + " (not an ablation run folder)");
+    if (manifest.is_null()) {
+      manifest = m;
+      first = d;
+    } else if (m.at("hash") != manifest.at("hash")) {
+      throw std::invalid_argument("merge: " + d + " holds another grid (hash " +
+                                  m.at("hash").get<std::string>() + ") than " + first + " (hash " +
+                                  manifest.at("hash").get<std::string>() + ")");
+    }
+  }
+  const json& grid = manifest.at("grid");
+  const std::size_t cells = grid.at("cells").size();
+  // Episodes of the grid: the largest index any line names + 1 cannot be trusted for missing
+  // ones, so the count comes from the lines' keys per index.
+  std::map<std::pair<std::size_t, std::size_t>, std::string> chosen;
+  AblationMergeSummary sum;
+  for (const std::string& d : dirs) {
+    for (const json& line : ablation::ReadLines(d)) {
+      const auto key = std::make_pair(line.at("cell_index").get<std::size_t>(), line.at("episode_index").get<std::size_t>());
+      const std::string text = line.dump();
+      auto [it, inserted] = chosen.emplace(key, text);
+      if (inserted) continue;
+      ++sum.duplicates;
+      if (text != it->second) ++sum.conflicting_duplicates;
+      it->second = std::min(it->second, text);  // deterministic whatever the folder order
+    }
+  }
+  const std::size_t episodes = grid.at("episodes").get<std::size_t>();
+  sum.runs = cells * episodes;
+  sum.present = chosen.size();
+  fs::create_directories(out);
+  std::string lines_text;
+  std::vector<std::vector<json>> table(cells, std::vector<json>(episodes));
+  for (const auto& [key, text] : chosen) {
+    if (key.first >= cells || key.second >= episodes) {
+      throw std::invalid_argument("merge: a line names cell " + std::to_string(key.first) +
+                                  " / episode " + std::to_string(key.second) + " outside the grid");
+    }
+    lines_text += text + "\n";
+    table[key.first][key.second] = json::parse(text);
+  }
+  const bool timing = grid.at("timing").get<bool>();
+  const std::vector<std::string> groups = grid.at("episode_groups").get<std::vector<std::string>>();
+  json t = {{"format", "spatialchain-ablation-table"}, {"version", 1},
+            {"grid", grid.at("name")}, {"hash", manifest.at("hash")}, {"timing", timing},
+            {"runs", sum.runs}, {"present", sum.present}, {"duplicates", sum.duplicates},
+            {"conflicting_duplicates", sum.conflicting_duplicates}, {"groups", json::array()}};
+  std::vector<std::string> order;
+  for (const std::string& g : groups) {
+    if (std::find(order.begin(), order.end(), g) == order.end()) order.push_back(g);
+  }
+  for (const std::string& g : order) {
+    json gj = {{"group", g}, {"cells", json::array()}};
+    std::vector<std::vector<const json*>> rows(cells);
+    for (std::size_t c = 0; c < cells; ++c) {
+      for (std::size_t e = 0; e < episodes; ++e) {
+        if (groups[e] != g) continue;
+        rows[c].push_back(table[c][e].is_null() ? nullptr : &table[c][e]);
+      }
+    }
+    for (std::size_t c = 0; c < cells; ++c) {
+      gj["cells"].push_back(CellJson(grid.at("cells")[c].at("name"), rows[c], rows[0], c == 0, timing));
+    }
+    t["groups"].push_back(gj);
+  }
+  sum.table_md = TableMarkdown(t);
+  sum.table_json = t.dump(1) + "\n";
+  WriteFile(out + "/" + ablation::kManifest, manifest.dump(1) + "\n");
+  WriteFile(out + "/episodes.jsonl", lines_text);
+  WriteFile(out + "/table.md", sum.table_md);
+  if (json_out) WriteFile(out + "/table.json", sum.table_json);
+  return sum;
+}
+
+}  // namespace spatialchain
