@@ -137,3 +137,12 @@ if(TARGET spatialchain)
   set_tests_properties(cli_experiment_sidecar_needs_robot PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "needs a robot")
 endif()
+
+# `ablate` / `merge` on the command line and the Slurm script with a stand-in sbatch.
+if(TARGET spatialchain)
+  add_test(NAME cli_ablate_shards_merge_slurm
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:spatialchain>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ablate_cli)
+  set_tests_properties(cli_ablate_shards_merge_slurm PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "ablate CLI ok")
+endif()

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <exception>
@@ -63,7 +64,7 @@ json StepHistogram(const EpisodeResult& r) {
 }
 
 json EpisodeLine(const AblationPlan& p, std::size_t cell, std::size_t e, const Scenario* sc,
-                 const EpisodeResult& r, const std::string& error) {
+                 const EpisodeResult& r, const std::string& error, double wall_s) {
   const EpisodeSpec& s = p.episodes[e];
   json j = {{"cell", p.grid.cells[cell].name},
             {"cell_index", cell},
@@ -78,6 +79,7 @@ json EpisodeLine(const AblationPlan& p, std::size_t cell, std::size_t e, const S
             {"controller", sc ? sc->controller.id : ""},
             {"backend", sc ? sc->controller.backend : ""},
             {"error", error}};
+  if (p.timing) j["wall_s"] = wall_s;  // the whole run of the episode, loading included
   if (!error.empty()) return j;
   j.update({{"success", r.success},
             {"contact", r.contact},
@@ -168,6 +170,7 @@ AblationRunSummary RunAblation(const AblationPlan& p, const std::string& grid_te
       std::optional<Scenario> sc;
       EpisodeResult r;
       std::string error;
+      const auto start = std::chrono::steady_clock::now();
       try {
         sc = EpisodeScenario(p.episodes[e], p.grid.cells[cell].overrides);
         EpisodeOptions eo;
@@ -178,7 +181,9 @@ AblationRunSummary RunAblation(const AblationPlan& p, const std::string& grid_te
         ++errors;
       }
       try {
-        writer.Append(EpisodeLine(p, cell, e, sc ? &*sc : nullptr, r, error));
+        const double wall =
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+        writer.Append(EpisodeLine(p, cell, e, sc ? &*sc : nullptr, r, error, wall));
       } catch (...) {
         std::lock_guard<std::mutex> lock(progress_mutex);
         if (!failure) failure = std::current_exception();
