@@ -67,6 +67,36 @@ AblationRunSummary RunTiny(const AblationPlan& plan, const fs::path& out, int sh
   return RunAblation(plan, kTinyGrid, o);
 }
 
+TEST(ProtocolEpisodes, SeedsAndOrderAreTheExperiments) {
+  ExperimentOptions o;
+  o.reps = 2;
+  o.seed_base = 7;
+  std::vector<EpisodeSpec> f = ProtocolEpisodes(o);  // forest 0.4, 0.7 × 3 pairs × 2
+  ASSERT_EQ(f.size(), 12u);
+  EXPECT_EQ(f[3].seed, 7u + 1000 + 1);  // d 0, pair 1, rep 1
+  EXPECT_EQ(f[11].seed, 7u + 10000 + 2000 + 1);
+  EXPECT_DOUBLE_EQ(f[11].density, 0.7);
+  EXPECT_NE(f[11].scenario_file.find("forest_d07.yaml"), std::string::npos);
+  o.protocol = "crossing";
+  f = ProtocolEpisodes(o);
+  ASSERT_EQ(f.size(), 4u);
+  EXPECT_EQ(f[3].seed, 7u + 10000 + 1);
+  EXPECT_DOUBLE_EQ(f[3].density, 5.0);  // people k
+  o.protocol = "columns";
+  f = ProtocolEpisodes(o);
+  ASSERT_EQ(f.size(), 6u);
+  EXPECT_EQ(f[4].seed, 7u + 1000 + 1);  // rep 1, pair 1 (reps outer)
+  o.protocol = "multifaceted";
+  f = ProtocolEpisodes(o);
+  ASSERT_EQ(f.size(), 2u);
+  EXPECT_EQ(f[1].seed, 8u);
+  // The experiment runs exactly these (its rows carry the same seeds).
+  o.max_steps = 0;
+  const ExperimentReport r = RunExperiment(o);
+  ASSERT_EQ(r.episodes.size(), 2u);
+  EXPECT_EQ(r.episodes[1].seed, 8u);
+}
+
 TEST(AblationGrid, ParsesProtocolsCellsAndShorthands) {
   const AblationGrid g = ParseAblationGrid(R"(
 protocols: [multifaceted, {forest: {densities: [0.7]}}, {scenario: pocket.yaml}]
