@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <CLI/CLI.hpp>
 
 #include "command.h"
 #include "spatialchain/sim/ablation.h"
@@ -80,9 +80,12 @@ void SetupAblate(CLI::App& top) {
   auto args = std::make_shared<AblateArgs>();
   CLI::App* cmd = top.add_subcommand(
       "ablate", "Run an ablation grid: every cell on the same episodes, sharded, resumable");
-  cmd->add_option("--grid", args->grid, "grid file (YAML; README 'Ablation grid files')")->required();
-  cmd->add_option("--out", args->options.out, "run folder (episode lines; rerun resumes)")->required();
-  cmd->add_option("--reps", args->options.reps, "repetitions per protocol unit (default: the grid's)");
+  cmd->add_option("--grid", args->grid, "grid file (YAML; README 'Ablation grid files')")
+      ->required();
+  cmd->add_option("--out", args->options.out, "run folder (episode lines; rerun resumes)")
+      ->required();
+  cmd->add_option("--reps", args->options.reps,
+                  "repetitions per protocol unit (default: the grid's)");
   cmd->add_option("--seed-base", args->options.seed_base, "seed family (default: the grid's)");
   cmd->add_option("--max-steps", args->options.max_steps,
                   "per-episode step limit (default: the grid's; -1: the time limit)");
@@ -106,7 +109,8 @@ void SetupMerge(CLI::App& top) {
   CLI::App* cmd = top.add_subcommand(
       "merge", "Merge ablation run folders into table.md (and table.json) with paired tests");
   cmd->add_option("dirs", args->dirs, "run folders of one grid (ablate --out)")->required();
-  cmd->add_option("--out", args->out, "folder for episodes.jsonl, table.md, table.json")->required();
+  cmd->add_option("--out", args->out, "folder for episodes.jsonl, table.md, table.json")
+      ->required();
   cmd->add_flag("--json", args->json, "also write table.json (and print it)");
   cmd->callback([args] {
     AblationMergeSummary s;

@@ -57,7 +57,7 @@ AblationPlan TinyPlan(const std::string& text = kTinyGrid) {
 }
 
 AblationRunSummary RunTiny(const AblationPlan& plan, const fs::path& out, int shard, int shards,
-                       int jobs = 1) {
+                           int jobs = 1) {
   AblationOptions o;
   o.out = out.string();
   o.shard = shard;
@@ -105,7 +105,8 @@ set: {controller.enforce_period: false}
 baseline: {name: ours}
 axes: {controller: [spatial-chain, neo], backend: [alddp, nlopt]}
 cells: [{name: no-guide, set: {controller.guide_distance: 0}}]
-)", "g.yaml");
+)",
+                                           "g.yaml");
   ASSERT_EQ(g.cells.size(), 6u);  // baseline, 2 × 2 crossed, 1 listed
   EXPECT_EQ(g.cells[0].name, "ours");
   EXPECT_EQ(g.cells[1].name, "controller.id=spatial-chain, controller.backend=alddp");
@@ -123,16 +124,19 @@ cells: [{name: no-guide, set: {controller.guide_distance: 0}}]
 TEST(AblationGrid, ErrorsNameTheSourceAndTheKey) {
   EXPECT_NE(ErrorOf("protocols: [forest]\naxis: {a: [1]}\n").find("grid.yaml: axis: unknown key"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("protocols: [forest]\nreps: many\n").find("grid.yaml: reps: expected an integer"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("protocols: [forest]\nreps: many\n").find("grid.yaml: reps: expected an integer"),
+      std::string::npos);
   EXPECT_NE(ErrorOf("protocols: [forest]\naxes: {controller.collision_form: alpha}\n")
                 .find("axes.controller.collision_form: expected a non-empty list"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("protocols: [{forest: {densities: [a]}}]\n").find("protocols.0.forest.densities.0"),
-            std::string::npos);
+  EXPECT_NE(
+      ErrorOf("protocols: [{forest: {densities: [a]}}]\n").find("protocols.0.forest.densities.0"),
+      std::string::npos);
   EXPECT_NE(ErrorOf("protocols: [forrest]\n").find("protocols.0: unknown protocol 'forrest'"),
             std::string::npos);
-  EXPECT_NE(ErrorOf("protocols: [forest]\ncells: [{name: a, sett: {}}]\n").find("cells.0.sett: unknown key"),
+  EXPECT_NE(ErrorOf("protocols: [forest]\ncells: [{name: a, sett: {}}]\n")
+                .find("cells.0.sett: unknown key"),
             std::string::npos);
   EXPECT_NE(ErrorOf("protocols: [forest]\ncells: [{name: baseline}]\n").find("duplicate cell name"),
             std::string::npos);
@@ -154,7 +158,8 @@ TEST(AblationGrid, AMillionCellsAreRefusedBeforeTheyAreBuilt) {
   // A lower limit applies to listed cells and to --reps as well.
   AblationLimits small;
   small.max_runs = 10;
-  EXPECT_THROW(ParseAblationGrid("protocols: [forest]\nreps: 2\n", "g", small), std::invalid_argument);
+  EXPECT_THROW(ParseAblationGrid("protocols: [forest]\nreps: 2\n", "g", small),
+               std::invalid_argument);
   const AblationGrid g = ParseAblationGrid("protocols: [multifaceted]\nreps: 10\n", "g", small);
   AblationGrid more = g;
   more.reps = 11;
@@ -162,7 +167,8 @@ TEST(AblationGrid, AMillionCellsAreRefusedBeforeTheyAreBuilt) {
 }
 
 TEST(Ablation, EveryCellRunsTheSameEpisodesAndTheControllerAxisReachesThem) {
-  const AblationPlan plan = TinyPlan(std::string(kTinyGrid) + "cells: [{name: neo, set: {controller: neo}}]\n");
+  const AblationPlan plan =
+      TinyPlan(std::string(kTinyGrid) + "cells: [{name: neo, set: {controller: neo}}]\n");
   ASSERT_EQ(plan.grid.cells.size(), 4u);
   ASSERT_EQ(plan.episodes.size(), 3u);
   EXPECT_EQ(plan.episode_keys[1], "forest 0.4/p1/r0/s1001");  // the experiment's seeds
@@ -193,8 +199,8 @@ TEST(Ablation, EveryCellRunsTheSameEpisodesAndTheControllerAxisReachesThem) {
 }
 
 TEST(Ablation, ABadOverrideNamesTheCellAndTheKeyBeforeAnythingRuns) {
-  const AblationPlan plan =
-      TinyPlan(std::string(kTinyGrid) + "cells: [{name: typo, set: {controller.colision_form: faces}}]\n");
+  const AblationPlan plan = TinyPlan(
+      std::string(kTinyGrid) + "cells: [{name: typo, set: {controller.colision_form: faces}}]\n");
   try {
     ValidateAblation(plan);
     FAIL() << "no error";
@@ -219,7 +225,8 @@ TEST(Ablation, ShardsMergeToTheUnshardedRunByteForByte) {
   }
   EXPECT_EQ(sizes, 9u);
   const fs::path merged = FreshDir("merged_shards");
-  const AblationMergeSummary s = MergeAblation({shards[2], shards[0], shards[1]}, merged.string(), true);
+  const AblationMergeSummary s =
+      MergeAblation({shards[2], shards[0], shards[1]}, merged.string(), true);
   EXPECT_EQ(s.present, 9u);
   EXPECT_EQ(s.duplicates, 0u);
   for (const char* f : {"table.md", "table.json", "episodes.jsonl", "grid.json"}) {
@@ -229,8 +236,8 @@ TEST(Ablation, ShardsMergeToTheUnshardedRunByteForByte) {
             std::string::npos);
   // A shard folder merged twice, and the whole run beside the shards: duplicates, same table.
   const fs::path again = FreshDir("merged_again");
-  const AblationMergeSummary d =
-      MergeAblation({all.string(), shards[0], shards[1], shards[2], shards[0]}, again.string(), false);
+  const AblationMergeSummary d = MergeAblation(
+      {all.string(), shards[0], shards[1], shards[2], shards[0]}, again.string(), false);
   EXPECT_EQ(d.duplicates, 12u);
   EXPECT_EQ(d.conflicting_duplicates, 0u);
   EXPECT_EQ(Read(again / "table.md"), Read(merged_all / "table.md"));
@@ -247,7 +254,8 @@ TEST(Ablation, AKilledRunResumesToTheSameResult) {
   std::size_t cut = 0;
   for (int i = 0; i < 4; ++i) cut = text.find('\n', cut) + 1;
   const std::size_t next = text.find('\n', cut);
-  std::ofstream(lines, std::ios::binary | std::ios::trunc) << text.substr(0, cut + (next - cut) / 2);
+  std::ofstream(lines, std::ios::binary | std::ios::trunc)
+      << text.substr(0, cut + (next - cut) / 2);
   const AblationRunSummary r = RunTiny(plan, killed, 1, 1);
   EXPECT_EQ(r.skipped, 4u);
   EXPECT_EQ(r.ran, 5u);

@@ -51,13 +51,17 @@ json CanonicalGrid(const AblationPlan& p, const std::vector<std::string>& files)
   // The scenario files by name and content: a changed file is another grid.
   json scenarios = json::array();
   for (const std::string& f : files) {
-    scenarios.push_back({fs::path(f).filename().string(),
-                         ablation::Fnv1a64Hex(ablation::ReadText(f))});
+    scenarios.push_back(
+        {fs::path(f).filename().string(), ablation::Fnv1a64Hex(ablation::ReadText(f))});
   }
-  return {{"name", p.grid.name},         {"protocols", protocols},
-          {"seed_base", p.grid.seed_base}, {"max_steps", p.grid.max_steps},
-          {"timing", p.timing},          {"cells", cells},
-          {"scenarios", scenarios},      {"episodes", p.episodes.size()},
+  return {{"name", p.grid.name},
+          {"protocols", protocols},
+          {"seed_base", p.grid.seed_base},
+          {"max_steps", p.grid.max_steps},
+          {"timing", p.timing},
+          {"cells", cells},
+          {"scenarios", scenarios},
+          {"episodes", p.episodes.size()},
           {"episode_groups", p.episode_groups}};
 }
 
@@ -69,7 +73,8 @@ bool AblationOptions::IsValid(std::string* why) const {
     return false;
   };
   if (out.empty()) return fail("no output folder (--out DIR)");
-  if (reps == 0 || reps < -1 || reps > 1000000) return fail("reps must be in 1..1000000, got " + std::to_string(reps));
+  if (reps == 0 || reps < -1 || reps > 1000000)
+    return fail("reps must be in 1..1000000, got " + std::to_string(reps));
   if (seed_base > (1ll << 30)) return fail("seed base must be at most 2^30");
   if (max_steps < -2) return fail("max steps must be >= -1");
   if (jobs < 1 || jobs > 1024) return fail("jobs must be in 1..1024, got " + std::to_string(jobs));
@@ -104,7 +109,8 @@ AblationPlan PlanAblation(const AblationGrid& grid, const AblationOptions& o) {
     eo.scenario_file = ResolvePath(q.scenario, grid.source);
     for (const EpisodeSpec& s : ProtocolEpisodes(eo)) {
       if (!fs::exists(s.scenario_file)) {
-        throw std::invalid_argument(grid.source + ": " + s.scenario_file + ": no such scenario file");
+        throw std::invalid_argument(grid.source + ": " + s.scenario_file +
+                                    ": no such scenario file");
       }
       if (std::find(files.begin(), files.end(), s.scenario_file) == files.end()) {
         files.push_back(s.scenario_file);

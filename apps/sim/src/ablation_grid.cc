@@ -71,8 +71,10 @@ class GridReader {
   std::string Name(const YAML::Node& n, const std::string& key) const {
     const std::string s = Scalar<std::string>(n, key, "a name");
     if (s.empty() || s.find_first_of("|\n\r\t") != std::string::npos || s.size() > 200) {
-      Fail(key, "expected a non-empty name of at most 200 characters without '|', tabs or "
-                "line breaks, got " + Describe(n));
+      Fail(key,
+           "expected a non-empty name of at most 200 characters without '|', tabs or "
+           "line breaks, got " +
+               Describe(n));
     }
     return s;
   }
@@ -122,7 +124,8 @@ ScenarioOverrides SetOf(const GridReader& r, const YAML::Node& n, const std::str
 template <class T>
 std::vector<T> ListOf(const GridReader& r, const YAML::Node& n, const std::string& key,
                       const char* what) {
-  if (!n.IsSequence() || n.size() == 0) r.Fail(key, std::string("expected a non-empty list of ") + what);
+  if (!n.IsSequence() || n.size() == 0)
+    r.Fail(key, std::string("expected a non-empty list of ") + what);
   std::vector<T> v;
   for (std::size_t i = 0; i < n.size(); ++i) {
     v.push_back(r.Scalar<T>(n[i], key + "." + std::to_string(i), what));
@@ -174,7 +177,8 @@ AblationProtocol ParseProtocol(const GridReader& r, const YAML::Node& n, const s
     if (body["people"]) {
       p.people.clear();
       const YAML::Node& list = body["people"];
-      if (!list.IsSequence() || list.size() == 0) r.Fail(k + ".people", "expected a non-empty list of integers");
+      if (!list.IsSequence() || list.size() == 0)
+        r.Fail(k + ".people", "expected a non-empty list of integers");
       for (std::size_t i = 0; i < list.size(); ++i) {
         p.people.push_back(r.Int(list[i], k + ".people." + std::to_string(i), 0, 1000));
       }
@@ -187,7 +191,8 @@ AblationProtocol ParseProtocol(const GridReader& r, const YAML::Node& n, const s
 // The cells of `axes` crossed in full, in odometer order (the last axis fastest).
 void AddAxisCells(const GridReader& r, const YAML::Node& axes, const AblationLimits& limits,
                   std::size_t episodes, AblationGrid* g) {
-  if (!axes.IsMap() || axes.size() == 0) r.Fail("axes", "expected a non-empty mapping KEY: [VALUES]");
+  if (!axes.IsMap() || axes.size() == 0)
+    r.Fail("axes", "expected a non-empty mapping KEY: [VALUES]");
   std::vector<std::string> keys;
   std::vector<std::vector<std::string>> values;
   std::size_t combinations = 1;
@@ -241,9 +246,9 @@ void CheckAblationSize(const AblationGrid& g, const AblationLimits& limits) {
   for (const auto& p : g.protocols) episodes += ProtocolEpisodeCount(p, g.reps);
   if (g.cells.size() * episodes > limits.max_runs) {
     throw std::invalid_argument(g.source + ": " + std::to_string(g.cells.size()) + " cells x " +
-                                std::to_string(episodes) + " episodes = " +
-                                std::to_string(g.cells.size() * episodes) + " runs, more than " +
-                                std::to_string(limits.max_runs));
+                                std::to_string(episodes) +
+                                " episodes = " + std::to_string(g.cells.size() * episodes) +
+                                " runs, more than " + std::to_string(limits.max_runs));
   }
 }
 
@@ -260,16 +265,19 @@ AblationGrid ParseAblationGrid(const std::string& text, const std::string& sourc
   } catch (const YAML::Exception& e) {
     r.Fail("", "YAML syntax error: " + e.msg + " (line " + std::to_string(e.mark.line + 1) + ")");
   }
-  r.Keys(root, "", {"name", "protocols", "reps", "seed_base", "max_steps", "scenario_dir", "set",
-                    "baseline", "axes", "cells"});
+  r.Keys(root, "",
+         {"name", "protocols", "reps", "seed_base", "max_steps", "scenario_dir", "set", "baseline",
+          "axes", "cells"});
   AblationGrid g;
   g.source = source;
-  g.name = root["name"] ? r.Name(root["name"], "name")
-                        : std::filesystem::path(source).stem().string();
+  g.name =
+      root["name"] ? r.Name(root["name"], "name") : std::filesystem::path(source).stem().string();
   if (root["reps"]) g.reps = r.Int(root["reps"], "reps", 1, 1000000);
-  if (root["seed_base"]) g.seed_base = static_cast<unsigned>(r.Int(root["seed_base"], "seed_base", 0, 1 << 30));
+  if (root["seed_base"])
+    g.seed_base = static_cast<unsigned>(r.Int(root["seed_base"], "seed_base", 0, 1 << 30));
   if (root["max_steps"]) g.max_steps = r.Int(root["max_steps"], "max_steps", -1, 100000000);
-  if (root["scenario_dir"]) g.scenario_dir = r.Scalar<std::string>(root["scenario_dir"], "scenario_dir", "a path");
+  if (root["scenario_dir"])
+    g.scenario_dir = r.Scalar<std::string>(root["scenario_dir"], "scenario_dir", "a path");
   const YAML::Node protocols = root["protocols"];
   if (!protocols || !protocols.IsSequence() || protocols.size() == 0) {
     r.Fail("protocols", "expected a non-empty list of protocols");
@@ -298,7 +306,8 @@ AblationGrid ParseAblationGrid(const std::string& text, const std::string& sourc
       const std::string k = "cells." + std::to_string(i);
       r.Keys(cells[i], k, {"name", "set"});
       if (!cells[i]["name"]) r.Fail(k + ".name", "missing (required)");
-      g.cells.push_back({r.Name(cells[i]["name"], k + ".name"), SetOf(r, cells[i]["set"], k + ".set")});
+      g.cells.push_back(
+          {r.Name(cells[i]["name"], k + ".name"), SetOf(r, cells[i]["set"], k + ".set")});
     }
   }
   std::set<std::string> names;

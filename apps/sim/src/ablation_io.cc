@@ -35,7 +35,8 @@ std::vector<nlohmann::json> ReadLines(const std::string& dir) {
   if (fs::is_directory(dir)) {
     for (const auto& e : fs::directory_iterator(dir)) {
       const std::string name = e.path().filename().string();
-      if (e.is_regular_file() && name.rfind("episodes", 0) == 0 && e.path().extension() == ".jsonl") {
+      if (e.is_regular_file() && name.rfind("episodes", 0) == 0 &&
+          e.path().extension() == ".jsonl") {
         files.push_back(e.path().string());
       }
     }
@@ -48,8 +49,8 @@ std::vector<nlohmann::json> ReadLines(const std::string& dir) {
     for (std::size_t nl = text.find('\n'); nl != std::string::npos;
          begin = nl + 1, nl = text.find('\n', begin), ++number) {
       if (nl == begin) continue;
-      nlohmann::json j = nlohmann::json::parse(text.begin() + begin, text.begin() + nl, nullptr,
-                                               false);
+      nlohmann::json j =
+          nlohmann::json::parse(text.begin() + begin, text.begin() + nl, nullptr, false);
       if (j.is_discarded() || !j.is_object() || !j.contains("cell_index") ||
           !j.contains("episode_index")) {
         throw std::invalid_argument(f + ":" + std::to_string(number) +

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -28,7 +29,9 @@ bool Ok(const json& line) { return line.is_object() && line.value("error", "").e
 bool Flag(const json& line, const char* key) { return Ok(line) && line.value(key, false); }
 
 json Finite(double v) { return std::isfinite(v) ? json(v) : json(); }
-json CiJson(const MeanCi& m) { return {{"n", m.n}, {"mean", Finite(m.mean)}, {"ci", {Finite(m.ci.lo), Finite(m.ci.hi)}}}; }
+json CiJson(const MeanCi& m) {
+  return {{"n", m.n}, {"mean", Finite(m.mean)}, {"ci", {Finite(m.ci.lo), Finite(m.ci.hi)}}};
+}
 
 // Pooled step-time quantile of the lines' histograms (bin centres, 2.3 % bins).
 double HistogramQuantile(const std::vector<const json*>& lines, double q) {
@@ -90,7 +93,8 @@ json CellJson(const std::string& name, const std::vector<const json*>& lines,
             {"expected", lines.size()},
             {"errors", errors},
             {"successes", successes},
-            {"success_rate", Finite(n - errors > 0 ? static_cast<double>(successes) / (n - errors) : kNan)},
+            {"success_rate",
+             Finite(n - errors > 0 ? static_cast<double>(successes) / (n - errors) : kNan)},
             {"success_ci", {w.lo, w.hi}},
             {"contacts", contacts},
             {"path_length_m", CiJson(MeanWithInterval(lengths))},
@@ -101,7 +105,10 @@ json CellJson(const std::string& name, const std::vector<const json*>& lines,
     j["step_p99_ms"] = Finite(HistogramQuantile(present, 0.99));
   }
   if (!is_baseline) {
-    json v = {{"pairs", pairs}, {"b", b}, {"c", c}, {"mcnemar_p", McNemarExactP(b, c)},
+    json v = {{"pairs", pairs},
+              {"b", b},
+              {"c", c},
+              {"mcnemar_p", McNemarExactP(b, c)},
               {"path_length_diff_m", CiJson(PairedDifference(base_path, path))}};
     if (timing) v["step_p50_diff_ms"] = CiJson(PairedDifference(base_p50, p50));
     j["vs_baseline"] = v;
@@ -129,12 +136,14 @@ std::string TableMarkdown(const json& t) {
   const bool timing = t.at("timing").get<bool>();
   std::string md = fmt::format("# Ablation `{}` (grid {})\n\n", t.at("grid").get<std::string>(),
                                t.at("hash").get<std::string>());
-  md += fmt::format("{} of {} runs present", t.at("present").get<std::size_t>(), t.at("runs").get<std::size_t>());
+  md += fmt::format("{} of {} runs present", t.at("present").get<std::size_t>(),
+                    t.at("runs").get<std::size_t>());
   md += t.at("present") == t.at("runs") ? ".\n" : " — INCOMPLETE: rows count only what ran.\n";
-  md += "Success: 95 % Wilson interval; path length over successful episodes, mean ± 95 % "
-        "Student-t half-width; vs baseline: exact McNemar on success (b = baseline only, c = "
-        "cell only), paired differences (cell − baseline) with 95 % t intervals over the "
-        "episodes both ran (path length: both successful).\n";
+  md +=
+      "Success: 95 % Wilson interval; path length over successful episodes, mean ± 95 % "
+      "Student-t half-width; vs baseline: exact McNemar on success (b = baseline only, c = "
+      "cell only), paired differences (cell − baseline) with 95 % t intervals over the "
+      "episodes both ran (path length: both successful).\n";
   if (!timing) md += "Timing left out of this run (--no-timing).\n";
   for (const json& g : t.at("groups")) {
     md += fmt::format("\n## {}\n\n", g.at("group").get<std::string>());
@@ -148,10 +157,12 @@ std::string TableMarkdown(const json& t) {
       md += fmt::format("| {} | {}/{} | {} [{:.2f}, {:.2f}] | {} | {} | {} |",
                         c.at("cell").get<std::string>(), c.at("episodes").get<int>(),
                         c.at("expected").get<int>(), Fixed(c.at("success_rate"), 2),
-                        c.at("success_ci").at(0).get<double>(), c.at("success_ci").at(1).get<double>(),
-                        c.at("contacts").get<int>(), c.at("errors").get<int>(),
-                        MeanCiText(c.at("path_length_m"), 2));
-      if (timing) md += fmt::format(" {} / {} |", Fixed(c.at("step_p50_ms"), 2), Fixed(c.at("step_p99_ms"), 2));
+                        c.at("success_ci").at(0).get<double>(),
+                        c.at("success_ci").at(1).get<double>(), c.at("contacts").get<int>(),
+                        c.at("errors").get<int>(), MeanCiText(c.at("path_length_m"), 2));
+      if (timing)
+        md +=
+            fmt::format(" {} / {} |", Fixed(c.at("step_p50_ms"), 2), Fixed(c.at("step_p99_ms"), 2));
       md += fmt::format(" {} | {} |", Fixed(c.at("solve_failures_mean"), 1),
                         Fixed(c.at("stuck_time_mean_s"), 2));
       if (!c.contains("vs_baseline")) {
@@ -175,44 +186,86 @@ void WriteFile(const std::string& path, const std::string& text) {
 
 }  // namespace
 
-AblationMergeSummary MergeAblation(const std::vector<std::string>& dirs, const std::string& out,
-                                   bool json_out) {
+namespace {
+
+// The manifest all folders share (refusing another grid).
+json CommonManifest(const std::vector<std::string>& dirs) {
   if (dirs.empty()) throw std::invalid_argument("merge: no run folders");
   json manifest;
-  std::string first;
   for (const std::string& d : dirs) {
     const json m = ablation::ReadManifest(d);
-    if (m.is_null()) throw std::invalid_argument(d + ": no " + std::string(ablation::kManifest) + " (not an ablation run folder)");
+    if (m.is_null()) {
+      throw std::invalid_argument(d + ": no " + std::string(ablation::kManifest) +
+                                  " (not an ablation run folder)");
+    }
     if (manifest.is_null()) {
       manifest = m;
-      first = d;
     } else if (m.at("hash") != manifest.at("hash")) {
       throw std::invalid_argument("merge: " + d + " holds another grid (hash " +
-                                  m.at("hash").get<std::string>() + ") than " + first + " (hash " +
-                                  manifest.at("hash").get<std::string>() + ")");
+                                  m.at("hash").get<std::string>() + ") than " + dirs[0] +
+                                  " (hash " + manifest.at("hash").get<std::string>() + ")");
     }
   }
-  const json& grid = manifest.at("grid");
-  const std::size_t cells = grid.at("cells").size();
-  // Episodes of the grid: the largest index any line names + 1 cannot be trusted for missing
-  // ones, so the count comes from the lines' keys per index.
+  return manifest;
+}
+
+// (cell, episode) → line text; of duplicates the least text, whatever the folder order.
+std::map<std::pair<std::size_t, std::size_t>, std::string> ChooseLines(
+    const std::vector<std::string>& dirs, AblationMergeSummary* sum) {
   std::map<std::pair<std::size_t, std::size_t>, std::string> chosen;
-  AblationMergeSummary sum;
   for (const std::string& d : dirs) {
     for (const json& line : ablation::ReadLines(d)) {
-      const auto key = std::make_pair(line.at("cell_index").get<std::size_t>(), line.at("episode_index").get<std::size_t>());
+      const auto key = std::make_pair(line.at("cell_index").get<std::size_t>(),
+                                      line.at("episode_index").get<std::size_t>());
       const std::string text = line.dump();
       auto [it, inserted] = chosen.emplace(key, text);
       if (inserted) continue;
-      ++sum.duplicates;
-      if (text != it->second) ++sum.conflicting_duplicates;
-      it->second = std::min(it->second, text);  // deterministic whatever the folder order
+      ++sum->duplicates;
+      if (text != it->second) ++sum->conflicting_duplicates;
+      it->second = std::min(it->second, text);
     }
   }
-  const std::size_t episodes = grid.at("episodes").get<std::size_t>();
+  return chosen;
+}
+
+// One table per group (in episode order), a row per cell against cell 0.
+json GroupsJson(const json& grid, const std::vector<std::vector<json>>& table, bool timing) {
+  const std::size_t cells = table.size();
+  const auto groups = grid.at("episode_groups").get<std::vector<std::string>>();
+  std::vector<std::string> order;
+  for (const std::string& g : groups) {
+    if (std::find(order.begin(), order.end(), g) == order.end()) order.push_back(g);
+  }
+  json out = json::array();
+  for (const std::string& g : order) {
+    std::vector<std::vector<const json*>> rows(cells);
+    for (std::size_t c = 0; c < cells; ++c) {
+      for (std::size_t e = 0; e < groups.size(); ++e) {
+        if (groups[e] == g) rows[c].push_back(table[c][e].is_null() ? nullptr : &table[c][e]);
+      }
+    }
+    json gj = {{"group", g}, {"cells", json::array()}};
+    for (std::size_t c = 0; c < cells; ++c) {
+      gj["cells"].push_back(
+          CellJson(grid.at("cells")[c].at("name"), rows[c], rows[0], c == 0, timing));
+    }
+    out.push_back(gj);
+  }
+  return out;
+}
+
+}  // namespace
+
+AblationMergeSummary MergeAblation(const std::vector<std::string>& dirs, const std::string& out,
+                                   bool json_out) {
+  const json manifest = CommonManifest(dirs);
+  const json& grid = manifest.at("grid");
+  AblationMergeSummary sum;
+  const auto chosen = ChooseLines(dirs, &sum);
+  const std::size_t cells = grid.at("cells").size(),
+                    episodes = grid.at("episodes").get<std::size_t>();
   sum.runs = cells * episodes;
   sum.present = chosen.size();
-  fs::create_directories(out);
   std::string lines_text;
   std::vector<std::vector<json>> table(cells, std::vector<json>(episodes));
   for (const auto& [key, text] : chosen) {
@@ -224,31 +277,19 @@ AblationMergeSummary MergeAblation(const std::vector<std::string>& dirs, const s
     table[key.first][key.second] = json::parse(text);
   }
   const bool timing = grid.at("timing").get<bool>();
-  const std::vector<std::string> groups = grid.at("episode_groups").get<std::vector<std::string>>();
-  json t = {{"format", "spatialchain-ablation-table"}, {"version", 1},
-            {"grid", grid.at("name")}, {"hash", manifest.at("hash")}, {"timing", timing},
-            {"runs", sum.runs}, {"present", sum.present}, {"duplicates", sum.duplicates},
-            {"conflicting_duplicates", sum.conflicting_duplicates}, {"groups", json::array()}};
-  std::vector<std::string> order;
-  for (const std::string& g : groups) {
-    if (std::find(order.begin(), order.end(), g) == order.end()) order.push_back(g);
-  }
-  for (const std::string& g : order) {
-    json gj = {{"group", g}, {"cells", json::array()}};
-    std::vector<std::vector<const json*>> rows(cells);
-    for (std::size_t c = 0; c < cells; ++c) {
-      for (std::size_t e = 0; e < episodes; ++e) {
-        if (groups[e] != g) continue;
-        rows[c].push_back(table[c][e].is_null() ? nullptr : &table[c][e]);
-      }
-    }
-    for (std::size_t c = 0; c < cells; ++c) {
-      gj["cells"].push_back(CellJson(grid.at("cells")[c].at("name"), rows[c], rows[0], c == 0, timing));
-    }
-    t["groups"].push_back(gj);
-  }
+  const json t = {{"format", "spatialchain-ablation-table"},
+                  {"version", 1},
+                  {"grid", grid.at("name")},
+                  {"hash", manifest.at("hash")},
+                  {"timing", timing},
+                  {"runs", sum.runs},
+                  {"present", sum.present},
+                  {"duplicates", sum.duplicates},
+                  {"conflicting_duplicates", sum.conflicting_duplicates},
+                  {"groups", GroupsJson(grid, table, timing)}};
   sum.table_md = TableMarkdown(t);
   sum.table_json = t.dump(1) + "\n";
+  fs::create_directories(out);
   WriteFile(out + "/" + ablation::kManifest, manifest.dump(1) + "\n");
   WriteFile(out + "/episodes.jsonl", lines_text);
   WriteFile(out + "/table.md", sum.table_md);

@@ -6,8 +6,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <exception>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <mutex>
@@ -35,14 +35,16 @@ void PrepareFolder(const AblationPlan& p, const std::string& grid_text, const st
   const json existing = ablation::ReadManifest(dir);
   if (!existing.is_null()) {
     if (existing.at("hash") != p.hash) {
-      throw std::invalid_argument(
-          dir + " holds the runs of another grid (hash " + existing.at("hash").get<std::string>() +
-          ", this grid " + p.hash + ": other cells, protocols, reps, seeds, step limit, timing or "
-          "scenario files); use another --out");
+      throw std::invalid_argument(dir + " holds the runs of another grid (hash " +
+                                  existing.at("hash").get<std::string>() + ", this grid " + p.hash +
+                                  ": other cells, protocols, reps, seeds, step limit, timing or "
+                                  "scenario files); use another --out");
     }
     return;
   }
-  const json manifest = {{"format", ablation::kFormat}, {"version", 1}, {"hash", p.hash},
+  const json manifest = {{"format", ablation::kFormat},
+                         {"version", 1},
+                         {"hash", p.hash},
                          {"grid", json::parse(p.manifest)}};
   // Written aside and renamed: shards starting together in one folder never see half a file.
   const std::string tmp = dir + "/.grid.json." + std::to_string(::getpid());
@@ -148,18 +150,24 @@ AblationRunSummary RunAblation(const AblationPlan& p, const std::string& grid_te
   LineWriter writer(sum.lines_file);  // drops our own half-written last line first
   std::set<std::size_t> held;
   for (const json& line : ablation::ReadLines(o.out)) {
-    const auto c = line.at("cell_index").get<std::size_t>(), e = line.at("episode_index").get<std::size_t>();
+    const auto c = line.at("cell_index").get<std::size_t>(),
+               e = line.at("episode_index").get<std::size_t>();
     if (c >= p.grid.cells.size() || e >= p.episodes.size() ||
-        line.value("cell", "") != p.grid.cells[c].name || line.value("episode", "") != p.episode_keys[e]) {
+        line.value("cell", "") != p.grid.cells[c].name ||
+        line.value("episode", "") != p.episode_keys[e]) {
       throw std::invalid_argument(o.out + ": a line does not belong to this grid (cell " +
-                                  line.value("cell", "?") + ", episode " + line.value("episode", "?") + ")");
+                                  line.value("cell", "?") + ", episode " +
+                                  line.value("episode", "?") + ")");
     }
     held.insert(c * p.episodes.size() + e);
   }
   std::vector<std::size_t> todo;
   for (std::size_t i : ShardRuns(p.runs(), o.shard, o.shards)) {
     ++sum.shard_runs;
-    if (held.count(i)) ++sum.skipped; else todo.push_back(i);
+    if (held.count(i))
+      ++sum.skipped;
+    else
+      todo.push_back(i);
   }
   std::atomic<std::size_t> next{0}, done{0}, errors{0};
   std::mutex progress_mutex;
@@ -198,7 +206,8 @@ AblationRunSummary RunAblation(const AblationPlan& p, const std::string& grid_te
     }
   };
   std::vector<std::thread> threads;
-  for (int t = 0; t < std::min<int>(o.jobs, static_cast<int>(todo.size())); ++t) threads.emplace_back(worker);
+  for (int t = 0; t < std::min<int>(o.jobs, static_cast<int>(todo.size())); ++t)
+    threads.emplace_back(worker);
   for (auto& t : threads) t.join();
   if (failure) std::rethrow_exception(failure);
   sum.ran = done;

@@ -72,8 +72,8 @@ MeanCi MeanWithInterval(const std::vector<double>& values) {
 
 double McNemarExactP(int b, int c) {
   if (b < 0 || c < 0) {
-    throw std::invalid_argument("McNemarExactP: expected counts >= 0, got b " +
-                                std::to_string(b) + ", c " + std::to_string(c));
+    throw std::invalid_argument("McNemarExactP: expected counts >= 0, got b " + std::to_string(b) +
+                                ", c " + std::to_string(c));
   }
   const int n = b + c, k = std::min(b, c);
   if (n == 0) return 1.0;
@@ -94,7 +94,8 @@ MeanCi PairedDifference(const std::vector<double>& baseline, const std::vector<d
   }
   std::vector<double> d;
   for (std::size_t i = 0; i < baseline.size(); ++i) {
-    if (std::isfinite(baseline[i]) && std::isfinite(treated[i])) d.push_back(treated[i] - baseline[i]);
+    if (std::isfinite(baseline[i]) && std::isfinite(treated[i]))
+      d.push_back(treated[i] - baseline[i]);
   }
   return MeanWithInterval(d);
 }

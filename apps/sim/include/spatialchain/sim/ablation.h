@@ -34,8 +34,8 @@ struct AblationPlan {
   AblationGrid grid;                  // with the options' reps, seed base and step limit
   std::vector<EpisodeSpec> episodes;  // the same for every cell
   std::vector<std::string> episode_keys, episode_groups;
-  std::string manifest;               // canonical JSON of the grid (grid.json)
-  std::string hash;                   // 16 hex digits of the manifest
+  std::string manifest;  // canonical JSON of the grid (grid.json)
+  std::string hash;      // 16 hex digits of the manifest
   bool timing = true;
   std::size_t runs() const { return grid.cells.size() * episodes.size(); }
 };

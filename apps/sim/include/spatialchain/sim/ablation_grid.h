@@ -11,11 +11,11 @@
 namespace spatialchain {
 
 struct AblationProtocol {
-  std::string kind;                     // forest | multifaceted | crossing | columns | scenario
+  std::string kind;  // forest | multifaceted | crossing | columns | scenario
   std::vector<double> densities = {0.4, 0.7};  // forest
   std::vector<int> people = {3, 5};            // crossing
-  std::string scenario;                 // scenario: the file as written in the grid
-  int reps = -1;                        // < 0: the grid's reps
+  std::string scenario;                        // scenario: the file as written in the grid
+  int reps = -1;                               // < 0: the grid's reps
 };
 
 // One cell: the scenario overrides every episode of it runs with (the grid's common `set`
@@ -30,8 +30,8 @@ struct AblationGrid {
   std::vector<AblationProtocol> protocols;
   int reps = 20;
   unsigned seed_base = 1;
-  int max_steps = -1;        // per episode (< 0: the scenario's time limit)
-  std::string scenario_dir;  // "" = data/scenarios
+  int max_steps = -1;               // per episode (< 0: the scenario's time limit)
+  std::string scenario_dir;         // "" = data/scenarios
   std::vector<AblationCell> cells;  // cells[0] is the baseline
 };
 
