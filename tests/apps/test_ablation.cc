@@ -166,6 +166,29 @@ TEST(AblationGrid, AMillionCellsAreRefusedBeforeTheyAreBuilt) {
   EXPECT_THROW(CheckAblationSize(more, small), std::invalid_argument);
 }
 
+TEST(AblationGrid, HostileTextIsAnErrorNeverACrash) {
+  const std::vector<std::string> texts = {
+      "", "~", "[]", "42", "protocols:", "protocols: {}", "protocols: [[]]", "protocols: [{}]",
+      "protocols: [{forest: 1, multifaceted: 2}]", "protocols: [{forest: {densities: [.inf]}}]",
+      "protocols: [{forest: {densities: [.nan]}}]", "protocols: [forest]\nreps: 99999999999999999999",
+      "protocols: [forest]\nreps: -3", "protocols: [{scenario: }]", "protocols: [{scenario: [a]}]",
+      "protocols: [forest]\n? [a, b]\n: 1", "protocols: [forest]\naxes: {a: []}",
+      "protocols: [forest]\naxes: {a: [~]}", "protocols: [forest]\nset: [1, 2]",
+      "protocols: [forest]\nset: {a: }", "protocols: [forest]\ncells: {a: 1}",
+      "protocols: [forest]\ncells: [{name: \"a|b\"}]", "protocols: [{crossing: {people: [2000]}}]",
+      "protocols: [{forest: {reps: 1000000, densities: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}}]",
+      "protocols: &a [*a]", "protocols: [forest]\nbaseline: {name: a, set: {b: *c}}"};
+  for (const std::string& t : texts) {
+    EXPECT_THROW(ParseAblationGrid(t, "hostile.yaml"), std::invalid_argument) << t;
+  }
+  // Nested values are values: one cell per list entry, written back as flow YAML.
+  const AblationGrid g = ParseAblationGrid(
+      "protocols: [forest]\naxes: {world.forest.size: [[10, 10], {x: [1, 2]}]}\n", "g.yaml");
+  ASSERT_EQ(g.cells.size(), 3u);
+  EXPECT_EQ(g.cells[1].overrides[0].value, "[10, 10]");
+  EXPECT_EQ(g.cells[2].overrides[0].value, "{x: [1, 2]}");
+}
+
 TEST(Ablation, EveryCellRunsTheSameEpisodesAndTheControllerAxisReachesThem) {
   const AblationPlan plan =
       TinyPlan(std::string(kTinyGrid) + "cells: [{name: neo, set: {controller: neo}}]\n");

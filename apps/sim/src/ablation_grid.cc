@@ -287,6 +287,9 @@ AblationGrid ParseAblationGrid(const std::string& text, const std::string& sourc
     g.protocols.push_back(ParseProtocol(r, protocols[i], "protocols." + std::to_string(i)));
     episodes += ProtocolEpisodeCount(g.protocols.back(), g.reps);
   }
+  if (episodes > limits.max_runs) {
+    r.Fail("protocols", "more than " + std::to_string(limits.max_runs) + " episodes");
+  }
   const ScenarioOverrides common = SetOf(r, root["set"], "set");
 
   AblationCell baseline{"baseline", {}};
