@@ -168,16 +168,32 @@ TEST(AblationGrid, AMillionCellsAreRefusedBeforeTheyAreBuilt) {
 
 TEST(AblationGrid, HostileTextIsAnErrorNeverACrash) {
   const std::vector<std::string> texts = {
-      "", "~", "[]", "42", "protocols:", "protocols: {}", "protocols: [[]]", "protocols: [{}]",
-      "protocols: [{forest: 1, multifaceted: 2}]", "protocols: [{forest: {densities: [.inf]}}]",
-      "protocols: [{forest: {densities: [.nan]}}]", "protocols: [forest]\nreps: 99999999999999999999",
-      "protocols: [forest]\nreps: -3", "protocols: [{scenario: }]", "protocols: [{scenario: [a]}]",
-      "protocols: [forest]\n? [a, b]\n: 1", "protocols: [forest]\naxes: {a: []}",
-      "protocols: [forest]\naxes: {a: [~]}", "protocols: [forest]\nset: [1, 2]",
-      "protocols: [forest]\nset: {a: }", "protocols: [forest]\ncells: {a: 1}",
-      "protocols: [forest]\ncells: [{name: \"a|b\"}]", "protocols: [{crossing: {people: [2000]}}]",
+      "",
+      "~",
+      "[]",
+      "42",
+      "protocols:",
+      "protocols: {}",
+      "protocols: [[]]",
+      "protocols: [{}]",
+      "protocols: [{forest: 1, multifaceted: 2}]",
+      "protocols: [{forest: {densities: [.inf]}}]",
+      "protocols: [{forest: {densities: [.nan]}}]",
+      "protocols: [forest]\nreps: 99999999999999999999",
+      "protocols: [forest]\nreps: -3",
+      "protocols: [{scenario: }]",
+      "protocols: [{scenario: [a]}]",
+      "protocols: [forest]\n? [a, b]\n: 1",
+      "protocols: [forest]\naxes: {a: []}",
+      "protocols: [forest]\naxes: {a: [~]}",
+      "protocols: [forest]\nset: [1, 2]",
+      "protocols: [forest]\nset: {a: }",
+      "protocols: [forest]\ncells: {a: 1}",
+      "protocols: [forest]\ncells: [{name: \"a|b\"}]",
+      "protocols: [{crossing: {people: [2000]}}]",
       "protocols: [{forest: {reps: 1000000, densities: [1, 2, 3, 4, 5, 6, 7, 8, 9, 10]}}]",
-      "protocols: &a [*a]", "protocols: [forest]\nbaseline: {name: a, set: {b: *c}}"};
+      "protocols: &a [*a]",
+      "protocols: [forest]\nbaseline: {name: a, set: {b: *c}}"};
   for (const std::string& t : texts) {
     EXPECT_THROW(ParseAblationGrid(t, "hostile.yaml"), std::invalid_argument) << t;
   }

@@ -12,6 +12,7 @@
 namespace spatialchain::ablation {
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 std::string Fnv1a64Hex(const std::string& text) {
   std::uint64_t h = 1469598103934665603ull;
@@ -51,8 +52,12 @@ std::vector<nlohmann::json> ReadLines(const std::string& dir) {
       if (nl == begin) continue;
       nlohmann::json j =
           nlohmann::json::parse(text.begin() + begin, text.begin() + nl, nullptr, false);
-      if (j.is_discarded() || !j.is_object() || !j.contains("cell_index") ||
-          !j.contains("episode_index")) {
+      const auto is = [&](const char* key, bool (json::*test)() const) {
+        return j.is_object() && j.contains(key) && (j.at(key).*test)();
+      };
+      if (j.is_discarded() || !is("cell_index", &json::is_number_unsigned) ||
+          !is("episode_index", &json::is_number_unsigned) || !is("cell", &json::is_string) ||
+          !is("episode", &json::is_string)) {
         throw std::invalid_argument(f + ":" + std::to_string(number) +
                                     ": not an episode line of an ablation run");
       }

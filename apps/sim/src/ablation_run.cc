@@ -137,6 +137,23 @@ class LineWriter {
   std::mutex mutex_;
 };
 
+// The run indices the folder's lines hold (checked against the plan's cells and episodes).
+std::set<std::size_t> HeldRuns(const AblationPlan& p, const std::string& dir) {
+  std::set<std::size_t> held;
+  for (const json& line : ablation::ReadLines(dir)) {
+    const auto c = line.at("cell_index").get<std::size_t>(),
+               e = line.at("episode_index").get<std::size_t>();
+    if (c >= p.grid.cells.size() || e >= p.episodes.size() ||
+        line.at("cell") != p.grid.cells[c].name || line.at("episode") != p.episode_keys[e]) {
+      throw std::invalid_argument(dir + ": a line does not belong to this grid (cell " +
+                                  line.at("cell").get<std::string>() + ", episode " +
+                                  line.at("episode").get<std::string>() + ")");
+    }
+    held.insert(c * p.episodes.size() + e);
+  }
+  return held;
+}
+
 }  // namespace
 
 AblationRunSummary RunAblation(const AblationPlan& p, const std::string& grid_text,
@@ -148,19 +165,7 @@ AblationRunSummary RunAblation(const AblationPlan& p, const std::string& grid_te
   AblationRunSummary sum;
   sum.lines_file = fmt::format("{}/episodes-{}-of-{}.jsonl", o.out, o.shard, o.shards);
   LineWriter writer(sum.lines_file);  // drops our own half-written last line first
-  std::set<std::size_t> held;
-  for (const json& line : ablation::ReadLines(o.out)) {
-    const auto c = line.at("cell_index").get<std::size_t>(),
-               e = line.at("episode_index").get<std::size_t>();
-    if (c >= p.grid.cells.size() || e >= p.episodes.size() ||
-        line.value("cell", "") != p.grid.cells[c].name ||
-        line.value("episode", "") != p.episode_keys[e]) {
-      throw std::invalid_argument(o.out + ": a line does not belong to this grid (cell " +
-                                  line.value("cell", "?") + ", episode " +
-                                  line.value("episode", "?") + ")");
-    }
-    held.insert(c * p.episodes.size() + e);
-  }
+  const std::set<std::size_t> held = HeldRuns(p, o.out);
   std::vector<std::size_t> todo;
   for (std::size_t i : ShardRuns(p.runs(), o.shard, o.shards)) {
     ++sum.shard_runs;
