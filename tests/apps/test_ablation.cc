@@ -197,6 +197,10 @@ TEST(AblationGrid, HostileTextIsAnErrorNeverACrash) {
   for (const std::string& t : texts) {
     EXPECT_THROW(ParseAblationGrid(t, "hostile.yaml"), std::invalid_argument) << t;
   }
+  // Deep flow nesting is refused before yaml-cpp recurses into it; a 2 MB text by its size.
+  EXPECT_NE(ErrorOf("protocols: " + std::string(200000, '[')).find("nested deeper than 64"),
+            std::string::npos);
+  EXPECT_NE(ErrorOf(std::string(2 << 20, '#')).find("at most 1048576 bytes"), std::string::npos);
   // Nested values are values: one cell per list entry, written back as flow YAML.
   const AblationGrid g = ParseAblationGrid(
       "protocols: [forest]\naxes: {world.forest.size: [[10, 10], {x: [1, 2]}]}\n", "g.yaml");

@@ -20,6 +20,7 @@
 // controller.id and `backend` for controller.backend.
 #include "spatialchain/sim/ablation_grid.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -32,6 +33,31 @@ namespace spatialchain {
 namespace {
 
 constexpr std::size_t kMaxGridBytes = 1 << 20;
+constexpr int kMaxFlowDepth = 64;
+
+// The deepest nesting of flow collections ([ and { outside quotes and comments): yaml-cpp parses
+// them recursively, and a grid is never deep.
+int FlowDepth(const std::string& text) {
+  int depth = 0, deepest = 0;
+  char quote = 0;
+  bool comment = false;
+  for (char c : text) {
+    if (comment) {
+      comment = c != '\n';
+    } else if (quote) {
+      if (c == quote) quote = 0;
+    } else if (c == '"' || c == '\'') {
+      quote = c;
+    } else if (c == '#') {
+      comment = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
 
 class GridReader {
  public:
@@ -258,6 +284,10 @@ AblationGrid ParseAblationGrid(const std::string& text, const std::string& sourc
   if (text.size() > kMaxGridBytes) {
     r.Fail("", "a grid file is at most " + std::to_string(kMaxGridBytes) + " bytes, got " +
                    std::to_string(text.size()));
+  }
+  if (FlowDepth(text) > kMaxFlowDepth) {
+    r.Fail("",
+           "lists and mappings nested deeper than " + std::to_string(kMaxFlowDepth) + " levels");
   }
   YAML::Node root;
   try {
