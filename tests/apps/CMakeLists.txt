@@ -6,6 +6,7 @@ sc_add_test(test_closed_loop_regression SOURCES test_closed_loop_regression.cc L
 sc_add_test(test_tool_guide SOURCES test_tool_guide.cc LIBS sc_apps)
 sc_add_test(test_local_guide SOURCES test_local_guide.cc LIBS sc_apps)
 sc_add_test(test_statistics SOURCES test_statistics.cc LIBS sc_apps)
+sc_add_test(test_ablation SOURCES test_ablation.cc LIBS sc_apps)
 # Not under ASan (label "rrt"): OMPL pulls in ODE, whose dFree clashes with DSDP's under the
 # sanitizer runtime ("free on address which was not malloc()-ed"); open defect, issue 12.
 sc_add_test(test_rrt SOURCES test_rrt.cc LIBS sc_apps LABELS rrt)
@@ -151,4 +152,13 @@ if(TARGET spatialchain)
            COMMAND $<TARGET_FILE:spatialchain> experiment --protocol forest --sidecar none)
   set_tests_properties(cli_experiment_sidecar_needs_robot PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "needs a robot")
+endif()
+
+# `ablate` / `merge` on the command line and the Slurm script with a stand-in sbatch.
+if(TARGET spatialchain)
+  add_test(NAME cli_ablate_shards_merge_slurm
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:spatialchain>
+                   ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ablate_cli)
+  set_tests_properties(cli_ablate_shards_merge_slurm PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "ablate CLI ok")
 endif()
