@@ -13,9 +13,17 @@ endif()
 option(SPATIALCHAIN_BUILD_TESTS "Build the unit tests" ON)
 option(SPATIALCHAIN_BUILD_BENCHMARKS "Build the Google Benchmark suite" ON)
 option(SPATIALCHAIN_SANITIZE "Build with AddressSanitizer + UBSan" OFF)
+# libFuzzer targets of the input loaders (fuzz/; clang only; preset fuzz, scripts/fuzz.sh). Builds
+# the loaders and fuzz targets only: no tests, benchmarks, solvers or apps.
+option(SPATIALCHAIN_FUZZ "Build the libFuzzer targets (ASan + UBSan)" OFF)
 
 if(SPATIALCHAIN_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(SPATIALCHAIN_FUZZ)
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -35,6 +43,11 @@ find_package(nlohmann_json 3 REQUIRED)
 set(SC_SKIP_DIRS "" CACHE STRING "Top-level folders to leave out (developer aid)")
 
 add_subdirectory(formulation)
+if(SPATIALCHAIN_FUZZ)
+  add_subdirectory(sos)
+  add_subdirectory(fuzz)
+  return()
+endif()
 foreach(dir solvers sos regions apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt AND NOT dir IN_LIST SC_SKIP_DIRS)
     add_subdirectory(${dir})

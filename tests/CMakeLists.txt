@@ -39,3 +39,5 @@ endforeach()
 
 # CLI tests of `spatialchain gradcheck` (apps/cli/cmd_gradcheck.cc).
 include(${CMAKE_CURRENT_SOURCE_DIR}/cli_gradcheck.cmake)
+# Exit codes of every command (the rule in apps/cli/command.h).
+include(${CMAKE_CURRENT_SOURCE_DIR}/cli_exit_codes.cmake)

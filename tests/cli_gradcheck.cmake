@@ -31,6 +31,6 @@ if(TARGET spatialchain AND TARGET sc_gradcheck)
   # Misuse: exit code 2 and a message naming what is wrong.
   sc_gradcheck_cli_test(cli_gradcheck_unknown_set 2 STDERR "unknown problem set 'nope'"
                         ARGS gradcheck --problems nope)
-  sc_gradcheck_cli_test(cli_gradcheck_missing_robot 1 STDERR "no_such.urdf"
+  sc_gradcheck_cli_test(cli_gradcheck_missing_robot 2 STDERR "no_such.urdf"
                         ARGS gradcheck --robot no_such.urdf)
 endif()

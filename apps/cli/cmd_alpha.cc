@@ -16,6 +16,7 @@
 
 #include "command.h"
 #include "json_io.h"
+#include "region_json.h"
 #include "spatialchain/sos/alpha.h"
 #include "spatialchain/sos/region.h"
 
@@ -66,38 +67,11 @@ Eigen::VectorXd ParsePose(const std::string& text, const std::string& option) {
   return x;
 }
 
-// The JSON written by `spatialchain region --json`: "A" (rows), "b", optional "center"; other
-// keys ("vertices", "volume", "us", …) are ignored. Without "center" the polytope centroid
-// (brute-force vertex enumeration) is the scaling centre.
 ConvexRegion ReadRegion(const std::string& path) {
-  nlohmann::json j;
   try {
-    j = json_io::ReadJsonFile(path);  // errors name the file
+    return json_io::ReadRegionJson(path);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
-  }
-  try {
-    if (!j.is_object()) throw std::invalid_argument("expected a JSON object with \"A\" and \"b\"");
-    if (!j.contains("A") || !j.contains("b")) {
-      throw std::invalid_argument("expected keys \"A\" (rows of 3) and \"b\"");
-    }
-    const Eigen::MatrixXd A = json_io::MatrixFromJson(j["A"], "A");
-    const Eigen::VectorXd b = json_io::VectorFromJson(j["b"], "b");
-    if (A.cols() != 3) {
-      throw std::invalid_argument("A: expected rows of 3 numbers, got " + std::to_string(A.cols()));
-    }
-    if (A.rows() != b.size()) {
-      throw std::invalid_argument("expected as many entries in b as rows in A (" +
-                                  std::to_string(A.rows()) + "), got " + std::to_string(b.size()));
-    }
-    if (j.contains("center")) {
-      const Eigen::VectorXd c = json_io::VectorFromJson(j["center"], "center");
-      if (c.size() != 3) throw std::invalid_argument("center: expected 3 numbers");
-      return ConvexRegion::FromHalfspaces(A, b, c);
-    }
-    return ConvexRegion::FromHalfspaces(A, b);
-  } catch (const std::invalid_argument& e) {
-    throw UsageError(path + ": " + e.what());
   }
 }
 

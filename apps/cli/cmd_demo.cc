@@ -21,6 +21,16 @@ struct DemoArgs {
 };
 
 void Run(const DemoArgs& a) {
+  // --scenario (shared with compare's closed-loop snapshots) picks the episode; read it first so
+  // that a bad file fails before the comparison runs (exit code 2, as under simulate).
+  const std::string scenario =
+      a.compare.scenario.empty() ? DataPath("scenarios/demo_forest.yaml") : a.compare.scenario;
+  Scenario sc;
+  try {
+    sc = LoadScenario(scenario);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
   std::cout << "== solver comparison on the default robot ("
             << (a.compare.robot.empty() ? "data/robots/gen3_mobile.urdf" : a.compare.robot)
             << ", problem set '" << a.compare.problems << "') ==\n";
@@ -33,13 +43,10 @@ void Run(const DemoArgs& a) {
   if (!md) throw std::runtime_error(path + ": cannot write");
   md << "# spatialchain demo report\n\n## Solver comparison\n\n```\n" << table << "```\n\n";
 
-  // --scenario (shared with compare's closed-loop snapshots) picks the episode.
-  const std::string scenario =
-      a.compare.scenario.empty() ? DataPath("scenarios/demo_forest.yaml") : a.compare.scenario;
   std::cout << "\n== closed-loop episode (" << scenario << ") ==\n";
   EpisodeOptions options;
   options.record_replay = true;
-  const EpisodeResult r = RunEpisode(LoadScenario(scenario), options);
+  const EpisodeResult r = RunEpisode(sc, options);
   const std::string summary = FormatEpisodeSummary(r);
   std::cout << summary;
   std::string warning;

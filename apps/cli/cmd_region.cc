@@ -138,13 +138,19 @@ void Run(const RegionArgs& a) {
 
   PointCloud cloud;
   std::string source;
+  CloudReadInfo read;
   if (!a.cloud.empty()) {
     try {
-      cloud = ReadPointCloud(a.cloud);  // errors name the file and line
+      cloud = ReadPointCloud(a.cloud, &read);  // errors name the file and line
     } catch (const std::runtime_error& e) {
       throw UsageError(e.what());
     }
     source = a.cloud;
+    if (read.non_finite_dropped > 0) {
+      std::cerr << fmt::format(
+          "spatialchain: warning: {}: dropped {} of {} points with a non-finite coordinate\n",
+          a.cloud, read.non_finite_dropped, read.points_in_file);
+    }
   } else {
     if (!(a.resolution > 0.0)) throw UsageError("--resolution: expected > 0 to sample --obstacles");
     const std::vector<ObstacleBox> boxes = ReadObstacles(a.obstacles);
@@ -177,6 +183,8 @@ void Run(const RegionArgs& a) {
     j["volume"] = r.volume;
     j["center"] = {r.center.x(), r.center.y(), r.center.z()};
     j["us"] = r.build_time_us;
+    j["cloud_points"] = tree.size();
+    j["non_finite_dropped"] = read.non_finite_dropped;
     std::cout << j.dump() << "\n";
     return;
   }
@@ -184,6 +192,9 @@ void Run(const RegionArgs& a) {
                            ToString(r.method), r.A.rows(), r.vertices.cols());
   std::cout << fmt::format("  cloud: {} points from {}; {} in the local box\n", tree.size(), source,
                            r.cloud_points);
+  if (read.non_finite_dropped > 0) {
+    std::cout << fmt::format("  dropped {} non-finite points\n", read.non_finite_dropped);
+  }
   std::cout << fmt::format(
       "  k-d tree {:.1f} us, region {:.1f} us (one cold call; per-tick figures: sc_bench)\n",
       tree_us, r.build_time_us);

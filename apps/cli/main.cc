@@ -37,16 +37,24 @@ int main(int argc, char** argv) {
   std::sort(commands.begin(), commands.end(),
             [](const CommandSpec& a, const CommandSpec& b) { return a.name < b.name; });
   for (const auto& c : commands) c.setup(app);
+  // The exit-code rule of every command (README "CLI reference"): see ExitCode in command.h.
   try {
     app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version: 0
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    app.exit(e);  // CLI11's message (unknown option, bad value, missing option) and usage hint
+    return kExitUsage;
   } catch (const UsageError& e) {
     std::cerr << "spatialchain: error: " << e.what() << "\n";
-    return 2;
+    return kExitUsage;
+  } catch (const std::invalid_argument& e) {
+    // Loaders and validators reject bad input files and values with invalid_argument.
+    std::cerr << "spatialchain: error: " << e.what() << "\n";
+    return kExitUsage;
   } catch (const std::exception& e) {
     std::cerr << "spatialchain: error: " << e.what() << "\n";
-    return 1;
+    return kExitFailure;
   }
-  return 0;
+  return kExitSuccess;
 }

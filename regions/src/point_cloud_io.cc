@@ -12,6 +12,8 @@
 #include <stdexcept>
 #include <vector>
 
+#include "spatialchain/regions/limits.h"
+
 namespace spatialchain {
 
 namespace {
@@ -64,7 +66,7 @@ std::string Join(const std::vector<std::string>& t, std::size_t from) {
 
 }  // namespace
 
-PointCloud ReadPcd(const std::string& path) {
+PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
   const std::string text = ReadAll(path);
   std::vector<std::string> fields, types;
   std::vector<long> sizes, counts;
@@ -103,23 +105,44 @@ PointCloud ReadPcd(const std::string& path) {
               "expected one non-negative integer after " + key + ", got '" + Join(t, 1) + "'");
       }
     };
+    auto at_most = [&](long v, long cap, const char* name) {
+      if (v > cap) {
+        Error(path, line_no,
+              "expected " + key + " <= " + std::to_string(cap) + " (" + name + "), got " +
+                  std::to_string(v));
+      }
+    };
     if (key == "VERSION" || key == "VIEWPOINT") {
       continue;
     } else if (key == "FIELDS" || key == "COLUMNS") {
+      if (static_cast<long>(t.size()) - 1 > kMaxPcdFields) {
+        Error(path, line_no,
+              "expected at most " + std::to_string(kMaxPcdFields) + " FIELDS (kMaxPcdFields), got " +
+                  std::to_string(t.size() - 1));
+      }
       fields.assign(t.begin() + 1, t.end());
       fields_line = line_no;
     } else if (key == "SIZE") {
       counts_of(&sizes, "SIZE");
+      for (long v : sizes) {
+        if (v != 1 && v != 2 && v != 4 && v != 8) {
+          Error(path, line_no, "expected SIZE 1, 2, 4 or 8 bytes, got " + std::to_string(v));
+        }
+      }
     } else if (key == "TYPE") {
       types.assign(t.begin() + 1, t.end());
     } else if (key == "COUNT") {
       counts_of(&counts, "COUNT");
+      for (long v : counts) at_most(v, kMaxPcdFieldCount, "kMaxPcdFieldCount");
     } else if (key == "WIDTH") {
       single(&width);
+      at_most(width, kMaxCloudPoints, "kMaxCloudPoints");
     } else if (key == "HEIGHT") {
       single(&height);
+      at_most(height, kMaxCloudPoints, "kMaxCloudPoints");
     } else if (key == "POINTS") {
       single(&points);
+      at_most(points, kMaxCloudPoints, "kMaxCloudPoints");
     } else if (key == "DATA") {
       if (t.size() != 2) Error(path, line_no, "expected DATA ascii|binary, got '" + line + "'");
       data = t[1];
@@ -177,16 +200,40 @@ PointCloud ReadPcd(const std::string& path) {
   if (points < 0) {
     if (width < 0) Error(path, data_line, "missing POINTS (and WIDTH)");
     points = width * (height < 0 ? 1 : height);
-  } else if (width >= 0 && height >= 0 && width * height != points) {
+    if (points > kMaxCloudPoints) {
+      Error(path, data_line,
+            "WIDTH × HEIGHT = " + std::to_string(points) + " points, more than kMaxCloudPoints = " +
+                std::to_string(kMaxCloudPoints));
+    }
+  } else if (width >= 0 && height >= 0 && width * height != points) {  // both capped: no overflow
     Error(path, data_line,
           "POINTS " + std::to_string(points) +
               " != WIDTH × HEIGHT = " + std::to_string(width * height));
   }
 
+  long values = 0;
+  for (long c : counts) values += c;
+  // ASCII: a record is `values` tokens and separators, at least 2 bytes each; no allocation for
+  // more points than the file can hold.
+  const std::size_t rest = pos <= text.size() ? text.size() - pos : 0;
+  if (data == "ascii" && static_cast<double>(points) * 2.0 * static_cast<double>(values) >
+                             static_cast<double>(rest) + 1.0) {
+    Error(path, data_line,
+          "expected " + std::to_string(points) + " points (POINTS), but the " +
+              std::to_string(rest) + " bytes after DATA cannot hold them");
+  }
+  if (data == "binary") {
+    double record = 0.0;
+    for (std::size_t i = 0; i < nf; ++i) record += static_cast<double>(sizes[i] * counts[i]);
+    if (static_cast<double>(points) * record != static_cast<double>(rest)) {
+      Error(path, data_line,
+            "expected " + std::to_string(points) + " points × " +
+                std::to_string(static_cast<long>(record)) + " bytes of binary data, got " +
+                std::to_string(rest) + " bytes");
+    }
+  }
   PointCloud cloud(3, points);
   if (data == "ascii") {
-    long values = 0;
-    for (long c : counts) values += c;
     // Token offset of x, y, z within a record.
     long offset[3];
     for (int k = 0; k < 3; ++k) {
@@ -256,11 +303,16 @@ PointCloud ReadPcd(const std::string& path) {
       }
     }
   }
+  const long before = static_cast<long>(cloud.cols());
   RemoveNonFinite(&cloud);
+  if (info != nullptr) {
+    info->points_in_file = before;
+    info->non_finite_dropped = before - static_cast<long>(cloud.cols());
+  }
   return cloud;
 }
 
-PointCloud ReadXyz(const std::string& path) {
+PointCloud ReadXyz(const std::string& path, CloudReadInfo* info) {
   const std::string text = ReadAll(path);
   std::vector<Eigen::Vector3d> pts;
   std::istringstream in(text);
@@ -281,18 +333,23 @@ PointCloud ReadXyz(const std::string& path) {
                   ", got '" + t[k] + "'");
       }
     }
+    if (static_cast<long>(pts.size()) >= kMaxCloudPoints) {
+      Error(path, line_no,
+            "more than kMaxCloudPoints = " + std::to_string(kMaxCloudPoints) + " points");
+    }
     pts.push_back(p);
   }
+  if (info != nullptr) *info = CloudReadInfo{static_cast<long>(pts.size()), 0};
   PointCloud cloud(3, static_cast<Eigen::Index>(pts.size()));
   for (std::size_t i = 0; i < pts.size(); ++i) cloud.col(static_cast<Eigen::Index>(i)) = pts[i];
   return cloud;
 }
 
-PointCloud ReadPointCloud(const std::string& path) {
+PointCloud ReadPointCloud(const std::string& path, CloudReadInfo* info) {
   const std::size_t dot = path.find_last_of('.');
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == "pcd" ? ReadPcd(path) : ReadXyz(path);
+  return ext == "pcd" ? ReadPcd(path, info) : ReadXyz(path, info);
 }
 
 void WritePcd(const std::string& path, const PointCloud& cloud, PcdEncoding encoding) {

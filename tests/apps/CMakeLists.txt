@@ -122,3 +122,5 @@ if(TARGET spatialchain)
   set_tests_properties(cli_experiment_sidecar_needs_robot PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "needs a robot")
 endif()
+# Size caps of scenarios and generators (issue 18).
+sc_add_test(test_size_caps SOURCES test_size_caps.cc LIBS sc_apps)

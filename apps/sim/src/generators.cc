@@ -11,6 +11,7 @@
 #include <utility>
 #include <vector>
 
+#include "spatialchain/sim/limits.h"
 #include "spatialchain/sim/scenario.h"
 
 namespace spatialchain {
@@ -110,9 +111,11 @@ bool ForestGenerator::IsValid(std::string* why) const {
   if (!Finite(density) || density < 0.0) {
     return Fail(why, "density: expected a finite number >= 0, got " + Num(density));
   }
-  if (!size.allFinite() || (size.array() <= 0.0).any()) {
-    return Fail(why, "size: expected two finite numbers > 0, got [" + Num(size.x()) + ", " +
-                         Num(size.y()) + "]");
+  if (!size.allFinite() || (size.array() <= 0.0).any() ||
+      (size.array() > kMaxWorldExtent).any()) {
+    return Fail(why, "size: expected two finite numbers in (0, " + Num(kMaxWorldExtent) +
+                         "] (kMaxWorldExtent), got [" + Num(size.x()) + ", " + Num(size.y()) +
+                         "]");
   }
   if (!Finite(cube) || cube <= 0.0) {
     return Fail(why, "cube: expected a finite number > 0, got " + Num(cube));
@@ -129,6 +132,15 @@ bool ForestGenerator::IsValid(std::string* why) const {
   }
   if (!Finite(keep_out) || keep_out < 0.0) {
     return Fail(why, "keep_out: expected a finite number >= 0, got " + Num(keep_out));
+  }
+  // Every cube is a box of the world: cap before anything is allocated.
+  const double levels = columns ? std::max(1.0, std::floor(height / cube + 1e-9)) : 1.0;
+  const double cubes = density * size.x() * size.y() * levels;
+  if (cubes > static_cast<double>(kMaxWorldBoxes)) {
+    return Fail(why, "density: " + Num(density) + " per m² over " + Num(size.x()) + " × " +
+                         Num(size.y()) + " m" + (columns ? " (× " + Num(levels) + " levels)" : "") +
+                         " makes " + Num(cubes) + " cubes, more than kMaxWorldBoxes = " +
+                         std::to_string(kMaxWorldBoxes));
   }
   return true;
 }

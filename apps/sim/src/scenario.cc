@@ -109,6 +109,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "spatialchain/sim/limits.h"
 #include "spatialchain/sim/paths.h"
 #include "spatialchain/sim/scenario.h"
 #include "spatialchain/control/controller.h"
@@ -352,9 +353,15 @@ WorldBox ParseObstacle(const Reader& r, const YAML::Node& n, const std::string& 
   } else {
     r.Fail(n, Child(path, "half_extents"), "required (or size)");
   }
-  if ((b.half_extents.array() <= 0.0).any()) {
+  if ((b.half_extents.array() <= 0.0).any() ||
+      (b.half_extents.array() > kMaxWorldExtent).any()) {
     const char* key = n["half_extents"] ? "half_extents" : "size";
-    r.Fail(n[key], Child(path, key), "expected every extent > 0");
+    r.Fail(n[key], Child(path, key),
+           "expected every half extent in (0, " + Num(kMaxWorldExtent) + "] (kMaxWorldExtent)");
+  }
+  if ((b.center.array().abs() > kMaxWorldExtent).any()) {
+    r.Fail(n["center"], Child(path, "center"),
+           "expected |coordinates| <= " + Num(kMaxWorldExtent) + " (kMaxWorldExtent)");
   }
   if (n["yaw"]) b.yaw = r.Double(n["yaw"], Child(path, "yaw"));
   if (n["velocity"]) b.velocity = r.Vector3(n["velocity"], Child(path, "velocity"));
@@ -437,6 +444,11 @@ void ParseWorld(const Reader& r, const YAML::Node& n, Scenario* sc) {
   if (const YAML::Node obs = n["obstacles"]) {
     if (!obs.IsSequence()) {
       r.Fail(obs, "world.obstacles", "expected a list of boxes, got " + Describe(obs));
+    }
+    if (obs.size() > static_cast<std::size_t>(kMaxWorldBoxes)) {
+      r.Fail(obs, "world.obstacles",
+             "expected at most " + std::to_string(kMaxWorldBoxes) + " boxes (kMaxWorldBoxes), got " +
+                 std::to_string(obs.size()));
     }
     for (std::size_t i = 0; i < obs.size(); ++i) {
       sc->obstacles.push_back(ParseObstacle(r, obs[i], Item("world.obstacles", i)));
@@ -533,6 +545,10 @@ void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Sc
     if (!ts.IsSequence() || ts.size() == 0) {
       r.Fail(ts, "task.targets", "expected a non-empty list of targets, got " + Describe(ts));
     }
+    if (ts.size() > static_cast<std::size_t>(kMaxTaskPoints)) {
+      r.Fail(ts, "task.targets", "expected at most " + std::to_string(kMaxTaskPoints) +
+                                     " targets (kMaxTaskPoints), got " + std::to_string(ts.size()));
+    }
     for (std::size_t i = 0; i < ts.size(); ++i) {
       task.targets.push_back(ParseTarget(r, ts[i], Item("task.targets", i), i));
     }
@@ -543,6 +559,10 @@ void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Sc
       r.Fail(ref, "task.reference",
              "expected a list of at least 2 points [x, y(, z)], got " +
                  (ref.IsSequence() ? std::to_string(ref.size()) + " point(s)" : Describe(ref)));
+    }
+    if (ref.size() > static_cast<std::size_t>(kMaxTaskPoints)) {
+      r.Fail(ref, "task.reference", "expected at most " + std::to_string(kMaxTaskPoints) +
+                                        " points (kMaxTaskPoints), got " + std::to_string(ref.size()));
     }
     for (std::size_t i = 0; i < ref.size(); ++i) {
       const std::string p = Item("task.reference", i);
@@ -700,12 +720,16 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
         {"tool_guide_margin", &s->tool_guide_margin}}) {
     if (n[key]) *value = r.NonNegative(n[key], Child(p, key));
   }
-  if (n["guide_resolution"]) {
-    s->guide_resolution = r.Positive(n["guide_resolution"], p + ".guide_resolution");
-  }
-  if (n["tool_guide_resolution"]) {
-    s->tool_guide_resolution =
-        r.Positive(n["tool_guide_resolution"], p + ".tool_guide_resolution");
+  for (const auto& [key, value] : {std::pair<const char*, double*>{"guide_resolution",
+                                                                     &s->guide_resolution},
+                                    {"tool_guide_resolution", &s->tool_guide_resolution}}) {
+    if (!n[key]) continue;
+    *value = r.Positive(n[key], Child(p, key));
+    if (*value < kMinGuideResolution) {
+      r.Fail(n[key], Child(p, key),
+             "expected >= " + Num(kMinGuideResolution) + " m (kMinGuideResolution), got " +
+                 Num(*value));
+    }
   }
   if (n["tool_guide"]) s->tool_guide = r.Bool(n["tool_guide"], p + ".tool_guide");
   if (n["enforce_period"]) s->enforce_period = r.Bool(n["enforce_period"], p + ".enforce_period");
@@ -742,6 +766,32 @@ void ParseSimulation(const Reader& r, const YAML::Node& n, SimulationSettings* s
   if (n["seed"]) s->seed = r.Seed(n["seed"], p + ".seed");
 }
 
+}  // namespace
+
+namespace {
+// Caps of the whole world (limits.h), once the generators have run: boxes, and the surface
+// samples the ideal sensor takes of them.
+void CheckWorldSize(const Scenario& sc) {
+  if (static_cast<long>(sc.obstacles.size()) > kMaxWorldBoxes) {
+    throw std::invalid_argument(sc.source + ": world: " + std::to_string(sc.obstacles.size()) +
+                                " boxes (explicit + generated), more than kMaxWorldBoxes = " +
+                                std::to_string(kMaxWorldBoxes));
+  }
+  if (sc.sensor.kind != SensorKind::kIdeal) return;
+  double area = 0.0;
+  for (const WorldBox& b : sc.obstacles) {
+    const Eigen::Vector3d e = 2.0 * b.half_extents;
+    area += 2.0 * (e.x() * e.y() + e.y() * e.z() + e.x() * e.z());
+  }
+  const double samples = area / (sc.perception.resolution * sc.perception.resolution);
+  if (samples > kMaxIdealSamples) {
+    throw std::invalid_argument(
+        sc.source + ": perception.resolution: " + Num(sc.perception.resolution) + " m over " +
+        Num(area) + " m² of obstacle surface makes " + Num(samples) +
+        " ideal-sensor samples, more than kMaxIdealSamples = " + Num(kMaxIdealSamples) +
+        " (a coarser resolution or smaller boxes)");
+  }
+}
 }  // namespace
 
 Scenario ParseScenario(const std::string& yaml, const std::string& source,
@@ -801,6 +851,7 @@ Scenario ParseScenario(const std::string& yaml, const std::string& source,
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(source + ": world." + e.what());
   }
+  CheckWorldSize(sc);
   return sc;
 }
 

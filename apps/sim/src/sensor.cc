@@ -1,4 +1,5 @@
 #include "spatialchain/sim/sensor.h"
+#include "spatialchain/sim/limits.h"
 
 #include <cmath>
 #include <stdexcept>
@@ -44,10 +45,10 @@ bool SensorSettings::IsValid(std::string* why) const {
                 std::to_string(horizontal_fov) + " and " + std::to_string(vertical_fov));
   if (kind == SensorKind::kLidar &&
       (horizontal_fov / horizontal_resolution + 1.0) * (vertical_fov / vertical_resolution + 1.0) >
-          4e6)
-    return fail("lidar: more than 4e6 rays per scan (coarser resolutions)");
-  if (width < 1 || height < 1 || width * static_cast<long>(height) > 4'000'000)
-    return fail("camera width × height must be in [1, 4e6]");
+          kMaxSensorRays)
+    return fail("lidar: more than 4e6 rays per scan (kMaxSensorRays; coarser resolutions)");
+  if (width < 1 || height < 1 || width * static_cast<double>(height) > kMaxSensorRays)
+    return fail("camera width × height must be in [1, 4e6] (kMaxSensorRays)");
   if (!(camera_fov > 0.0 && camera_fov < 3.1)) return fail("camera_fov must be in (0, 3.1) rad");
   return true;
 }

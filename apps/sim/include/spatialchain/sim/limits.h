@@ -1,0 +1,25 @@
+// Size caps of the simulator's inputs (scenario files, generators, sensors): a scenario asking
+// for more is rejected with an error naming the file and the field, instead of allocating
+// gigabytes or running for minutes. README "File formats" lists them.
+#pragma once
+
+namespace spatialchain {
+
+// Boxes of one world: explicit obstacles + forest cubes (columns: every stacked cube) +
+// crossing people and cubes. The shipped forests hold a few hundred.
+inline constexpr long kMaxWorldBoxes = 20000;
+// Extent of a world [m]: |coordinate| of an obstacle centre, its half extents, each side of a
+// forest map, the crossing length.
+inline constexpr double kMaxWorldExtent = 1000.0;
+// Surface samples of every box at perception.resolution (the ideal sensor samples each box
+// once): Σ area / resolution².
+inline constexpr double kMaxIdealSamples = 2e7;
+// Rays of one scan: lidar (azimuths × elevations) and depth camera (width × height).
+inline constexpr double kMaxSensorRays = 4e6;
+// Finest grid cell [m] of the local guide and the tool guide (controller.guide_resolution,
+// tool_guide_resolution); finer grids of the same extent grow quadratically.
+inline constexpr double kMinGuideResolution = 0.01;
+// Points of task.reference and entries of task.targets.
+inline constexpr long kMaxTaskPoints = 100000;
+
+}  // namespace spatialchain

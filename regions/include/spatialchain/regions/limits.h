@@ -1,0 +1,14 @@
+// Size caps of the point-cloud readers (point_cloud_io.h): a file claiming more is an error
+// naming the file and the field, before anything is allocated. README "File formats".
+#pragma once
+
+namespace spatialchain {
+
+// Points of one cloud file (PCD POINTS / WIDTH × HEIGHT, XYZ lines): 10 million points are
+// 240 MB as doubles.
+inline constexpr long kMaxCloudPoints = 10'000'000;
+// Fields of one PCD point record (FIELDS), and COUNT of one field.
+inline constexpr long kMaxPcdFields = 256;
+inline constexpr long kMaxPcdFieldCount = 4096;
+
+}  // namespace spatialchain
