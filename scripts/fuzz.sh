@@ -4,16 +4,17 @@
 # input) or memory blow-up (> 2 GB). Seeds: fuzz/corpus/<name>/ plus the shipped data/ and
 # tests/data/ files, copied into build/fuzz/corpus/<name>/ (libFuzzer adds what it finds there;
 # the repository stays unchanged). A finding is saved under build/fuzz/artifacts/<name>/.
-#   FUZZ_SECONDS  time per target (default 30)    FUZZ_JOBS  targets run at once (default 2)
+#   FUZZ_SECONDS  time per target (default 45)    FUZZ_JOBS  targets run at once (default 2)
 #   scripts/fuzz.sh [TARGET...]                    default: every target
 set -euo pipefail
 cd "$(dirname "$0")/.."
-seconds="${FUZZ_SECONDS:-30}"
+seconds="${FUZZ_SECONDS:-45}"
 jobs="${FUZZ_JOBS:-2}"
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
   targets=(urdf scenario pcd xyz region_json shape_spec steps_csv)
 fi
+bash scripts/install-deps.sh
 if ! command -v clang++ >/dev/null; then
   echo "fuzz.sh: clang++ missing (Debian package clang)" >&2
   exit 1

@@ -30,6 +30,8 @@ PACKAGES=(
   libjs-chart.js
   chromium
   libdynamicedt3d-dev
+  clang
+  libclang-rt-14-dev
 )
 
 missing=()

@@ -1,6 +1,7 @@
 #include "json_io.h"
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -52,6 +53,17 @@ Eigen::MatrixXd MatrixFromJson(const nlohmann::json& j, const std::string& what)
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {
+  {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (exists && !std::filesystem::is_regular_file(path, ec)) {
+      throw std::invalid_argument(path + ": not a regular file");
+    }
+    if (exists && std::filesystem::file_size(path, ec) > kMaxJsonFileBytes) {
+      throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxJsonFileBytes >> 20) +
+                                  " MiB (kMaxJsonFileBytes)");
+    }
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open file");
   std::stringstream ss;

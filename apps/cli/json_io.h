@@ -1,6 +1,7 @@
 // JSON helpers shared by the CLI commands (nlohmann::json stays inside apps/).
 #pragma once
 
+#include <cstdint>
 #include <string>
 
 #include <Eigen/Core>
@@ -15,7 +16,11 @@ nlohmann::json ToJson(const Eigen::MatrixXd& m);  // array of rows
 Eigen::VectorXd VectorFromJson(const nlohmann::json& j, const std::string& what);
 Eigen::MatrixXd MatrixFromJson(const nlohmann::json& j, const std::string& what);
 
-// Reads and parses a JSON file; errors name the file.
+// Largest JSON input file (regions, obstacle lists).
+inline constexpr std::uintmax_t kMaxJsonFileBytes = 64ull << 20;  // 64 MiB
+
+// Reads and parses a JSON file; errors name the file (a non-regular file or one beyond
+// kMaxJsonFileBytes included).
 nlohmann::json ReadJsonFile(const std::string& path);
 
 }  // namespace spatialchain::json_io

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -13,6 +14,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include "spatialchain/formulation/limits.h"
 #include "spatialchain/formulation/pose.h"
 
 #include "urdf_pose.h"
@@ -305,6 +307,17 @@ Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
 }
 
 std::string ReadFile(const std::string& path, const std::string& what) {
+  {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (exists && !std::filesystem::is_regular_file(path, ec)) {
+      throw std::invalid_argument(path + ": not a regular file");
+    }
+    if (exists && std::filesystem::file_size(path, ec) > kMaxRobotFileBytes) {
+      throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxRobotFileBytes >> 20) +
+                                  " MiB (kMaxRobotFileBytes)");
+    }
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open " + what + " file");
   std::stringstream ss;
@@ -498,6 +511,10 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::
   if (!model) {
     Fail(source, "malformed URDF" +
                      (handler.messages().empty() ? std::string() : ": " + handler.messages()));
+  }
+  if (model->links_.size() > kMaxRobotLinks) {
+    Fail(source, "expected at most " + std::to_string(kMaxRobotLinks) +
+                     " links (kMaxRobotLinks), got " + std::to_string(model->links_.size()));
   }
   return model;
 }

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
@@ -27,6 +28,15 @@ namespace {
 }
 
 std::string ReadAll(const std::string& path) {
+  {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (exists && !std::filesystem::is_regular_file(path, ec)) Error(path, 0, "not a regular file");
+    if (exists && std::filesystem::file_size(path, ec) > kMaxCloudFileBytes) {
+      Error(path, 0, "larger than " + std::to_string(kMaxCloudFileBytes >> 20) +
+                         " MiB (kMaxCloudFileBytes)");
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) Error(path, 0, "cannot open file");
   std::ostringstream ss;
@@ -222,14 +232,22 @@ PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
           "expected " + std::to_string(points) + " points (POINTS), but the " +
               std::to_string(rest) + " bytes after DATA cannot hold them");
   }
+  // Binary: the record layout, and exactly points × record bytes (the caps keep the product
+  // far below overflow).
+  long record = 0, field_offset[3] = {0, 0, 0};
+  for (std::size_t i = 0; data == "binary" && i < nf; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (static_cast<int>(i) == xyz[k]) field_offset[k] = record;
+    }
+    record += sizes[i] * counts[i];
+  }
   if (data == "binary") {
-    double record = 0.0;
-    for (std::size_t i = 0; i < nf; ++i) record += static_cast<double>(sizes[i] * counts[i]);
-    if (static_cast<double>(points) * record != static_cast<double>(rest)) {
+    const std::size_t need = static_cast<std::size_t>(points) * static_cast<std::size_t>(record);
+    if (rest != need) {
       Error(path, data_line,
-            "expected " + std::to_string(points) + " points × " +
-                std::to_string(static_cast<long>(record)) + " bytes of binary data, got " +
-                std::to_string(rest) + " bytes");
+            "expected " + std::to_string(need) + " bytes of binary data (" +
+                std::to_string(points) + " points × " + std::to_string(record) + " bytes), got " +
+                std::to_string(rest));
     }
   }
   PointCloud cloud(3, points);
@@ -272,21 +290,6 @@ PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
             "expected " + std::to_string(points) + " points (POINTS), got " + std::to_string(n));
     }
   } else {
-    long record = 0, field_offset[3] = {0, 0, 0};
-    for (std::size_t i = 0; i < nf; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        if (static_cast<int>(i) == xyz[k]) field_offset[k] = record;
-      }
-      record += sizes[i] * counts[i];
-    }
-    const std::size_t need = static_cast<std::size_t>(points) * static_cast<std::size_t>(record);
-    const std::size_t have = pos <= text.size() ? text.size() - pos : 0;
-    if (have != need) {
-      Error(path, data_line,
-            "expected " + std::to_string(need) + " bytes of binary data (" +
-                std::to_string(points) + " points × " + std::to_string(record) + " bytes), got " +
-                std::to_string(have));
-    }
     const char* base = text.data() + pos;
     for (long n = 0; n < points; ++n) {
       for (int k = 0; k < 3; ++k) {

@@ -92,5 +92,13 @@ TEST(SizeCaps, GuideGridsAndSensorRaysAreCapped) {
   EXPECT_NE(e.find("kMaxSensorRays"), std::string::npos) << e;
 }
 
+TEST(SizeCaps, DevicesAreNotReadAsFiles) {
+  // /dev/zero never ends: without the regular-file check the read would not either.
+  std::string e = ErrorOf([] { LoadScenario("/dev/zero"); });
+  EXPECT_NE(e.find("/dev/zero: not a regular file"), std::string::npos) << e;
+  e = ParseError("robot: {urdf: /dev/zero}\n" + kTask);
+  EXPECT_NE(e.find("robot.urdf: file not found: '/dev/zero'"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace spatialchain

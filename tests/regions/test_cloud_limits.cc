@@ -53,7 +53,7 @@ TEST(CloudLimits, HugeHeadersAreRejectedBeforeAllocating) {
       {"ascii.pcd", kHead + "POINTS 5000000\nDATA ascii\n1 2 3\n",
        "expected 5000000 points (POINTS), but the 6 bytes after DATA cannot hold them"},
       {"binary.pcd", kHead + "POINTS 5000000\nDATA binary\n123456789012",
-       "expected 5000000 points × 12 bytes of binary data, got 12 bytes"},
+       "expected 60000000 bytes of binary data (5000000 points × 12 bytes), got 12"},
       {"size.pcd", "FIELDS x y z w\nSIZE 4 4 4 1000000000000\nTYPE F F F U\nPOINTS 1\nDATA binary\n",
        "expected SIZE 1, 2, 4 or 8 bytes, got 1000000000000"},
       {"count.pcd", kHead + "COUNT 1 1 1000000000000\nPOINTS 1\nDATA ascii\n1 2 3\n",
@@ -65,6 +65,18 @@ TEST(CloudLimits, HugeHeadersAreRejectedBeforeAllocating) {
     EXPECT_NE(e.find(c.name), std::string::npos) << e;
     EXPECT_NE(e.find(c.expect), std::string::npos) << c.name << ": " << e;
     EXPECT_LT(seconds, 0.5) << c.name;
+  }
+}
+
+TEST(CloudLimits, DevicesAreNotReadAsFiles) {
+  for (const char* path : {"/dev/zero", "/dev/null"}) {
+    std::string message;
+    try {
+      ReadPointCloud(path);
+    } catch (const std::runtime_error& e) {
+      message = e.what();
+    }
+    EXPECT_EQ(message, std::string(path) + ": not a regular file");
   }
 }
 

@@ -353,11 +353,13 @@ WorldBox ParseObstacle(const Reader& r, const YAML::Node& n, const std::string& 
   } else {
     r.Fail(n, Child(path, "half_extents"), "required (or size)");
   }
-  if ((b.half_extents.array() <= 0.0).any() ||
-      (b.half_extents.array() > kMaxWorldExtent).any()) {
-    const char* key = n["half_extents"] ? "half_extents" : "size";
-    r.Fail(n[key], Child(path, key),
-           "expected every half extent in (0, " + Num(kMaxWorldExtent) + "] (kMaxWorldExtent)");
+  const char* extent_key = n["half_extents"] ? "half_extents" : "size";
+  if ((b.half_extents.array() <= 0.0).any()) {
+    r.Fail(n[extent_key], Child(path, extent_key), "expected every extent > 0");
+  }
+  if ((b.half_extents.array() > kMaxWorldExtent).any()) {
+    r.Fail(n[extent_key], Child(path, extent_key),
+           "expected every half extent <= " + Num(kMaxWorldExtent) + " (kMaxWorldExtent)");
   }
   if ((b.center.array().abs() > kMaxWorldExtent).any()) {
     r.Fail(n["center"], Child(path, "center"),
@@ -927,6 +929,17 @@ void SetForestEpisode(Scenario* sc, double density, int pair) {
 }
 
 Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override) {
+  {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (exists && !std::filesystem::is_regular_file(path, ec)) {
+      throw std::invalid_argument(path + ": not a regular file");
+    }
+    if (exists && std::filesystem::file_size(path, ec) > kMaxScenarioFileBytes) {
+      throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
+                                  " MiB (kMaxScenarioFileBytes)");
+    }
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open the scenario file");
   std::stringstream text;

@@ -3,8 +3,13 @@
 // gigabytes or running for minutes. README "File formats" lists them.
 #pragma once
 
+#include <cstdint>
+
 namespace spatialchain {
 
+// Bytes of a scenario file and of a steps.csv (audit); devices and FIFOs are refused.
+inline constexpr std::uintmax_t kMaxScenarioFileBytes = 16ull << 20;  // 16 MiB
+inline constexpr std::uintmax_t kMaxStepsFileBytes = 1ull << 30;      // 1 GiB
 // Boxes of one world: explicit obstacles + forest cubes (columns: every stacked cube) +
 // crossing people and cubes. The shipped forests hold a few hundred.
 inline constexpr long kMaxWorldBoxes = 20000;
