@@ -30,7 +30,7 @@ out=build/fuzz
 seed() {  # seed NAME: fills $out/corpus/NAME
   local name=$1 dir=$out/corpus/$1
   mkdir -p "$dir"
-  if [ -d "fuzz/corpus/$name" ]; then cp fuzz/corpus/"$name"/* "$dir"/; fi
+  if [ -d "fuzz/corpus/$name" ]; then cp fuzz/corpus/"$name"/* "$dir"/; fi  # incl. past findings
   case $name in
     urdf)
       for u in data/robots/*.urdf; do

@@ -24,3 +24,5 @@ sc_add_test(test_urdf_collision SOURCES test_urdf_collision.cc LIBS sc_formulati
 sc_add_test(test_panda SOURCES test_panda.cc LIBS sc_formulation)
 # Sidecar-less defaults; the reach check solves with the default backend.
 sc_add_test(test_robot_defaults SOURCES test_robot_defaults.cc LIBS sc_formulation sc_solvers)
+# Hostile robot files: fuzzer finding, link and file-size caps (issue 18).
+sc_add_test(test_hostile_robot SOURCES test_hostile_robot.cc LIBS sc_formulation)
