@@ -11,8 +11,8 @@
 namespace spatialchain {
 
 std::vector<std::string> ControllerIds() {
-  return {CoupledMpcController::kId, NeoController::kId, RrtController::kId,
-          SlqMpcController::kId, SpatialChainController::kId};
+  return {CoupledMpcController::kId, NeoController::kId, RrtController::kId, SlqMpcController::kId,
+          SpatialChainController::kId};
 }
 
 }  // namespace spatialchain

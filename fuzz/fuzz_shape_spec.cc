@@ -6,7 +6,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   try {
-    const spatialchain::Shape s = spatialchain::Shape::Parse(spatialchain::fuzz::AsString(data, size));
+    const spatialchain::Shape s =
+        spatialchain::Shape::Parse(spatialchain::fuzz::AsString(data, size));
     (void)s.Spec();
   } catch (const std::exception&) {
   }

@@ -60,7 +60,8 @@ nlohmann::json ReadJsonFile(const std::string& path) {
       throw std::invalid_argument(path + ": not a regular file");
     }
     if (exists && std::filesystem::file_size(path, ec) > kMaxJsonFileBytes) {
-      throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxJsonFileBytes >> 20) +
+      throw std::invalid_argument(path + ": larger than " +
+                                  std::to_string(kMaxJsonFileBytes >> 20) +
                                   " MiB (kMaxJsonFileBytes)");
     }
   }

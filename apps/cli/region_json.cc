@@ -15,8 +15,7 @@ ConvexRegion ReadRegionJson(const std::string& path) {
     }
     if (j["A"].is_array() && j["A"].size() > static_cast<std::size_t>(kMaxRegionPlanes)) {
       throw std::invalid_argument("A: expected at most " + std::to_string(kMaxRegionPlanes) +
-                                  " rows (kMaxRegionPlanes), got " +
-                                  std::to_string(j["A"].size()));
+                                  " rows (kMaxRegionPlanes), got " + std::to_string(j["A"].size()));
     }
     const Eigen::MatrixXd A = MatrixFromJson(j["A"], "A");
     const Eigen::VectorXd b = VectorFromJson(j["b"], "b");

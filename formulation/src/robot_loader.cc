@@ -314,7 +314,8 @@ std::string ReadFile(const std::string& path, const std::string& what) {
       throw std::invalid_argument(path + ": not a regular file");
     }
     if (exists && std::filesystem::file_size(path, ec) > kMaxRobotFileBytes) {
-      throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxRobotFileBytes >> 20) +
+      throw std::invalid_argument(path + ": larger than " +
+                                  std::to_string(kMaxRobotFileBytes >> 20) +
                                   " MiB (kMaxRobotFileBytes)");
     }
   }

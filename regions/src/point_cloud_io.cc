@@ -33,8 +33,9 @@ std::string ReadAll(const std::string& path) {
     const bool exists = std::filesystem::exists(path, ec);
     if (exists && !std::filesystem::is_regular_file(path, ec)) Error(path, 0, "not a regular file");
     if (exists && std::filesystem::file_size(path, ec) > kMaxCloudFileBytes) {
-      Error(path, 0, "larger than " + std::to_string(kMaxCloudFileBytes >> 20) +
-                         " MiB (kMaxCloudFileBytes)");
+      Error(
+          path, 0,
+          "larger than " + std::to_string(kMaxCloudFileBytes >> 20) + " MiB (kMaxCloudFileBytes)");
     }
   }
   std::ifstream in(path, std::ios::binary);
@@ -127,8 +128,8 @@ PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
     } else if (key == "FIELDS" || key == "COLUMNS") {
       if (static_cast<long>(t.size()) - 1 > kMaxPcdFields) {
         Error(path, line_no,
-              "expected at most " + std::to_string(kMaxPcdFields) + " FIELDS (kMaxPcdFields), got " +
-                  std::to_string(t.size() - 1));
+              "expected at most " + std::to_string(kMaxPcdFields) +
+                  " FIELDS (kMaxPcdFields), got " + std::to_string(t.size() - 1));
       }
       fields.assign(t.begin() + 1, t.end());
       fields_line = line_no;
@@ -212,8 +213,8 @@ PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
     points = width * (height < 0 ? 1 : height);
     if (points > kMaxCloudPoints) {
       Error(path, data_line,
-            "WIDTH × HEIGHT = " + std::to_string(points) + " points, more than kMaxCloudPoints = " +
-                std::to_string(kMaxCloudPoints));
+            "WIDTH × HEIGHT = " + std::to_string(points) +
+                " points, more than kMaxCloudPoints = " + std::to_string(kMaxCloudPoints));
     }
   } else if (width >= 0 && height >= 0 && width * height != points) {  // both capped: no overflow
     Error(path, data_line,

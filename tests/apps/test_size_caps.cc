@@ -15,8 +15,7 @@ namespace {
 
 using testing_util::ErrorOf;
 
-const std::string kTask =
-    "task: {kind: base_goal, start: {base: [1, 5, 0]}, goal: [19, 5]}\n";
+const std::string kTask = "task: {kind: base_goal, start: {base: [1, 5, 0]}, goal: [19, 5]}\n";
 
 // The error of parsing `yaml`, and the seconds it took.
 std::string ParseError(const std::string& yaml, double* seconds = nullptr) {
@@ -57,8 +56,8 @@ TEST(SizeCaps, ForestCapCountsStackedColumnCubes) {
 }
 
 TEST(SizeCaps, HugeObstaclesAndTooManyOfThemAreRejected) {
-  std::string e = ParseError(
-      "world: {obstacles: [{center: [1.0e7, 0, 0], size: [1, 1, 1]}]}\n" + kTask);
+  std::string e =
+      ParseError("world: {obstacles: [{center: [1.0e7, 0, 0], size: [1, 1, 1]}]}\n" + kTask);
   EXPECT_NE(e.find("world.obstacles[0].center"), std::string::npos) << e;
   e = ParseError("world: {obstacles: [{center: [5, 5, 1], half_extents: [1.0e5, 1, 1]}]}\n" +
                  kTask);

@@ -31,16 +31,16 @@ std::string Joint(const std::string& name, const std::string& parent, const std:
 // turning the fuzz_urdf leak (urdfdom's cyclic graph, fuzz/lsan.supp) into this test.
 TEST(HostileRobot, JointBackToAnUpperLinkIsAnError) {
   const std::string urdf = "<robot name=\"r\">" + Link("a") + Link("b") + Link("c") +
-                           Joint("j1", "a", "b") + Joint("j2", "b", "c") +
-                           Joint("j3", "c", "b") + "</robot>";
+                           Joint("j1", "a", "b") + Joint("j2", "b", "c") + Joint("j3", "c", "b") +
+                           "</robot>";
   const std::string e = ErrorOf([&] { ParseRobotModel(urdf, "cyclic.urdf"); });
   EXPECT_NE(e.find("cyclic.urdf: link 'b' is the child of two joints ('j1' and 'j3')"),
             std::string::npos)
       << e;
   // A loop of links apart from the root: each has one parent, yet is its own ancestor.
-  const std::string loop = "<robot name=\"r\">" + Link("r") + Link("s") + Link("a") +
-                           Link("b") + Joint("j0", "r", "s") + Joint("j1", "a", "b") +
-                           Joint("j2", "b", "a") + "</robot>";
+  const std::string loop = "<robot name=\"r\">" + Link("r") + Link("s") + Link("a") + Link("b") +
+                           Joint("j0", "r", "s") + Joint("j1", "a", "b") + Joint("j2", "b", "a") +
+                           "</robot>";
   const std::string f = ErrorOf([&] { ParseRobotModel(loop, "loop.urdf"); });
   EXPECT_NE(f.find("loop.urdf"), std::string::npos) << f;
   EXPECT_EQ(f.find("Segmentation"), std::string::npos);
@@ -63,9 +63,8 @@ TEST(HostileRobot, DevicesAreNotReadAsFiles) {
   EXPECT_NE(e.find("/dev/zero: not a regular file"), std::string::npos) << e;
   RobotLoadOptions options;
   options.sidecar = "/dev/zero";
-  const std::string s = ErrorOf([&] {
-    LoadRobotModel(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", options);
-  });
+  const std::string s = ErrorOf(
+      [&] { LoadRobotModel(std::string(SC_SOURCE_DIR) + "/tests/data/test_arm.urdf", options); });
   EXPECT_NE(s.find("/dev/zero: not a regular file"), std::string::npos) << s;
 }
 

@@ -88,7 +88,8 @@ LoggedTrajectory ReadStepsCsv(const std::string& path, int num_joints) {
       throw std::invalid_argument(path + ": not a regular file");
     }
     if (exists && std::filesystem::file_size(path, ec) > kMaxStepsFileBytes) {
-      throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxStepsFileBytes >> 20) +
+      throw std::invalid_argument(path + ": larger than " +
+                                  std::to_string(kMaxStepsFileBytes >> 20) +
                                   " MiB (kMaxStepsFileBytes)");
     }
   }

@@ -111,11 +111,9 @@ bool ForestGenerator::IsValid(std::string* why) const {
   if (!Finite(density) || density < 0.0) {
     return Fail(why, "density: expected a finite number >= 0, got " + Num(density));
   }
-  if (!size.allFinite() || (size.array() <= 0.0).any() ||
-      (size.array() > kMaxWorldExtent).any()) {
+  if (!size.allFinite() || (size.array() <= 0.0).any() || (size.array() > kMaxWorldExtent).any()) {
     return Fail(why, "size: expected two finite numbers in (0, " + Num(kMaxWorldExtent) +
-                         "] (kMaxWorldExtent), got [" + Num(size.x()) + ", " + Num(size.y()) +
-                         "]");
+                         "] (kMaxWorldExtent), got [" + Num(size.x()) + ", " + Num(size.y()) + "]");
   }
   if (!Finite(cube) || cube <= 0.0) {
     return Fail(why, "cube: expected a finite number > 0, got " + Num(cube));
@@ -139,8 +137,8 @@ bool ForestGenerator::IsValid(std::string* why) const {
   if (cubes > static_cast<double>(kMaxWorldBoxes)) {
     return Fail(why, "density: " + Num(density) + " per m² over " + Num(size.x()) + " × " +
                          Num(size.y()) + " m" + (columns ? " (× " + Num(levels) + " levels)" : "") +
-                         " makes " + Num(cubes) + " cubes, more than kMaxWorldBoxes = " +
-                         std::to_string(kMaxWorldBoxes));
+                         " makes " + Num(cubes) +
+                         " cubes, more than kMaxWorldBoxes = " + std::to_string(kMaxWorldBoxes));
   }
   return true;
 }

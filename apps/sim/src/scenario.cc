@@ -449,8 +449,8 @@ void ParseWorld(const Reader& r, const YAML::Node& n, Scenario* sc) {
     }
     if (obs.size() > static_cast<std::size_t>(kMaxWorldBoxes)) {
       r.Fail(obs, "world.obstacles",
-             "expected at most " + std::to_string(kMaxWorldBoxes) + " boxes (kMaxWorldBoxes), got " +
-                 std::to_string(obs.size()));
+             "expected at most " + std::to_string(kMaxWorldBoxes) +
+                 " boxes (kMaxWorldBoxes), got " + std::to_string(obs.size()));
     }
     for (std::size_t i = 0; i < obs.size(); ++i) {
       sc->obstacles.push_back(ParseObstacle(r, obs[i], Item("world.obstacles", i)));
@@ -548,8 +548,9 @@ void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Sc
       r.Fail(ts, "task.targets", "expected a non-empty list of targets, got " + Describe(ts));
     }
     if (ts.size() > static_cast<std::size_t>(kMaxTaskPoints)) {
-      r.Fail(ts, "task.targets", "expected at most " + std::to_string(kMaxTaskPoints) +
-                                     " targets (kMaxTaskPoints), got " + std::to_string(ts.size()));
+      r.Fail(ts, "task.targets",
+             "expected at most " + std::to_string(kMaxTaskPoints) +
+                 " targets (kMaxTaskPoints), got " + std::to_string(ts.size()));
     }
     for (std::size_t i = 0; i < ts.size(); ++i) {
       task.targets.push_back(ParseTarget(r, ts[i], Item("task.targets", i), i));
@@ -563,8 +564,9 @@ void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Sc
                  (ref.IsSequence() ? std::to_string(ref.size()) + " point(s)" : Describe(ref)));
     }
     if (ref.size() > static_cast<std::size_t>(kMaxTaskPoints)) {
-      r.Fail(ref, "task.reference", "expected at most " + std::to_string(kMaxTaskPoints) +
-                                        " points (kMaxTaskPoints), got " + std::to_string(ref.size()));
+      r.Fail(ref, "task.reference",
+             "expected at most " + std::to_string(kMaxTaskPoints) +
+                 " points (kMaxTaskPoints), got " + std::to_string(ref.size()));
     }
     for (std::size_t i = 0; i < ref.size(); ++i) {
       const std::string p = Item("task.reference", i);
@@ -722,9 +724,9 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
         {"tool_guide_margin", &s->tool_guide_margin}}) {
     if (n[key]) *value = r.NonNegative(n[key], Child(p, key));
   }
-  for (const auto& [key, value] : {std::pair<const char*, double*>{"guide_resolution",
-                                                                     &s->guide_resolution},
-                                    {"tool_guide_resolution", &s->tool_guide_resolution}}) {
+  for (const auto& [key, value] :
+       {std::pair<const char*, double*>{"guide_resolution", &s->guide_resolution},
+        {"tool_guide_resolution", &s->tool_guide_resolution}}) {
     if (!n[key]) continue;
     *value = r.Positive(n[key], Child(p, key));
     if (*value < kMinGuideResolution) {
@@ -936,7 +938,8 @@ Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_over
       throw std::invalid_argument(path + ": not a regular file");
     }
     if (exists && std::filesystem::file_size(path, ec) > kMaxScenarioFileBytes) {
-      throw std::invalid_argument(path + ": larger than " + std::to_string(kMaxScenarioFileBytes >> 20) +
+      throw std::invalid_argument(path + ": larger than " +
+                                  std::to_string(kMaxScenarioFileBytes >> 20) +
                                   " MiB (kMaxScenarioFileBytes)");
     }
   }

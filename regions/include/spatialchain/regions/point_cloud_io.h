@@ -11,7 +11,7 @@ namespace spatialchain {
 
 // What a reader did besides returning the points.
 struct CloudReadInfo {
-  long points_in_file = 0;  // records in the file
+  long points_in_file = 0;      // records in the file
   long non_finite_dropped = 0;  // of them, points with a NaN / inf coordinate (not returned)
 };
 
