@@ -501,21 +501,28 @@ void DefaultRegionBox(bool base, Body* body) {
 // urdfdom accepts a link that is the child of two joints, or a joint back to an upper link: its
 // link graph then has a cycle, and every walk down the tree would recurse without end (found by
 // fuzz_urdf). A tree has one parent joint per link and no link among its own ancestors.
-void CheckTree(const urdf::ModelInterface& model, const std::string& source) {
+void CheckTree(urdf::ModelInterface& model, const std::string& source) {
+  // The graph's shared_ptr cycles would keep the model alive: cut them before throwing.
+  auto fail = [&](const std::string& message) {
+    for (auto& [name, link] : model.links_) {
+      if (link) link->child_links.clear();
+    }
+    Fail(source, message);
+  };
   std::map<std::string, std::string> parent_joint;  // child link -> joint
   for (const auto& [name, joint] : model.joints_) {
     if (!joint) continue;
     const auto [it, fresh] = parent_joint.emplace(joint->child_link_name, name);
     if (!fresh) {
-      Fail(source, "link '" + joint->child_link_name + "' is the child of two joints ('" +
-                       it->second + "' and '" + name + "'): the links must form a tree");
+      fail("link '" + joint->child_link_name + "' is the child of two joints ('" + it->second +
+           "' and '" + name + "'): the links must form a tree");
     }
   }
   for (const auto& [name, link] : model.links_) {
     std::size_t steps = 0;
     for (auto up = link ? link->getParent() : nullptr; up; up = up->getParent()) {
       if (++steps > model.links_.size() || up->name == name) {
-        Fail(source, "link '" + name + "' is its own ancestor: the links must form a tree");
+        fail("link '" + name + "' is its own ancestor: the links must form a tree");
       }
     }
   }
