@@ -36,6 +36,8 @@ PACKAGES=(
   python3-numpy
   python3-pytest
   python3-matplotlib
+  clang
+  libclang-rt-14-dev
 )
 
 missing=()

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -13,6 +14,7 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include "spatialchain/formulation/limits.h"
 #include "spatialchain/formulation/pose.h"
 
 #include "urdf_pose.h"
@@ -305,6 +307,18 @@ Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
 }
 
 std::string ReadFile(const std::string& path, const std::string& what) {
+  {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (exists && !std::filesystem::is_regular_file(path, ec)) {
+      throw std::invalid_argument(path + ": not a regular file");
+    }
+    if (exists && std::filesystem::file_size(path, ec) > kMaxRobotFileBytes) {
+      throw std::invalid_argument(path + ": larger than " +
+                                  std::to_string(kMaxRobotFileBytes >> 20) +
+                                  " MiB (kMaxRobotFileBytes)");
+    }
+  }
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open " + what + " file");
   std::stringstream ss;
@@ -484,6 +498,36 @@ void DefaultRegionBox(bool base, Body* body) {
           : "default (shape extents + clearance)";
 }
 
+// urdfdom accepts a link that is the child of two joints, or a joint back to an upper link: its
+// link graph then has a cycle, and every walk down the tree would recurse without end (found by
+// fuzz_urdf). A tree has one parent joint per link and no link among its own ancestors.
+void CheckTree(urdf::ModelInterface& model, const std::string& source) {
+  // The graph's shared_ptr cycles would keep the model alive: cut them before throwing.
+  auto fail = [&](const std::string& message) {
+    for (auto& [name, link] : model.links_) {
+      if (link) link->child_links.clear();
+    }
+    Fail(source, message);
+  };
+  std::map<std::string, std::string> parent_joint;  // child link -> joint
+  for (const auto& [name, joint] : model.joints_) {
+    if (!joint) continue;
+    const auto [it, fresh] = parent_joint.emplace(joint->child_link_name, name);
+    if (!fresh) {
+      fail("link '" + joint->child_link_name + "' is the child of two joints ('" + it->second +
+           "' and '" + name + "'): the links must form a tree");
+    }
+  }
+  for (const auto& [name, link] : model.links_) {
+    std::size_t steps = 0;
+    for (auto up = link ? link->getParent() : nullptr; up; up = up->getParent()) {
+      if (++steps > model.links_.size() || up->name == name) {
+        fail("link '" + name + "' is its own ancestor: the links must form a tree");
+      }
+    }
+  }
+}
+
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source) {
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
@@ -499,6 +543,11 @@ urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::
     Fail(source, "malformed URDF" +
                      (handler.messages().empty() ? std::string() : ": " + handler.messages()));
   }
+  if (model->links_.size() > kMaxRobotLinks) {
+    Fail(source, "expected at most " + std::to_string(kMaxRobotLinks) +
+                     " links (kMaxRobotLinks), got " + std::to_string(model->links_.size()));
+  }
+  CheckTree(*model, source);
   return model;
 }
 

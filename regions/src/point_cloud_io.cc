@@ -5,12 +5,15 @@
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
+
+#include "spatialchain/regions/limits.h"
 
 namespace spatialchain {
 
@@ -25,6 +28,16 @@ namespace {
 }
 
 std::string ReadAll(const std::string& path) {
+  {
+    std::error_code ec;
+    const bool exists = std::filesystem::exists(path, ec);
+    if (exists && !std::filesystem::is_regular_file(path, ec)) Error(path, 0, "not a regular file");
+    if (exists && std::filesystem::file_size(path, ec) > kMaxCloudFileBytes) {
+      Error(
+          path, 0,
+          "larger than " + std::to_string(kMaxCloudFileBytes >> 20) + " MiB (kMaxCloudFileBytes)");
+    }
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) Error(path, 0, "cannot open file");
   std::ostringstream ss;
@@ -64,7 +77,7 @@ std::string Join(const std::vector<std::string>& t, std::size_t from) {
 
 }  // namespace
 
-PointCloud ReadPcd(const std::string& path) {
+PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
   const std::string text = ReadAll(path);
   std::vector<std::string> fields, types;
   std::vector<long> sizes, counts;
@@ -103,23 +116,44 @@ PointCloud ReadPcd(const std::string& path) {
               "expected one non-negative integer after " + key + ", got '" + Join(t, 1) + "'");
       }
     };
+    auto at_most = [&](long v, long cap, const char* name) {
+      if (v > cap) {
+        Error(path, line_no,
+              "expected " + key + " <= " + std::to_string(cap) + " (" + name + "), got " +
+                  std::to_string(v));
+      }
+    };
     if (key == "VERSION" || key == "VIEWPOINT") {
       continue;
     } else if (key == "FIELDS" || key == "COLUMNS") {
+      if (static_cast<long>(t.size()) - 1 > kMaxPcdFields) {
+        Error(path, line_no,
+              "expected at most " + std::to_string(kMaxPcdFields) +
+                  " FIELDS (kMaxPcdFields), got " + std::to_string(t.size() - 1));
+      }
       fields.assign(t.begin() + 1, t.end());
       fields_line = line_no;
     } else if (key == "SIZE") {
       counts_of(&sizes, "SIZE");
+      for (long v : sizes) {
+        if (v != 1 && v != 2 && v != 4 && v != 8) {
+          Error(path, line_no, "expected SIZE 1, 2, 4 or 8 bytes, got " + std::to_string(v));
+        }
+      }
     } else if (key == "TYPE") {
       types.assign(t.begin() + 1, t.end());
     } else if (key == "COUNT") {
       counts_of(&counts, "COUNT");
+      for (long v : counts) at_most(v, kMaxPcdFieldCount, "kMaxPcdFieldCount");
     } else if (key == "WIDTH") {
       single(&width);
+      at_most(width, kMaxCloudPoints, "kMaxCloudPoints");
     } else if (key == "HEIGHT") {
       single(&height);
+      at_most(height, kMaxCloudPoints, "kMaxCloudPoints");
     } else if (key == "POINTS") {
       single(&points);
+      at_most(points, kMaxCloudPoints, "kMaxCloudPoints");
     } else if (key == "DATA") {
       if (t.size() != 2) Error(path, line_no, "expected DATA ascii|binary, got '" + line + "'");
       data = t[1];
@@ -177,16 +211,48 @@ PointCloud ReadPcd(const std::string& path) {
   if (points < 0) {
     if (width < 0) Error(path, data_line, "missing POINTS (and WIDTH)");
     points = width * (height < 0 ? 1 : height);
-  } else if (width >= 0 && height >= 0 && width * height != points) {
+    if (points > kMaxCloudPoints) {
+      Error(path, data_line,
+            "WIDTH × HEIGHT = " + std::to_string(points) +
+                " points, more than kMaxCloudPoints = " + std::to_string(kMaxCloudPoints));
+    }
+  } else if (width >= 0 && height >= 0 && width * height != points) {  // both capped: no overflow
     Error(path, data_line,
           "POINTS " + std::to_string(points) +
               " != WIDTH × HEIGHT = " + std::to_string(width * height));
   }
 
+  long values = 0;
+  for (long c : counts) values += c;
+  // ASCII: a record is `values` tokens and separators, at least 2 bytes each; no allocation for
+  // more points than the file can hold.
+  const std::size_t rest = pos <= text.size() ? text.size() - pos : 0;
+  if (data == "ascii" && static_cast<double>(points) * 2.0 * static_cast<double>(values) >
+                             static_cast<double>(rest) + 1.0) {
+    Error(path, data_line,
+          "expected " + std::to_string(points) + " points (POINTS), but the " +
+              std::to_string(rest) + " bytes after DATA cannot hold them");
+  }
+  // Binary: the record layout, and exactly points × record bytes (the caps keep the product
+  // far below overflow).
+  long record = 0, field_offset[3] = {0, 0, 0};
+  for (std::size_t i = 0; data == "binary" && i < nf; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (static_cast<int>(i) == xyz[k]) field_offset[k] = record;
+    }
+    record += sizes[i] * counts[i];
+  }
+  if (data == "binary") {
+    const std::size_t need = static_cast<std::size_t>(points) * static_cast<std::size_t>(record);
+    if (rest != need) {
+      Error(path, data_line,
+            "expected " + std::to_string(need) + " bytes of binary data (" +
+                std::to_string(points) + " points × " + std::to_string(record) + " bytes), got " +
+                std::to_string(rest));
+    }
+  }
   PointCloud cloud(3, points);
   if (data == "ascii") {
-    long values = 0;
-    for (long c : counts) values += c;
     // Token offset of x, y, z within a record.
     long offset[3];
     for (int k = 0; k < 3; ++k) {
@@ -225,21 +291,6 @@ PointCloud ReadPcd(const std::string& path) {
             "expected " + std::to_string(points) + " points (POINTS), got " + std::to_string(n));
     }
   } else {
-    long record = 0, field_offset[3] = {0, 0, 0};
-    for (std::size_t i = 0; i < nf; ++i) {
-      for (int k = 0; k < 3; ++k) {
-        if (static_cast<int>(i) == xyz[k]) field_offset[k] = record;
-      }
-      record += sizes[i] * counts[i];
-    }
-    const std::size_t need = static_cast<std::size_t>(points) * static_cast<std::size_t>(record);
-    const std::size_t have = pos <= text.size() ? text.size() - pos : 0;
-    if (have != need) {
-      Error(path, data_line,
-            "expected " + std::to_string(need) + " bytes of binary data (" +
-                std::to_string(points) + " points × " + std::to_string(record) + " bytes), got " +
-                std::to_string(have));
-    }
     const char* base = text.data() + pos;
     for (long n = 0; n < points; ++n) {
       for (int k = 0; k < 3; ++k) {
@@ -256,11 +307,16 @@ PointCloud ReadPcd(const std::string& path) {
       }
     }
   }
+  const long before = static_cast<long>(cloud.cols());
   RemoveNonFinite(&cloud);
+  if (info != nullptr) {
+    info->points_in_file = before;
+    info->non_finite_dropped = before - static_cast<long>(cloud.cols());
+  }
   return cloud;
 }
 
-PointCloud ReadXyz(const std::string& path) {
+PointCloud ReadXyz(const std::string& path, CloudReadInfo* info) {
   const std::string text = ReadAll(path);
   std::vector<Eigen::Vector3d> pts;
   std::istringstream in(text);
@@ -281,18 +337,23 @@ PointCloud ReadXyz(const std::string& path) {
                   ", got '" + t[k] + "'");
       }
     }
+    if (static_cast<long>(pts.size()) >= kMaxCloudPoints) {
+      Error(path, line_no,
+            "more than kMaxCloudPoints = " + std::to_string(kMaxCloudPoints) + " points");
+    }
     pts.push_back(p);
   }
+  if (info != nullptr) *info = CloudReadInfo{static_cast<long>(pts.size()), 0};
   PointCloud cloud(3, static_cast<Eigen::Index>(pts.size()));
   for (std::size_t i = 0; i < pts.size(); ++i) cloud.col(static_cast<Eigen::Index>(i)) = pts[i];
   return cloud;
 }
 
-PointCloud ReadPointCloud(const std::string& path) {
+PointCloud ReadPointCloud(const std::string& path, CloudReadInfo* info) {
   const std::size_t dot = path.find_last_of('.');
   std::string ext = dot == std::string::npos ? "" : path.substr(dot + 1);
   for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == "pcd" ? ReadPcd(path) : ReadXyz(path);
+  return ext == "pcd" ? ReadPcd(path, info) : ReadXyz(path, info);
 }
 
 void WritePcd(const std::string& path, const PointCloud& cloud, PcdEncoding encoding) {

@@ -162,3 +162,5 @@ if(TARGET spatialchain)
   set_tests_properties(cli_ablate_shards_merge_slurm PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "ablate CLI ok")
 endif()
+# Size caps of scenarios and generators (issue 18).
+sc_add_test(test_size_caps SOURCES test_size_caps.cc LIBS sc_apps)
