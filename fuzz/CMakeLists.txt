@@ -31,7 +31,9 @@ add_library(sc_fuzz_loaders STATIC
   ${_root}/apps/sim/src/ground_truth_model.cc
   # region JSON (fuzz_region_json)
   ${_root}/apps/cli/json_io.cc
-  ${_root}/apps/cli/region_json.cc)
+  ${_root}/apps/cli/region_json.cc
+  # ablation grid files (fuzz_grid)
+  ${_root}/apps/sim/src/ablation_grid.cc)
 target_include_directories(sc_fuzz_loaders PUBLIC
   ${_root}/regions/include ${_root}/sos/include ${_root}/apps/control/include
   ${_root}/apps/sim/include ${_root}/apps/report/include ${_root}/solvers/include
@@ -50,8 +52,8 @@ function(sc_fuzz_target name)
 endfunction()
 
 foreach(t fuzz_urdf fuzz_scenario fuzz_pcd fuzz_xyz fuzz_region_json fuzz_shape_spec
-          fuzz_steps_csv)
+          fuzz_steps_csv fuzz_grid)
   sc_fuzz_target(${t})
 endforeach()
 add_custom_target(sc_fuzz_all DEPENDS fuzz_urdf fuzz_scenario fuzz_pcd fuzz_xyz fuzz_region_json
-                                      fuzz_shape_spec fuzz_steps_csv)
+                                      fuzz_shape_spec fuzz_steps_csv fuzz_grid)

@@ -12,7 +12,7 @@ seconds="${FUZZ_SECONDS:-45}"
 jobs="${FUZZ_JOBS:-2}"
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(urdf scenario pcd xyz region_json shape_spec steps_csv)
+  targets=(urdf scenario pcd xyz region_json shape_spec steps_csv grid)
 fi
 bash scripts/install-deps.sh
 if ! command -v clang++ >/dev/null; then
@@ -40,6 +40,7 @@ seed() {  # seed NAME: fills $out/corpus/NAME
       done
       cp tests/data/*.urdf "$dir"/ ;;
     scenario) cp data/scenarios/*.yaml tests/data/*.yaml "$dir"/ ;;
+    grid) cp data/ablations/*.yaml tests/data/*grid*.yaml "$dir"/ ;;
     steps_csv)  # first byte: the joint count (6: the gen3 arm of audit_board.yaml)
       for f in tests/data/*steps*.csv; do
         { printf '\x06'; cat "$f"; } > "$dir/$(basename "$f")"

@@ -23,6 +23,23 @@ if(TARGET spatialchain)
   sc_exit_code_test(unknown_command 2 "" nope)
 
   # command | bad value | unknown option | missing file | bad content
+  sc_exit_code_test(ablate_bad_value 2 "shard must be K/N" ablate
+                    --grid data/ablations/design.yaml --shard 4/3 --out ${PROJECT_BINARY_DIR}/cli_exit_ablate)
+  sc_exit_code_test(ablate_unknown 2 "--nope" ablate --grid data/ablations/design.yaml --nope
+                    --out ${PROJECT_BINARY_DIR}/cli_exit_ablate)
+  sc_exit_code_test(ablate_missing 2 "no_such.yaml: cannot read the grid file" ablate
+                    --grid no_such.yaml --out ${PROJECT_BINARY_DIR}/cli_exit_ablate)
+  sc_exit_code_test(ablate_bad_file 2 "bad_grid.yaml: cels: unknown key" ablate
+                    --grid ${_d}/bad_grid.yaml --out ${PROJECT_BINARY_DIR}/cli_exit_ablate)
+
+  sc_exit_code_test(merge_bad_value 2 "--out" merge ${_d}/bad_run --out)
+  sc_exit_code_test(merge_unknown 2 "--nope" merge ${_d}/bad_run --nope
+                    --out ${PROJECT_BINARY_DIR}/cli_exit_merge)
+  sc_exit_code_test(merge_missing 2 "no_such_dir: no grid.json" merge no_such_dir
+                    --out ${PROJECT_BINARY_DIR}/cli_exit_merge)
+  sc_exit_code_test(merge_bad_file 2 "bad_run/grid.json: not the grid record" merge ${_d}/bad_run
+                    --out ${PROJECT_BINARY_DIR}/cli_exit_merge)
+
   sc_exit_code_test(alpha_bad_value 2 "--shape" alpha --shape sphere:-1 --pose ${_pose}
                     --region ${_d}/bad_region.json)
   sc_exit_code_test(alpha_unknown 2 "--nope" alpha --shape sphere:0.1 --pose ${_pose}

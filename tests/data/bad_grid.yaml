@@ -1,0 +1,4 @@
+name: bad
+protocols: [multifaceted]
+reps: 1
+cels: []
