@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "spatialchain/formulation/input_file.h"
+
 namespace spatialchain::json_io {
 
 nlohmann::json ToJson(const Eigen::VectorXd& v) {
@@ -53,18 +55,7 @@ Eigen::MatrixXd MatrixFromJson(const nlohmann::json& j, const std::string& what)
 }
 
 nlohmann::json ReadJsonFile(const std::string& path) {
-  {
-    std::error_code ec;
-    const bool exists = std::filesystem::exists(path, ec);
-    if (exists && !std::filesystem::is_regular_file(path, ec)) {
-      throw std::invalid_argument(path + ": not a regular file");
-    }
-    if (exists && std::filesystem::file_size(path, ec) > kMaxJsonFileBytes) {
-      throw std::invalid_argument(path + ": larger than " +
-                                  std::to_string(kMaxJsonFileBytes >> 20) +
-                                  " MiB (kMaxJsonFileBytes)");
-    }
-  }
+  CheckInputFile(path, kMaxJsonFileBytes, "kMaxJsonFileBytes");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open file");
   std::stringstream ss;

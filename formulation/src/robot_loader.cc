@@ -16,6 +16,7 @@
 
 #include "spatialchain/formulation/limits.h"
 #include "spatialchain/formulation/pose.h"
+#include "spatialchain/formulation/input_file.h"
 
 #include "urdf_pose.h"
 
@@ -307,18 +308,7 @@ Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
 }
 
 std::string ReadFile(const std::string& path, const std::string& what) {
-  {
-    std::error_code ec;
-    const bool exists = std::filesystem::exists(path, ec);
-    if (exists && !std::filesystem::is_regular_file(path, ec)) {
-      throw std::invalid_argument(path + ": not a regular file");
-    }
-    if (exists && std::filesystem::file_size(path, ec) > kMaxRobotFileBytes) {
-      throw std::invalid_argument(path + ": larger than " +
-                                  std::to_string(kMaxRobotFileBytes >> 20) +
-                                  " MiB (kMaxRobotFileBytes)");
-    }
-  }
+  CheckInputFile(path, kMaxRobotFileBytes, "kMaxRobotFileBytes");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open " + what + " file");
   std::stringstream ss;

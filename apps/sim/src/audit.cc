@@ -11,6 +11,7 @@
 
 #include "spatialchain/formulation/robot_loader.h"
 #include "spatialchain/sim/limits.h"
+#include "spatialchain/formulation/input_file.h"
 
 namespace spatialchain {
 namespace {
@@ -81,18 +82,7 @@ double Number(const std::string& path, int line, const std::pair<std::string, in
 }  // namespace
 
 LoggedTrajectory ReadStepsCsv(const std::string& path, int num_joints) {
-  {
-    std::error_code ec;
-    const bool exists = std::filesystem::exists(path, ec);
-    if (exists && !std::filesystem::is_regular_file(path, ec)) {
-      throw std::invalid_argument(path + ": not a regular file");
-    }
-    if (exists && std::filesystem::file_size(path, ec) > kMaxStepsFileBytes) {
-      throw std::invalid_argument(path + ": larger than " +
-                                  std::to_string(kMaxStepsFileBytes >> 20) +
-                                  " MiB (kMaxStepsFileBytes)");
-    }
-  }
+  CheckInputFile(path, kMaxStepsFileBytes, "kMaxStepsFileBytes");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open the steps file");
   std::string line;

@@ -110,6 +110,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "spatialchain/formulation/input_file.h"
 #include "spatialchain/sim/limits.h"
 #include "spatialchain/sim/paths.h"
 #include "spatialchain/sim/scenario.h"
@@ -1029,18 +1030,7 @@ void SetForestEpisode(Scenario* sc, double density, int pair) {
 
 Scenario LoadScenario(const std::string& path, std::optional<unsigned> seed_override,
                       const ScenarioOverrides& overrides) {
-  {
-    std::error_code ec;
-    const bool exists = std::filesystem::exists(path, ec);
-    if (exists && !std::filesystem::is_regular_file(path, ec)) {
-      throw std::invalid_argument(path + ": not a regular file");
-    }
-    if (exists && std::filesystem::file_size(path, ec) > kMaxScenarioFileBytes) {
-      throw std::invalid_argument(path + ": larger than " +
-                                  std::to_string(kMaxScenarioFileBytes >> 20) +
-                                  " MiB (kMaxScenarioFileBytes)");
-    }
-  }
+  CheckInputFile(path, kMaxScenarioFileBytes, "kMaxScenarioFileBytes");
   std::ifstream in(path);
   if (!in) throw std::invalid_argument(path + ": cannot open the scenario file");
   std::stringstream text;
