@@ -3,6 +3,7 @@
 #   base: {velocity_limits: [vx, vy, wz], height: z}
 #   tip: LINK
 #   home: [q1, ..., qn]                      # start posture (default: 0 / middle of limits)
+#   postures: {NAME: [q1, ..., qn], ...}      # named postures (scenario task.start.posture)
 #   allowed_collisions: [[LINK, LINK], ...]   # never reported as self-collision (ground truth)
 #   links:
 #     LINK:
@@ -14,6 +15,10 @@ base:
   velocity_limits: [0.5, 0.5, 1.0]
   height: 0.0
 tip: tool_frame
+postures:
+  # Bicep horizontal forward, forearm down, gripper horizontal pointing +x at z ≈ 0.26 m; every
+  # link below 0.61 m: passes under the multifaceted bar (underside 0.75 m).
+  folded: [0.0, 1.5707963267948966, -1.9, 0.0, 1.9, 0.0]
 links:
   base_link:
     region_box: [0.8, 0.8, 0.8]

@@ -10,6 +10,13 @@ tip: panda_hand_tcp
 # Folded like the Panda's "ready" pose: the hand hangs 0.75 m above the floor over the base,
 # the whole arm inside the base's footprint (x -0.28 .. 0.26 m).
 home: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
+postures:
+  # Upper arm and forearm horizontal forward at the shoulder's height (0.59 m), gripper
+  # horizontal pointing +x (TCP (0.866, 0, 0.544) m in the base frame); the highest point is the
+  # shoulder capsule's top at 0.658 m, 0.09 m under the multifaceted bar (underside 0.75 m).
+  # Found by a search over the planar postures (q1 = q3 = q5 = 0) for the gripper-forward
+  # orientation with every link below 0.665 m and every joint ≥ 0.15 rad inside its limits.
+  folded: [0.0, 1.5707963267948966, 0.0, -0.35, 0.0, 3.49, 0.7853981633974483]
 links:
   base_link:
     region_box: [0.8, 0.8, 0.8]

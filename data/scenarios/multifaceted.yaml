@@ -20,9 +20,11 @@ task:
   kind: tool_targets
   start:
     base: [0.0, 0.0, 0.0]
-    # Folded: bicep horizontal forward, forearm down, gripper horizontal pointing +x at
-    # z ≈ 0.26 m; every link below 0.61 m (tool at (0.858, 0.001, 0.262) in the base frame).
-    joints: [0.0, 1.5707963267948966, -1.9, 0.0, 1.9, 0.0]
+    # The robot's sidecar posture `folded` (gen3_mobile: bicep horizontal forward, forearm
+    # down, gripper horizontal pointing +x at z ≈ 0.26 m, every link below 0.61 m; tool at
+    # (0.858, 0.001, 0.262) in the base frame). Another robot (experiment --robot) starts in its
+    # own `folded`, and the under_bar target follows its tool.
+    posture: folded
   lookahead: 0.4
   time_limit: 90.0
 perception:

@@ -14,9 +14,9 @@
 #include <urdf_parser/urdf_parser.h>
 #include <yaml-cpp/yaml.h>
 
+#include "spatialchain/formulation/input_file.h"
 #include "spatialchain/formulation/limits.h"
 #include "spatialchain/formulation/pose.h"
-#include "spatialchain/formulation/input_file.h"
 
 #include "urdf_pose.h"
 
@@ -47,13 +47,20 @@ bool IsMoving(const urdf::Joint& j) { return j.type != urdf::Joint::FIXED; }
 
 const char* UrdfJointTypeName(int type) {
   switch (type) {
-    case urdf::Joint::REVOLUTE: return "revolute";
-    case urdf::Joint::CONTINUOUS: return "continuous";
-    case urdf::Joint::PRISMATIC: return "prismatic";
-    case urdf::Joint::FLOATING: return "floating";
-    case urdf::Joint::PLANAR: return "planar";
-    case urdf::Joint::FIXED: return "fixed";
-    default: return "unknown";
+    case urdf::Joint::REVOLUTE:
+      return "revolute";
+    case urdf::Joint::CONTINUOUS:
+      return "continuous";
+    case urdf::Joint::PRISMATIC:
+      return "prismatic";
+    case urdf::Joint::FLOATING:
+      return "floating";
+    case urdf::Joint::PLANAR:
+      return "planar";
+    case urdf::Joint::FIXED:
+      return "fixed";
+    default:
+      return "unknown";
   }
 }
 
@@ -78,7 +85,8 @@ struct Sidecar {
   bool has_height = false;
   double height = 0.0;
   bool has_home = false;
-  std::vector<double> home;  // checked against the chain's joints later
+  std::vector<double> home;                             // checked against the chain's joints later
+  std::map<std::string, std::vector<double>> postures;  // likewise
   std::map<std::string, SidecarLink> links;
   std::vector<std::pair<std::string, std::string>> allowed_collisions;
 };
@@ -127,10 +135,10 @@ Eigen::Isometry3d ReadOrigin(const YAML::Node& n, const std::string& source,
                              const std::string& where) {
   if (!n) return Eigen::Isometry3d::Identity();
   CheckKeys(n, {"xyz", "rpy"}, source, where);
-  const Eigen::Vector3d xyz = n["xyz"] ? ReadVec3(n["xyz"], source, where + ".xyz")
-                                       : Eigen::Vector3d::Zero();
-  const Eigen::Vector3d rpy = n["rpy"] ? ReadVec3(n["rpy"], source, where + ".rpy")
-                                       : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d xyz =
+      n["xyz"] ? ReadVec3(n["xyz"], source, where + ".xyz") : Eigen::Vector3d::Zero();
+  const Eigen::Vector3d rpy =
+      n["rpy"] ? ReadVec3(n["rpy"], source, where + ".rpy") : Eigen::Vector3d::Zero();
   return IsometryFromXyzRpy(xyz, rpy);
 }
 
@@ -182,8 +190,9 @@ Shape ReadShape(const YAML::Node& n, const std::string& source, const std::strin
       CheckKeys(n, {"type", "inequalities", "bounds", "origin"}, source, where);
       const auto& ineqs = need("inequalities");
       if (!ineqs.IsSequence()) {
-        Fail(source, where + ".inequalities: expected a list of polynomials, each a list of "
-                             "[coefficient, ex, ey, ez] terms");
+        Fail(source, where +
+                         ".inequalities: expected a list of polynomials, each a list of "
+                         "[coefficient, ex, ey, ez] terms");
       }
       std::vector<Polynomial3Terms> polys;
       for (std::size_t i = 0; i < ineqs.size(); ++i) {
@@ -202,7 +211,8 @@ Shape ReadShape(const YAML::Node& n, const std::string& source, const std::strin
         }
         polys.push_back(std::move(p));
       }
-      return Shape::PolynomialSet(std::move(polys), ReadVec3(need("bounds"), source, where + ".bounds"));
+      return Shape::PolynomialSet(std::move(polys),
+                                  ReadVec3(need("bounds"), source, where + ".bounds"));
     }
   } catch (const YAML::Exception& e) {
     Fail(source, where + ": " + e.what());
@@ -235,6 +245,23 @@ std::vector<std::pair<std::string, std::string>> ReadAllowedCollisions(const YAM
   return pairs;
 }
 
+// `postures: {name: [q1, ..., qn]}`: named arm postures (e.g. `folded` for passing under
+// obstacles); sizes and limits are checked against the chain later.
+void ReadPostures(const YAML::Node& n, const std::string& source,
+                  std::map<std::string, std::vector<double>>* out) {
+  if (!n.IsMap()) Fail(source, "postures: expected a mapping of name: [joint positions]");
+  if (n.size() > kMaxRobotPostures) {
+    Fail(source, "postures: expected at most " + std::to_string(kMaxRobotPostures) +
+                     " postures, got " + std::to_string(n.size()));
+  }
+  for (const auto& kv : n) {
+    const std::string name = kv.first.as<std::string>();
+    const std::string where = "postures." + name;
+    if (!kv.second.IsSequence()) Fail(source, where + ": expected a list of joint positions");
+    (*out)[name] = ReadNumbers(kv.second, 0, source, where);
+  }
+}
+
 Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
   Sidecar sc;
   sc.source = source;
@@ -245,13 +272,15 @@ Sidecar ParseSidecar(const std::string& yaml, const std::string& source) {
     Fail(source, std::string("not valid YAML: ") + e.what());
   }
   if (!root || root.IsNull()) return sc;
-  CheckKeys(root, {"base", "tip", "home", "links", "allowed_collisions"}, source, "top level");
+  CheckKeys(root, {"base", "tip", "home", "postures", "links", "allowed_collisions"}, source,
+            "top level");
   if (root["tip"]) sc.tip = root["tip"].as<std::string>();
   if (root["home"]) {
     if (!root["home"].IsSequence()) Fail(source, "home: expected a list of joint positions");
     sc.has_home = true;
     sc.home = ReadNumbers(root["home"], 0, source, "home");
   }
+  if (const auto postures = root["postures"]) ReadPostures(postures, source, &sc.postures);
   if (const auto base = root["base"]) {
     CheckKeys(base, {"velocity_limits", "height"}, source, "base");
     if (base["velocity_limits"]) {
@@ -379,7 +408,8 @@ std::string ChooseTip(const urdf::ModelInterface& model, const std::string& sour
     if (IsMoving(*joint) && !on_chain.count(name)) {
       Fail(source, "the robot branches: moving joint '" + name +
                        "' is not on the deepest chain; choose the chain with --tip LINK "
-                       "(leaves: " + leaf_list() + ")");
+                       "(leaves: " +
+                       leaf_list() + ")");
     }
   }
   // Tip: deepest common ancestor of the deepest leaves.
@@ -691,6 +721,25 @@ void AttachShapes(const urdf::ModelInterface& model, const Sidecar& sidecar, Rob
   }
 }
 
+// A sidecar posture: one position per chain joint, each within its joint's limits.
+Eigen::VectorXd CheckedPosture(const std::vector<double>& q, const RobotModel& robot,
+                               const std::string& from, const std::string& where) {
+  if (static_cast<int>(q.size()) != robot.num_joints()) {
+    Fail(from, where + ": expected " + std::to_string(robot.num_joints()) + " joint positions (" +
+                   robot.name + "), got " + std::to_string(q.size()));
+  }
+  const Eigen::VectorXd v = Eigen::Map<const Eigen::VectorXd>(q.data(), robot.num_joints());
+  for (int i = 0; i < robot.num_joints(); ++i) {
+    const ChainJoint& j = robot.joints[i];
+    if (v[i] < j.lower || v[i] > j.upper) {
+      Fail(from, where + "[" + std::to_string(i) + "]: " + std::to_string(v[i]) +
+                     " is outside the limits of " + j.name + " [" + std::to_string(j.lower) + ", " +
+                     std::to_string(j.upper) + "]");
+    }
+  }
+  return v;
+}
+
 // Base limits, base height and home posture: the sidecar's, else the defaults.
 void ApplyRobotSettings(const Sidecar& sidecar, RobotModel* robot) {
   const std::string from = sidecar.source;
@@ -701,20 +750,11 @@ void ApplyRobotSettings(const Sidecar& sidecar, RobotModel* robot) {
   robot->sources.allowed_collisions =
       sidecar.allowed_collisions.empty() ? "default (none beyond the ground truth's own)" : from;
   robot->sources.home = "default (0, or the middle of limits that exclude 0)";
+  for (const auto& [name, q] : sidecar.postures) {
+    robot->postures[name] = CheckedPosture(q, *robot, from, "postures." + name);
+  }
   if (!sidecar.has_home) return;
-  if (static_cast<int>(sidecar.home.size()) != robot->num_joints()) {
-    Fail(from, "home: expected " + std::to_string(robot->num_joints()) + " joint positions (" +
-                   robot->name + "), got " + std::to_string(sidecar.home.size()));
-  }
-  robot->home = Eigen::Map<const Eigen::VectorXd>(sidecar.home.data(), robot->num_joints());
-  for (int i = 0; i < robot->num_joints(); ++i) {
-    const ChainJoint& j = robot->joints[i];
-    if (robot->home[i] < j.lower || robot->home[i] > j.upper) {
-      Fail(from, "home[" + std::to_string(i) + "]: " + std::to_string(robot->home[i]) +
-                     " is outside the limits of " + j.name + " [" + std::to_string(j.lower) + ", " +
-                     std::to_string(j.upper) + "]");
-    }
-  }
+  robot->home = CheckedPosture(sidecar.home, *robot, from, "home");
   robot->sources.home = from;
 }
 

@@ -77,235 +77,295 @@ std::string Join(const std::vector<std::string>& t, std::size_t from) {
 
 }  // namespace
 
-PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
-  const std::string text = ReadAll(path);
+namespace {
+
+// The PCD header as read, before its entries are checked against each other.
+struct PcdHeader {
   std::vector<std::string> fields, types;
   std::vector<long> sizes, counts;
   long width = -1, height = -1, points = -1;
   std::string data;
-  int line_no = 0, data_line = 0;
+  int fields_line = 0, data_line = 0;
+};
+
+// Where x, y, z sit in a record: token offsets (ascii) or byte offsets (binary).
+struct PcdLayout {
+  int xyz[3] = {-1, -1, -1};  // field index
+  long values = 0;            // tokens per ascii record
+  long token_offset[3] = {0, 0, 0};
+  long record = 0;  // bytes per binary record
+  long byte_offset[3] = {0, 0, 0};
+};
+
+// A line reader over the file's text that keeps the line number for messages.
+struct TextCursor {
+  const std::string& text;
   std::size_t pos = 0;
-  int fields_line = 0;
-  while (pos < text.size()) {
+  int line_no = 0;
+  bool Next(std::string* line) {
+    if (pos >= text.size()) return false;
     std::size_t eol = text.find('\n', pos);
     if (eol == std::string::npos) eol = text.size();
-    std::string line = text.substr(pos, eol - pos);
+    *line = text.substr(pos, eol - pos);
     pos = eol + 1;
     ++line_no;
+    return true;
+  }
+  std::size_t Rest() const { return pos <= text.size() ? text.size() - pos : 0; }
+};
+
+// One header entry `t` (tokens of a line) into `h`; returns false at the DATA line.
+bool ReadPcdHeaderEntry(const std::vector<std::string>& t, const std::string& line,
+                        const std::string& path, int line_no, PcdHeader* h) {
+  const std::string& key = t[0];
+  auto counts_of = [&](std::vector<long>* out, const char* what) {
+    out->clear();
+    for (std::size_t i = 1; i < t.size(); ++i) {
+      long v;
+      if (!ParseCount(t[i], &v)) {
+        Error(path, line_no,
+              std::string("expected non-negative integers after ") + what + ", got '" + t[i] + "'");
+      }
+      out->push_back(v);
+    }
+  };
+  auto single = [&](long* out, long cap, const char* cap_name) {
+    if (t.size() != 2 || !ParseCount(t[1], out)) {
+      Error(path, line_no,
+            "expected one non-negative integer after " + key + ", got '" + Join(t, 1) + "'");
+    }
+    if (*out > cap) {
+      Error(path, line_no,
+            "expected " + key + " <= " + std::to_string(cap) + " (" + cap_name + "), got " +
+                std::to_string(*out));
+    }
+  };
+  if (key == "VERSION" || key == "VIEWPOINT") return true;
+  if (key == "FIELDS" || key == "COLUMNS") {
+    if (static_cast<long>(t.size()) - 1 > kMaxPcdFields) {
+      Error(path, line_no,
+            "expected at most " + std::to_string(kMaxPcdFields) + " FIELDS (kMaxPcdFields), got " +
+                std::to_string(t.size() - 1));
+    }
+    h->fields.assign(t.begin() + 1, t.end());
+    h->fields_line = line_no;
+  } else if (key == "SIZE") {
+    counts_of(&h->sizes, "SIZE");
+    for (long v : h->sizes) {
+      if (v != 1 && v != 2 && v != 4 && v != 8) {
+        Error(path, line_no, "expected SIZE 1, 2, 4 or 8 bytes, got " + std::to_string(v));
+      }
+    }
+  } else if (key == "TYPE") {
+    h->types.assign(t.begin() + 1, t.end());
+  } else if (key == "COUNT") {
+    counts_of(&h->counts, "COUNT");
+    for (long v : h->counts) {
+      if (v > kMaxPcdFieldCount) {
+        Error(path, line_no,
+              "expected COUNT <= " + std::to_string(kMaxPcdFieldCount) +
+                  " (kMaxPcdFieldCount), got " + std::to_string(v));
+      }
+    }
+  } else if (key == "WIDTH") {
+    single(&h->width, kMaxCloudPoints, "kMaxCloudPoints");
+  } else if (key == "HEIGHT") {
+    single(&h->height, kMaxCloudPoints, "kMaxCloudPoints");
+  } else if (key == "POINTS") {
+    single(&h->points, kMaxCloudPoints, "kMaxCloudPoints");
+  } else if (key == "DATA") {
+    if (t.size() != 2) Error(path, line_no, "expected DATA ascii|binary, got '" + line + "'");
+    h->data = t[1];
+    h->data_line = line_no;
+    return false;
+  } else {
+    Error(path, line_no, "unknown PCD header entry '" + key + "'");
+  }
+  return true;
+}
+
+PcdHeader ReadPcdHeader(const std::string& path, TextCursor* cursor) {
+  PcdHeader h;
+  std::string line;
+  while (cursor->Next(&line)) {
     if (!line.empty() && line.back() == '\r') line.pop_back();
     const std::size_t hash = line.find('#');
     if (hash != std::string::npos) line.erase(hash);
     const std::vector<std::string> t = Tokens(line);
     if (t.empty()) continue;
-    const std::string& key = t[0];
-    auto counts_of = [&](std::vector<long>* out, const char* what) {
-      out->clear();
-      for (std::size_t i = 1; i < t.size(); ++i) {
-        long v;
-        if (!ParseCount(t[i], &v)) {
-          Error(
-              path, line_no,
-              std::string("expected non-negative integers after ") + what + ", got '" + t[i] + "'");
-        }
-        out->push_back(v);
-      }
-    };
-    auto single = [&](long* out) {
-      if (t.size() != 2 || !ParseCount(t[1], out)) {
-        Error(path, line_no,
-              "expected one non-negative integer after " + key + ", got '" + Join(t, 1) + "'");
-      }
-    };
-    auto at_most = [&](long v, long cap, const char* name) {
-      if (v > cap) {
-        Error(path, line_no,
-              "expected " + key + " <= " + std::to_string(cap) + " (" + name + "), got " +
-                  std::to_string(v));
-      }
-    };
-    if (key == "VERSION" || key == "VIEWPOINT") {
-      continue;
-    } else if (key == "FIELDS" || key == "COLUMNS") {
-      if (static_cast<long>(t.size()) - 1 > kMaxPcdFields) {
-        Error(path, line_no,
-              "expected at most " + std::to_string(kMaxPcdFields) +
-                  " FIELDS (kMaxPcdFields), got " + std::to_string(t.size() - 1));
-      }
-      fields.assign(t.begin() + 1, t.end());
-      fields_line = line_no;
-    } else if (key == "SIZE") {
-      counts_of(&sizes, "SIZE");
-      for (long v : sizes) {
-        if (v != 1 && v != 2 && v != 4 && v != 8) {
-          Error(path, line_no, "expected SIZE 1, 2, 4 or 8 bytes, got " + std::to_string(v));
-        }
-      }
-    } else if (key == "TYPE") {
-      types.assign(t.begin() + 1, t.end());
-    } else if (key == "COUNT") {
-      counts_of(&counts, "COUNT");
-      for (long v : counts) at_most(v, kMaxPcdFieldCount, "kMaxPcdFieldCount");
-    } else if (key == "WIDTH") {
-      single(&width);
-      at_most(width, kMaxCloudPoints, "kMaxCloudPoints");
-    } else if (key == "HEIGHT") {
-      single(&height);
-      at_most(height, kMaxCloudPoints, "kMaxCloudPoints");
-    } else if (key == "POINTS") {
-      single(&points);
-      at_most(points, kMaxCloudPoints, "kMaxCloudPoints");
-    } else if (key == "DATA") {
-      if (t.size() != 2) Error(path, line_no, "expected DATA ascii|binary, got '" + line + "'");
-      data = t[1];
-      data_line = line_no;
-      break;
-    } else {
-      Error(path, line_no, "unknown PCD header entry '" + key + "'");
-    }
+    if (!ReadPcdHeaderEntry(t, line, path, cursor->line_no, &h)) break;
   }
-  if (data.empty()) Error(path, line_no, "missing DATA line (end of header not found)");
-  if (data == "binary_compressed") {
-    Error(path, data_line, "DATA binary_compressed is unsupported (use ascii or binary)");
+  if (h.data.empty()) Error(path, cursor->line_no, "missing DATA line (end of header not found)");
+  return h;
+}
+
+// The header's entries against each other: DATA kind and the per-field lists.
+void CheckPcdHeader(const std::string& path, PcdHeader* h) {
+  const int dl = h->data_line;
+  if (h->data == "binary_compressed") {
+    Error(path, dl, "DATA binary_compressed is unsupported (use ascii or binary)");
   }
-  if (data != "ascii" && data != "binary") {
-    Error(path, data_line, "expected DATA ascii or binary, got '" + data + "'");
+  if (h->data != "ascii" && h->data != "binary") {
+    Error(path, dl, "expected DATA ascii or binary, got '" + h->data + "'");
   }
-  if (fields.empty()) Error(path, data_line, "missing FIELDS line");
-  const std::size_t nf = fields.size();
-  if (counts.empty()) counts.assign(nf, 1);
-  if (counts.size() != nf) {
-    Error(path, data_line,
+  if (h->fields.empty()) Error(path, dl, "missing FIELDS line");
+  const std::size_t nf = h->fields.size();
+  if (h->counts.empty()) h->counts.assign(nf, 1);
+  if (h->counts.size() != nf) {
+    Error(path, dl,
           "expected " + std::to_string(nf) + " COUNT values (one per field), got " +
-              std::to_string(counts.size()));
+              std::to_string(h->counts.size()));
   }
-  if (data == "binary" || !sizes.empty() || !types.empty()) {
-    if (sizes.size() != nf || types.size() != nf) {
-      Error(path, data_line,
+  if (h->data == "binary" || !h->sizes.empty() || !h->types.empty()) {
+    if (h->sizes.size() != nf || h->types.size() != nf) {
+      Error(path, dl,
             "expected SIZE and TYPE with " + std::to_string(nf) +
-                " values each (one per field), got " + std::to_string(sizes.size()) + " and " +
-                std::to_string(types.size()));
+                " values each (one per field), got " + std::to_string(h->sizes.size()) + " and " +
+                std::to_string(h->types.size()));
     }
   }
-  int xyz[3] = {-1, -1, -1};
+}
+
+PcdLayout PcdRecordLayout(const std::string& path, const PcdHeader& h) {
+  PcdLayout l;
+  const std::size_t nf = h.fields.size();
   for (std::size_t i = 0; i < nf; ++i) {
     for (int k = 0; k < 3; ++k) {
-      if (fields[i] == std::string(1, static_cast<char>('x' + k))) xyz[k] = static_cast<int>(i);
+      if (h.fields[i] == std::string(1, static_cast<char>('x' + k))) l.xyz[k] = static_cast<int>(i);
     }
   }
   for (int k = 0; k < 3; ++k) {
-    if (xyz[k] < 0) {
-      Error(path, fields_line,
-            std::string("expected FIELDS to contain x, y and z, got '") + Join(fields, 0) + "'");
+    if (l.xyz[k] < 0) {
+      Error(path, h.fields_line,
+            std::string("expected FIELDS to contain x, y and z, got '") + Join(h.fields, 0) + "'");
     }
-    const int i = xyz[k];
-    if (counts[i] != 1) {
-      Error(path, data_line,
-            "expected COUNT 1 for field " + fields[i] + ", got " + std::to_string(counts[i]));
+    const int i = l.xyz[k];
+    if (h.counts[i] != 1) {
+      Error(path, h.data_line,
+            "expected COUNT 1 for field " + h.fields[i] + ", got " + std::to_string(h.counts[i]));
     }
-    if (!types.empty() && (types[i] != "F" || (sizes[i] != 4 && sizes[i] != 8))) {
-      Error(path, data_line,
-            "expected field " + fields[i] + " of TYPE F with SIZE 4 or 8, got TYPE " + types[i] +
-                " SIZE " + std::to_string(sizes[i]));
+    if (!h.types.empty() && (h.types[i] != "F" || (h.sizes[i] != 4 && h.sizes[i] != 8))) {
+      Error(path, h.data_line,
+            "expected field " + h.fields[i] + " of TYPE F with SIZE 4 or 8, got TYPE " +
+                h.types[i] + " SIZE " + std::to_string(h.sizes[i]));
     }
   }
-  if (points < 0) {
-    if (width < 0) Error(path, data_line, "missing POINTS (and WIDTH)");
-    points = width * (height < 0 ? 1 : height);
-    if (points > kMaxCloudPoints) {
-      Error(path, data_line,
-            "WIDTH × HEIGHT = " + std::to_string(points) +
+  for (long c : h.counts) l.values += c;
+  for (int k = 0; k < 3; ++k) {
+    for (int i = 0; i < l.xyz[k]; ++i) l.token_offset[k] += h.counts[i];
+  }
+  for (std::size_t i = 0; h.data == "binary" && i < nf; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      if (static_cast<int>(i) == l.xyz[k]) l.byte_offset[k] = l.record;
+    }
+    l.record += h.sizes[i] * h.counts[i];
+  }
+  return l;
+}
+
+// POINTS, else WIDTH × HEIGHT; both given must agree.
+void ResolvePcdPoints(const std::string& path, PcdHeader* h) {
+  const int dl = h->data_line;
+  if (h->points < 0) {
+    if (h->width < 0) Error(path, dl, "missing POINTS (and WIDTH)");
+    h->points = h->width * (h->height < 0 ? 1 : h->height);
+    if (h->points > kMaxCloudPoints) {
+      Error(path, dl,
+            "WIDTH × HEIGHT = " + std::to_string(h->points) +
                 " points, more than kMaxCloudPoints = " + std::to_string(kMaxCloudPoints));
     }
-  } else if (width >= 0 && height >= 0 && width * height != points) {  // both capped: no overflow
-    Error(path, data_line,
-          "POINTS " + std::to_string(points) +
-              " != WIDTH × HEIGHT = " + std::to_string(width * height));
+  } else if (h->width >= 0 && h->height >= 0 &&
+             h->width * h->height != h->points) {  // both capped: no overflow
+    Error(path, dl,
+          "POINTS " + std::to_string(h->points) +
+              " != WIDTH × HEIGHT = " + std::to_string(h->width * h->height));
   }
+}
 
-  long values = 0;
-  for (long c : counts) values += c;
-  // ASCII: a record is `values` tokens and separators, at least 2 bytes each; no allocation for
-  // more points than the file can hold.
-  const std::size_t rest = pos <= text.size() ? text.size() - pos : 0;
-  if (data == "ascii" && static_cast<double>(points) * 2.0 * static_cast<double>(values) >
-                             static_cast<double>(rest) + 1.0) {
-    Error(path, data_line,
-          "expected " + std::to_string(points) + " points (POINTS), but the " +
-              std::to_string(rest) + " bytes after DATA cannot hold them");
+void ReadPcdAscii(const std::string& path, const PcdHeader& h, const PcdLayout& l,
+                  TextCursor* cursor, PointCloud* cloud) {
+  // A record is `values` tokens and separators, at least 2 bytes each; no allocation for more
+  // points than the file can hold.
+  if (static_cast<double>(h.points) * 2.0 * static_cast<double>(l.values) >
+      static_cast<double>(cursor->Rest()) + 1.0) {
+    Error(path, h.data_line,
+          "expected " + std::to_string(h.points) + " points (POINTS), but the " +
+              std::to_string(cursor->Rest()) + " bytes after DATA cannot hold them");
   }
-  // Binary: the record layout, and exactly points × record bytes (the caps keep the product
-  // far below overflow).
-  long record = 0, field_offset[3] = {0, 0, 0};
-  for (std::size_t i = 0; data == "binary" && i < nf; ++i) {
-    for (int k = 0; k < 3; ++k) {
-      if (static_cast<int>(i) == xyz[k]) field_offset[k] = record;
+  cloud->resize(3, h.points);
+  long n = 0;
+  std::string line;
+  while (cursor->Next(&line)) {
+    const std::vector<std::string> t = Tokens(line);
+    if (t.empty()) continue;
+    const int line_no = cursor->line_no;
+    if (n >= h.points) {
+      Error(path, line_no, "expected " + std::to_string(h.points) + " points (POINTS), got more");
     }
-    record += sizes[i] * counts[i];
-  }
-  if (data == "binary") {
-    const std::size_t need = static_cast<std::size_t>(points) * static_cast<std::size_t>(record);
-    if (rest != need) {
-      Error(path, data_line,
-            "expected " + std::to_string(need) + " bytes of binary data (" +
-                std::to_string(points) + " points × " + std::to_string(record) + " bytes), got " +
-                std::to_string(rest));
-    }
-  }
-  PointCloud cloud(3, points);
-  if (data == "ascii") {
-    // Token offset of x, y, z within a record.
-    long offset[3];
-    for (int k = 0; k < 3; ++k) {
-      offset[k] = 0;
-      for (int i = 0; i < xyz[k]; ++i) offset[k] += counts[i];
-    }
-    long n = 0;
-    while (pos < text.size()) {
-      std::size_t eol = text.find('\n', pos);
-      if (eol == std::string::npos) eol = text.size();
-      const std::string line = text.substr(pos, eol - pos);
-      pos = eol + 1;
-      ++line_no;
-      const std::vector<std::string> t = Tokens(line);
-      if (t.empty()) continue;
-      if (n >= points) {
-        Error(path, line_no, "expected " + std::to_string(points) + " points (POINTS), got more");
-      }
-      if (static_cast<long>(t.size()) != values) {
-        Error(path, line_no,
-              "expected " + std::to_string(values) + " values per point, got " +
-                  std::to_string(t.size()));
-      }
-      for (int k = 0; k < 3; ++k) {
-        double v;
-        if (!ParseDouble(t[offset[k]], &v)) {
-          Error(path, line_no,
-                "expected a number for " + fields[xyz[k]] + ", got '" + t[offset[k]] + "'");
-        }
-        cloud(k, n) = v;
-      }
-      ++n;
-    }
-    if (n != points) {
+    if (static_cast<long>(t.size()) != l.values) {
       Error(path, line_no,
-            "expected " + std::to_string(points) + " points (POINTS), got " + std::to_string(n));
+            "expected " + std::to_string(l.values) + " values per point, got " +
+                std::to_string(t.size()));
     }
-  } else {
-    const char* base = text.data() + pos;
-    for (long n = 0; n < points; ++n) {
-      for (int k = 0; k < 3; ++k) {
-        const char* p = base + n * record + field_offset[k];
-        if (sizes[xyz[k]] == 4) {
-          float f;
-          std::memcpy(&f, p, 4);
-          cloud(k, n) = f;
-        } else {
-          double d;
-          std::memcpy(&d, p, 8);
-          cloud(k, n) = d;
-        }
+    for (int k = 0; k < 3; ++k) {
+      const std::string& token = t[l.token_offset[k]];
+      double v;
+      if (!ParseDouble(token, &v)) {
+        Error(path, line_no,
+              "expected a number for " + h.fields[l.xyz[k]] + ", got '" + token + "'");
+      }
+      (*cloud)(k, n) = v;
+    }
+    ++n;
+  }
+  if (n != h.points) {
+    Error(path, cursor->line_no,
+          "expected " + std::to_string(h.points) + " points (POINTS), got " + std::to_string(n));
+  }
+}
+
+void ReadPcdBinary(const std::string& path, const PcdHeader& h, const PcdLayout& l,
+                   const TextCursor& cursor, PointCloud* cloud) {
+  // Exactly points × record bytes (the caps keep the product far below overflow).
+  const std::size_t need = static_cast<std::size_t>(h.points) * static_cast<std::size_t>(l.record);
+  if (cursor.Rest() != need) {
+    Error(path, h.data_line,
+          "expected " + std::to_string(need) + " bytes of binary data (" +
+              std::to_string(h.points) + " points × " + std::to_string(l.record) + " bytes), got " +
+              std::to_string(cursor.Rest()));
+  }
+  cloud->resize(3, h.points);
+  const char* base = cursor.text.data() + cursor.pos;
+  for (long n = 0; n < h.points; ++n) {
+    for (int k = 0; k < 3; ++k) {
+      const char* p = base + n * l.record + l.byte_offset[k];
+      if (h.sizes[l.xyz[k]] == 4) {
+        float f;
+        std::memcpy(&f, p, 4);
+        (*cloud)(k, n) = f;
+      } else {
+        double d;
+        std::memcpy(&d, p, 8);
+        (*cloud)(k, n) = d;
       }
     }
+  }
+}
+
+}  // namespace
+
+PointCloud ReadPcd(const std::string& path, CloudReadInfo* info) {
+  const std::string text = ReadAll(path);
+  TextCursor cursor{text};
+  PcdHeader header = ReadPcdHeader(path, &cursor);
+  CheckPcdHeader(path, &header);
+  const PcdLayout layout = PcdRecordLayout(path, header);
+  ResolvePcdPoints(path, &header);
+  PointCloud cloud;
+  if (header.data == "ascii") {
+    ReadPcdAscii(path, header, layout, &cursor, &cloud);
+  } else {
+    ReadPcdBinary(path, header, layout, cursor, &cloud);
   }
   const long before = static_cast<long>(cloud.cols());
   RemoveNonFinite(&cloud);

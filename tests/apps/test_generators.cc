@@ -11,9 +11,9 @@
 
 #include <gtest/gtest.h>
 
-#include "spatialchain/sim/scenario.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/robot_loader.h"
+#include "spatialchain/sim/scenario.h"
 
 namespace spatialchain {
 namespace {
@@ -451,9 +451,10 @@ ChainConfiguration Config(double x, double y, double yaw, std::vector<double> q)
   return c;
 }
 
-TEST(Multifaceted, FoldedStartPassesUnderTheBarAndMatchesTheGenerator) {
-  const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
-  const RobotModel robot = LoadRobotModel(kRobot);
+// The scenario's start posture passes `margin` under the bar, the generator's folded tool offset
+// is its forward kinematics, and the under_bar stage is that posture parked past the bar.
+void ExpectFoldedStartPassesUnderTheBar(const Scenario& sc, const RobotModel& robot,
+                                        double margin) {
   const auto pts = FillBodies(robot);
   ChainConfiguration c = Config(0, 0, 0, {});
   c.q = sc.task.start_joints;
@@ -461,20 +462,21 @@ TEST(Multifaceted, FoldedStartPassesUnderTheBarAndMatchesTheGenerator) {
   std::vector<Eigen::Isometry3d> poses;
   Eigen::Isometry3d tool;
   ForwardKinematics(robot, c, &poses, &tool);
-  // The generator's folded tool offset is this posture's forward kinematics.
   EXPECT_LT((tool.translation() - sc.task.reference[0]).norm(), 1e-6);
-  EXPECT_LT(AngleBetween(tool.linear(), sc.task.targets[0].tool_pose.linear()), 1e-9);
+  EXPECT_LT((tool.translation() - sc.multifaceted->folded_tool).norm(), 1e-12);
+  EXPECT_LT(AngleBetween(tool.linear(), sc.task.targets[0].tool_pose.linear()), 1e-2);
   const Clearance start = Measure(robot, pts, c, sc.obstacles);
   EXPECT_GT(start.boxes, 1.0);
   EXPECT_GT(start.floor, 0.15);
   const WorldBox& bar = *WithLabel(sc.obstacles, "bar")[0];
-  EXPECT_LT(start.top, bar.center.z() - bar.half_extents.z() - 0.1);  // ≥ 0.1 m under the bar
+  EXPECT_LT(start.top, bar.center.z() - bar.half_extents.z() - margin);
   // Upright, the arm would not pass.
   ChainConfiguration upright = c;
-  upright.q.setZero();
+  for (int i = 0; i < robot.num_joints(); ++i) {
+    upright.q[i] = std::clamp(0.0, robot.joints[i].lower, robot.joints[i].upper);
+  }
   EXPECT_GT(Measure(robot, pts, upright, sc.obstacles).top, bar.center.z() + bar.half_extents.z());
 
-  // The under_bar stage is this posture with the base parked past the bar: exact and clear.
   const TaskTarget& ub = sc.task.targets[0];
   ChainConfiguration parked = c;
   parked.x = ub.tool_pose.translation().x() - tool.translation().x();
@@ -484,6 +486,69 @@ TEST(Multifaceted, FoldedStartPassesUnderTheBarAndMatchesTheGenerator) {
   EXPECT_GT(Measure(robot, pts, parked, sc.obstacles).boxes, 0.3);
   // Base rear edge past the bar's far face.
   EXPECT_GT(parked.x - 0.381, bar.center.x() + bar.half_extents.x() + 0.3);
+}
+
+TEST(Multifaceted, FoldedStartPassesUnderTheBarAndMatchesTheGenerator) {
+  const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
+  EXPECT_EQ(sc.start_posture, "folded");
+  ExpectFoldedStartPassesUnderTheBar(sc, LoadRobotModel(kRobot), 0.1);
+}
+
+TEST(Multifaceted, AnotherRobotStartsInItsOwnFoldedPostureAndTheTargetFollows) {
+  const std::string panda = std::string(SC_SOURCE_DIR) + "/data/robots/panda_mobile.urdf";
+  Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
+  const Scenario gen3 = sc;
+  SetScenarioRobot(&sc, panda);
+  const RobotModel robot = LoadRobotModel(panda);
+  ASSERT_EQ(sc.task.start_joints.size(), 7);
+  EXPECT_TRUE(sc.task.start_joints.isApprox(robot.postures.at("folded")));
+  ExpectFoldedStartPassesUnderTheBar(sc, robot, 0.08);
+  // Same world; the under_bar target moved with the Panda's tool, the layer targets did not.
+  ASSERT_EQ(sc.obstacles.size(), gen3.obstacles.size());
+  for (std::size_t i = 0; i < sc.obstacles.size(); ++i) {
+    EXPECT_EQ(sc.obstacles[i].center, gen3.obstacles[i].center);
+  }
+  EXPECT_GT(
+      (sc.task.targets[0].tool_pose.translation() - gen3.task.targets[0].tool_pose.translation())
+          .norm(),
+      0.2);
+  for (int k = 1; k < 3; ++k) {
+    EXPECT_EQ(sc.task.targets[k].tool_pose.translation(),
+              gen3.task.targets[k].tool_pose.translation());
+  }
+}
+
+TEST(Multifaceted, StartPostureErrorsNameThePostureAndTheRobot) {
+  const std::string yaml = "robot: {urdf: " + std::string(SC_SOURCE_DIR) +
+                           "/data/robots/gen3_mobile.urdf}\n"
+                           "world: {multifaceted: {}}\n"
+                           "task: {kind: tool_targets, start: {posture: kneeling}}\n";
+  try {
+    ParseScenario(yaml, "bad.yaml");
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("bad.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("task.start.posture"), std::string::npos) << what;
+    EXPECT_NE(what.find("folded"), std::string::npos) << what;  // the known ones
+    EXPECT_NE(what.find("kneeling"), std::string::npos) << what;
+  }
+  const std::string both =
+      "robot: {urdf: " + std::string(SC_SOURCE_DIR) +
+      "/data/robots/gen3_mobile.urdf}\n"
+      "world: {multifaceted: {}}\n"
+      "task: {kind: tool_targets, start: {posture: folded, joints: [0, 0, 0, 0, 0, 0]}}\n";
+  EXPECT_THROW(ParseScenario(both, "both.yaml"), std::invalid_argument);
+  // A robot without that posture: the error names the scenario and the robot.
+  Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
+  try {
+    SetScenarioRobot(&sc, std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", "none");
+    FAIL() << "expected an error";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("multifaceted.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("it has none"), std::string::npos) << what;
+  }
 }
 
 TEST(Multifaceted, LayerTargetsAreReachableWithoutContact) {

@@ -143,6 +143,22 @@ TEST(RobotDefaults, MissingLimitsAreErrorsNamingFileAndField) {
       [&] { ParseRobotModel(xml, "g.urdf", "", "home: [0, 3, 0, 0, 0, 0]\n", "g.sidecar.yaml"); });
   EXPECT_NE(e.find("home[1]"), std::string::npos) << e;
   EXPECT_NE(e.find("joint_2"), std::string::npos) << e;
+  // Named postures: checked like home, errors name the posture.
+  const RobotModel named = ParseRobotModel(
+      xml, "g.urdf", "", "postures: {low: [0, 1, -1, 0, 1, 0], zero: [0, 0, 0, 0, 0, 0]}\n",
+      "g.sidecar.yaml");
+  ASSERT_EQ(named.postures.size(), 2u);
+  EXPECT_DOUBLE_EQ(named.postures.at("low")[2], -1.0);
+  e = ErrorOf(
+      [&] { ParseRobotModel(xml, "g.urdf", "", "postures: {low: [0, 1]}\n", "g.sidecar.yaml"); });
+  EXPECT_NE(e.find("postures.low: expected 6"), std::string::npos) << e;
+  e = ErrorOf([&] {
+    ParseRobotModel(xml, "g.urdf", "", "postures: {low: [0, 3, 0, 0, 0, 0]}\n", "g.sidecar.yaml");
+  });
+  EXPECT_NE(e.find("postures.low[1]"), std::string::npos) << e;
+  EXPECT_NE(e.find("joint_2"), std::string::npos) << e;
+  e = ErrorOf([&] { ParseRobotModel(xml, "g.urdf", "", "postures: [1, 2]\n", "g.sidecar.yaml"); });
+  EXPECT_NE(e.find("postures: expected a mapping"), std::string::npos) << e;
   // A base without any shape is usable but warned about.
   const RobotModel bare = ParseRobotModel(
       R"(<robot name="bare"><link name="b"/><joint name="j" type="revolute"><parent link="b"/>

@@ -68,11 +68,6 @@ constexpr double kBoardZ[4] = {0.03, 0.43, 0.80, 1.19};
 constexpr double kBoardThickness[4] = {0.06, 0.02, 0.02, 0.02};
 // Tool tip depth behind the open face for the layer targets.
 constexpr double kLayerDepth = 0.15;
-// The folded start posture of data/scenarios/multifaceted.yaml on gen3_mobile:
-// joints (0, π/2, −1.9, 0, 1.9, 0): bicep horizontal forward, forearm down, gripper horizontal
-// pointing +x; every link below 0.61 m. Its tool frame in the base frame (forward kinematics,
-// checked by tests/apps/test_generators.cc):
-const Eigen::Vector3d kFoldedTool(0.8583256918, 0.00135, 0.2618311044);
 // The under_bar stage puts the base this far beyond the bar's centre line (the base's rear edge
 // then clears the bar by ~0.37 m).
 constexpr double kUnderBarBaseOffset = 0.8;
@@ -151,8 +146,9 @@ bool MultifacetedGenerator::IsValid(std::string* why) const {
   if (!Finite(bar_bottom) || bar_bottom <= 0.0) {
     return Fail(why, "bar_bottom: expected a finite number > 0, got " + Num(bar_bottom));
   }
+  if (!folded_tool.allFinite()) return Fail(why, "folded_tool: expected finite coordinates");
   // The under_bar stage parks the robot (tool ~1.7 m beyond the bar) before the bookcase.
-  const double min_gap = kUnderBarBaseOffset + kFoldedTool.x() + 0.1 + 2.0 * jitter;
+  const double min_gap = kUnderBarBaseOffset + folded_tool.x() + 0.1 + 2.0 * jitter;
   if (!Finite(bookcase_x) || bookcase_x < bar_x + min_gap) {
     return Fail(why, "bookcase_x: expected >= bar_x + " + Num(min_gap) + " = " +
                          Num(bar_x + min_gap) + ", got " + Num(bookcase_x));
@@ -228,8 +224,9 @@ std::vector<WorldBox> GenerateMultifaceted(const MultifacetedGenerator& g, Task*
   // Stages. under_bar: the folded posture with the base parked beyond the bar on the start
   // line; the layer targets: tool tip kLayerDepth inside the open face, mid-height of the layer.
   const double sy = task->start_base.y();
-  const Eigen::Vector3d under_bar(bar_x + kUnderBarBaseOffset + kFoldedTool.x(),
-                                  sy + kFoldedTool.y(), kFoldedTool.z());
+  const Eigen::Vector3d& folded = g.folded_tool;
+  const Eigen::Vector3d under_bar(bar_x + kUnderBarBaseOffset + folded.x(), sy + folded.y(),
+                                  folded.z());
   const double top_z =
       0.5 * ((kBoardZ[2] + 0.5 * kBoardThickness[2]) + (kBoardZ[3] - 0.5 * kBoardThickness[3]));
   const double mid_z =
@@ -243,8 +240,8 @@ std::vector<WorldBox> GenerateMultifaceted(const MultifacetedGenerator& g, Task*
   // on purpose: the last segment cuts through the 0.80 m board, the one before sweeps the arm
   // past the board edges.
   const double c = std::cos(task->start_base.z()), s = std::sin(task->start_base.z());
-  const Eigen::Vector3d start_tool(task->start_base.x() + c * kFoldedTool.x() - s * kFoldedTool.y(),
-                                   sy + s * kFoldedTool.x() + c * kFoldedTool.y(), kFoldedTool.z());
+  const Eigen::Vector3d start_tool(task->start_base.x() + c * folded.x() - s * folded.y(),
+                                   sy + s * folded.x() + c * folded.y(), folded.z());
   task->reference = {start_tool};
   for (const TaskTarget& t : task->targets) task->reference.push_back(t.tool_pose.translation());
   return boxes;
@@ -261,8 +258,10 @@ bool CrossingGenerator::IsValid(std::string* why) const {
     if (why) *why = w;
     return false;
   };
-  if (people < 0 || people > 1000) return fail("people: expected 0..1000, got " + std::to_string(people));
-  if (cubes < 0 || cubes > 10000) return fail("cubes: expected 0..10000, got " + std::to_string(cubes));
+  if (people < 0 || people > 1000)
+    return fail("people: expected 0..1000, got " + std::to_string(people));
+  if (cubes < 0 || cubes > 10000)
+    return fail("cubes: expected 0..10000, got " + std::to_string(cubes));
   if (!(length >= 3.0 && length <= 1000.0)) return fail("length: expected 3..1000 m");
   if (!(min_speed > 0.0 && max_speed >= min_speed && max_speed < 10.0))
     return fail("max_speed: expected 0 < min_speed <= max_speed < 10");
@@ -288,7 +287,8 @@ std::vector<WorldBox> GenerateCrossing(const CrossingGenerator& g, const Eigen::
     const double speed = uniform(g.min_speed, g.max_speed);
     // They would meet the base at time x / nominal_speed, give or take the jitter; a person
     // starts at least 1.5 m off the way.
-    const double meet = std::max(0.0, x / g.nominal_speed + uniform(-g.timing_jitter, g.timing_jitter));
+    const double meet =
+        std::max(0.0, x / g.nominal_speed + uniform(-g.timing_jitter, g.timing_jitter));
     const double offset = std::max(1.5, speed * meet);
     WorldBox b;
     b.half_extents = 0.5 * g.person_size;

@@ -71,12 +71,11 @@
 //     region_band_policy: keep_shift | hold_at_link   # links closer to a point than the shift
 //     region_margin: M                  # >= 0
 //     keep_link_inside: BOOL            # regions keep the whole link shape inside (default true)
-//     guide_distance: D                 # local guide goal ahead on the reference [m], >= 0 (0: off)
-//     guide_resolution: D               # local guide grid cell [m], > 0
-//     guide_margin, guide_arm_half_width: D   # >= 0 [m]
-//     guide_memory: T                   # the guide remembers perceived obstacles [s], >= 0
-//     tool_guide: B                     # 3-D guide of the tool carrot (tool tasks), default true
-//     tool_guide_resolution: D          # its grid cell [m], > 0
+//     guide_distance: D                 # local guide goal ahead on the reference [m], >= 0 (0:
+//     off) guide_resolution: D               # local guide grid cell [m], > 0 guide_margin,
+//     guide_arm_half_width: D   # >= 0 [m] guide_memory: T                   # the guide remembers
+//     perceived obstacles [s], >= 0 tool_guide: B                     # 3-D guide of the tool
+//     carrot (tool tasks), default true tool_guide_resolution: D          # its grid cell [m], > 0
 //     tool_guide_inflation, tool_guide_margin: D   # clearance kept, grid box margin, >= 0 [m]
 //     max_iterations: N                 # >= 1
 //     cut_short_resume: B               # warm start from a solve cut short (default true)
@@ -110,14 +109,14 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include "spatialchain/control/controller.h"
 #include "spatialchain/formulation/input_file.h"
+#include "spatialchain/formulation/kinematics.h"
+#include "spatialchain/formulation/robot_loader.h"
 #include "spatialchain/sim/limits.h"
 #include "spatialchain/sim/paths.h"
 #include "spatialchain/sim/scenario.h"
-#include "spatialchain/control/controller.h"
 #include "spatialchain/sim/sensor.h"
-#include "spatialchain/formulation/kinematics.h"
-#include "spatialchain/formulation/robot_loader.h"
 
 namespace spatialchain {
 namespace {
@@ -497,6 +496,27 @@ TaskTarget ParseTarget(const Reader& r, const YAML::Node& n, const std::string& 
   return t;
 }
 
+// The robot's sidecar posture `name`; throws naming the robot's postures.
+Eigen::VectorXd NamedPosture(const RobotModel& robot, const std::string& name) {
+  const auto it = robot.postures.find(name);
+  if (it != robot.postures.end()) return it->second;
+  std::string known;
+  for (const auto& [n, q] : robot.postures) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("expected a posture of " + robot.name + "'s sidecar (" +
+                              (known.empty() ? std::string("it has none") : known) + "), got '" +
+                              name + "'");
+}
+
+// Tool position in the base frame with the arm at `joints` (empty: home).
+Eigen::Vector3d StartToolInBase(const RobotModel& robot, const Eigen::VectorXd& joints) {
+  ChainConfiguration c = ChainConfiguration::Neutral(robot);
+  if (joints.size() > 0) c.q = joints;
+  std::vector<Eigen::Isometry3d> bodies;
+  Eigen::Isometry3d tool;
+  ForwardKinematics(robot, c, &bodies, &tool);
+  return tool.translation();
+}
+
 void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Scenario* sc) {
   Task& task = sc->task;
   const YAML::Node none;
@@ -507,8 +527,17 @@ void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Sc
             "time_limit"});
   }
   if (const YAML::Node s = t["start"]) {
-    r.Keys(s, "task.start", {"base", "joints"});
+    r.Keys(s, "task.start", {"base", "joints", "posture"});
     if (s["base"]) task.start_base = r.Vector3(s["base"], "task.start.base");
+    if (s["posture"]) {
+      if (s["joints"]) r.Fail(s, "task.start", "expected joints or posture, got both");
+      sc->start_posture = r.String(s["posture"], "task.start.posture");
+      try {
+        task.start_joints = NamedPosture(robot, sc->start_posture);
+      } catch (const std::invalid_argument& e) {
+        r.Fail(s["posture"], "task.start.posture", e.what());
+      }
+    }
     if (s["joints"]) {
       const std::string p = "task.start.joints";
       task.start_joints = r.Vector(s["joints"], p, robot.num_joints());
@@ -532,14 +561,12 @@ void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Sc
   const bool generated = sc->multifaceted.has_value();
   if (t["kind"]) {
     const std::string kind = r.OneOf(t["kind"], "task.kind", {"base_goal", "tool_targets"});
-    task.kind =
-        kind == "base_goal" ? Task::Kind::kBaseGoal : Task::Kind::kToolTargets;
+    task.kind = kind == "base_goal" ? Task::Kind::kBaseGoal : Task::Kind::kToolTargets;
     if (generated && task.kind == Task::Kind::kBaseGoal) {
       r.Fail(t["kind"], "task.kind", "world.multifaceted needs tool_targets, got base_goal");
     }
   } else {
-    task.kind = generated || t["targets"] ? Task::Kind::kToolTargets
-                                          : Task::Kind::kBaseGoal;
+    task.kind = generated || t["targets"] ? Task::Kind::kToolTargets : Task::Kind::kBaseGoal;
   }
   const bool base_task = task.kind == Task::Kind::kBaseGoal;
 
@@ -611,11 +638,12 @@ void ParseSensor(const Reader& r, const YAML::Node& n, SensorSettings* s) {
     s->kind = ParseSensorKind(r.OneOf(n, p, {"ideal", "lidar", "depth_camera"}));
     return;
   }
-  r.Keys(n, p,
-         {"kind", "link", "origin", "range", "horizontal_fov", "horizontal_resolution",
-          "vertical_fov", "vertical_resolution", "width", "height", "camera_fov", "range_noise",
-          "dropout", "seed"});
-  if (n["kind"]) s->kind = ParseSensorKind(r.OneOf(n["kind"], p + ".kind", {"ideal", "lidar", "depth_camera"}));
+  r.Keys(
+      n, p,
+      {"kind", "link", "origin", "range", "horizontal_fov", "horizontal_resolution", "vertical_fov",
+       "vertical_resolution", "width", "height", "camera_fov", "range_noise", "dropout", "seed"});
+  if (n["kind"])
+    s->kind = ParseSensorKind(r.OneOf(n["kind"], p + ".kind", {"ideal", "lidar", "depth_camera"}));
   if (n["link"]) s->link = r.String(n["link"], p + ".link");
   if (n["origin"]) {
     const YAML::Node& o = n["origin"];
@@ -645,8 +673,9 @@ void ParseSensor(const Reader& r, const YAML::Node& n, SensorSettings* s) {
 void ParsePerception(const Reader& r, const YAML::Node& n, PerceptionSettings* s,
                      SensorSettings* sensor) {
   if (!n) return;
-  r.Keys(n, "perception", {"radius", "resolution", "sensor", "max_obstacle_speed",
-                           "track_obstacles", "track_horizon"});
+  r.Keys(
+      n, "perception",
+      {"radius", "resolution", "sensor", "max_obstacle_speed", "track_obstacles", "track_horizon"});
   if (n["track_obstacles"]) {
     s->track_obstacles = r.Bool(n["track_obstacles"], "perception.track_obstacles");
   }
@@ -666,15 +695,42 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   if (!n) return;
   const std::string p = "controller";
   r.Keys(n, p,
-         {"id", "dt", "backend", "collision_form", "alpha_method", "alpha_margin",
-          "collision_smoothing", "region_method", "region_band_policy", "keep_link_inside",
+         {"id",
+          "dt",
+          "backend",
+          "collision_form",
+          "alpha_method",
+          "alpha_margin",
+          "collision_smoothing",
+          "region_method",
+          "region_band_policy",
+          "keep_link_inside",
           "guide_distance",
-          "guide_resolution", "guide_margin", "guide_arm_half_width", "guide_memory",
-          "tool_guide", "tool_guide_resolution", "tool_guide_inflation", "tool_guide_margin",
-          "region_margin", "max_iterations", "base_weight", "tool_position_weight",
-          "tool_orientation_weight", "control_weight", "posture_weight", "enforce_period",
-          "period_reserve", "recovery_fraction", "stuck_time", "stuck_progress",
-          "recovery_time", "backoff_distance", "pocket_radius", "floor_margin", "cut_short_resume"});
+          "guide_resolution",
+          "guide_margin",
+          "guide_arm_half_width",
+          "guide_memory",
+          "tool_guide",
+          "tool_guide_resolution",
+          "tool_guide_inflation",
+          "tool_guide_margin",
+          "region_margin",
+          "max_iterations",
+          "base_weight",
+          "tool_position_weight",
+          "tool_orientation_weight",
+          "control_weight",
+          "posture_weight",
+          "enforce_period",
+          "period_reserve",
+          "recovery_fraction",
+          "stuck_time",
+          "stuck_progress",
+          "recovery_time",
+          "backoff_distance",
+          "pocket_radius",
+          "floor_margin",
+          "cut_short_resume"});
   if (n["floor_margin"]) s->floor_margin = r.Double(n["floor_margin"], p + ".floor_margin");
   for (const auto& [key, value] :
        {std::pair<const char*, double*>{"stuck_progress", &s->stuck_progress},
@@ -686,7 +742,8 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   if (n["stuck_time"]) s->stuck_time = r.Positive(n["stuck_time"], p + ".stuck_time");
   if (n["recovery_fraction"]) {
     s->recovery_fraction = r.NonNegative(n["recovery_fraction"], p + ".recovery_fraction");
-    if (s->recovery_fraction > 1.0) r.Fail(n["recovery_fraction"], p + ".recovery_fraction", "expected a value in [0, 1]");
+    if (s->recovery_fraction > 1.0)
+      r.Fail(n["recovery_fraction"], p + ".recovery_fraction", "expected a value in [0, 1]");
   }
   if (n["dt"]) s->dt = r.Positive(n["dt"], p + ".dt");
   if (n["backend"]) {
@@ -695,8 +752,8 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   }
   if (n["id"]) s->id = r.OneOf(n["id"], p + ".id", ControllerIds());
   if (n["collision_form"]) {
-    s->collision_form = ParseCollisionForm(r.OneOf(n["collision_form"], p + ".collision_form",
-                                                   {"alpha", "faces", "vertices"}));
+    s->collision_form = ParseCollisionForm(
+        r.OneOf(n["collision_form"], p + ".collision_form", {"alpha", "faces", "vertices"}));
   }
   if (n["alpha_method"]) {
     s->alpha = ParseAlphaMethod(
@@ -742,7 +799,8 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
   if (n["period_reserve"]) {
     s->period_reserve = r.NonNegative(n["period_reserve"], p + ".period_reserve");
   }
-  if (n["keep_link_inside"]) s->keep_link_inside = r.Bool(n["keep_link_inside"], p + ".keep_link_inside");
+  if (n["keep_link_inside"])
+    s->keep_link_inside = r.Bool(n["keep_link_inside"], p + ".keep_link_inside");
   if (n["cut_short_resume"]) {
     s->cut_short_resume = r.Bool(n["cut_short_resume"], p + ".cut_short_resume");
   }
@@ -892,6 +950,7 @@ Scenario ParseScenarioTree(const YAML::Node& root, const std::string& source,
   }
   ParseWorld(r, root["world"], &sc);
   ParseTask(r, root["task"], robot, &sc);
+  if (sc.multifaceted) sc.multifaceted->folded_tool = StartToolInBase(robot, sc.task.start_joints);
   ParsePerception(r, root["perception"], &sc.perception, &sc.sensor);
   ParseController(r, root["controller"], &sc.controller);
   ParseSimulation(r, root["simulation"], &sc.simulation);
@@ -915,7 +974,8 @@ Scenario ParseScenarioTree(const YAML::Node& root, const std::string& source,
       sc.obstacles.insert(sc.obstacles.end(), boxes.begin(), boxes.end());
     }
     if (sc.crossing) {
-      const std::vector<WorldBox> boxes = GenerateCrossing(*sc.crossing, sc.task.start_base.head<2>());
+      const std::vector<WorldBox> boxes =
+          GenerateCrossing(*sc.crossing, sc.task.start_base.head<2>());
       sc.obstacles.insert(sc.obstacles.end(), boxes.begin(), boxes.end());
     }
   } catch (const std::invalid_argument& e) {
@@ -962,11 +1022,28 @@ void SetScenarioRobot(Scenario* sc, const std::string& urdf, const std::string& 
   RobotLoadOptions options;
   options.sidecar = sidecar;
   options.tip = tip;
-  LoadRobotModel(urdf, options);  // throws naming the file
+  const RobotModel robot = LoadRobotModel(urdf, options);  // throws naming the file
+  Eigen::VectorXd start_joints;
+  if (!sc->start_posture.empty()) {
+    try {
+      start_joints = NamedPosture(robot, sc->start_posture);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(sc->source + ": task.start.posture with robot " + urdf + ": " +
+                                  e.what());
+    }
+  }
   sc->robot_urdf = urdf;
   sc->robot_sidecar = sidecar;
   sc->robot_tip = tip;
-  sc->task.start_joints.resize(0);
+  sc->task.start_joints = start_joints;
+  if (sc->multifaceted) {
+    // Same seed, same boxes: only the under_bar target and the reference follow the new robot.
+    sc->multifaceted->folded_tool = StartToolInBase(robot, start_joints);
+    Task regenerated = sc->task;
+    GenerateMultifaceted(*sc->multifaceted, &regenerated);
+    sc->task.targets = regenerated.targets;
+    sc->task.reference = regenerated.reference;
+  }
 }
 
 namespace {
@@ -1012,15 +1089,15 @@ void SetForestEpisode(Scenario* sc, double density, int pair) {
   const auto pairs = ForestStartGoalPairs();
   if (pair < -1 || pair >= static_cast<int>(pairs.size())) {
     throw std::invalid_argument("forest start-goal pair must be in [0, " +
-                                std::to_string(pairs.size() - 1) + "], got " + std::to_string(pair));
+                                std::to_string(pairs.size() - 1) + "], got " +
+                                std::to_string(pair));
   }
   if (density > 0.0) {
     ForestGenerator check = *sc->forest;
     check.density = density;
     std::string why;
     if (!check.IsValid(&why)) throw std::invalid_argument("forest: " + why);
-    ReplaceForestCubes(sc, check, sc->task.start_base.head<2>(), sc->task.goal,
-                       "SetForestEpisode");
+    ReplaceForestCubes(sc, check, sc->task.start_base.head<2>(), sc->task.goal, "SetForestEpisode");
   }
   if (pair < 0) return;
   const auto& [start, goal] = pairs[static_cast<std::size_t>(pair)];
@@ -1047,7 +1124,8 @@ void RegenerateCrossing(Scenario* sc) {
     --keep;
   }
   sc->obstacles.resize(keep);
-  const std::vector<WorldBox> boxes = GenerateCrossing(*sc->crossing, sc->task.start_base.head<2>());
+  const std::vector<WorldBox> boxes =
+      GenerateCrossing(*sc->crossing, sc->task.start_base.head<2>());
   sc->obstacles.insert(sc->obstacles.end(), boxes.begin(), boxes.end());
 }
 

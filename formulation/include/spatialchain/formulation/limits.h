@@ -10,5 +10,7 @@ namespace spatialchain {
 inline constexpr std::uintmax_t kMaxRobotFileBytes = 64ull << 20;  // 64 MiB
 // Links of one URDF (the ground truth checks link pairs: quadratic in the count).
 inline constexpr std::size_t kMaxRobotLinks = 1000;
+// Named postures in a sidecar (`postures:`).
+inline constexpr std::size_t kMaxRobotPostures = 100;
 
 }  // namespace spatialchain

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <limits>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -72,6 +73,9 @@ struct RobotModel {
   // Start ("home") posture of the arm: sidecar `home`, else empty (ChainConfiguration::Neutral
   // then takes the middle of the limits).
   Eigen::VectorXd home;
+  // Named arm postures of the sidecar's `postures` (e.g. `folded`: every link low, for passing
+  // under obstacles; a scenario starts there with `task.start.posture`).
+  std::map<std::string, Eigen::VectorXd> postures;
   // Where the values a URDF cannot hold came from: the sidecar's path, "option" (tip given by
   // the caller) or "default (...)" naming the default (robot_loader.h "Defaults").
   struct Sources {

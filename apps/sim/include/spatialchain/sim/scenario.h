@@ -35,6 +35,10 @@ struct Scenario {
   std::optional<MultifacetedGenerator> multifaceted;
   std::optional<CrossingGenerator> crossing;
   Task task;
+  // `task.start.posture`: the robot's named sidecar posture the task starts in (empty: the
+  // explicit `task.start.joints`, else home). Kept by name so that another robot
+  // (SetScenarioRobot) starts in its own posture of that name.
+  std::string start_posture;
   PerceptionSettings perception;  // what the controller assumes (radius, resolution)
   SensorSettings sensor;          // what the simulator's sensor does
   ControllerSettings controller;
@@ -82,8 +86,11 @@ void SetForestEpisode(Scenario* scenario, double density, int pair);
 // Puts another robot into a scenario: `urdf` (a path), `sidecar` ("" = beside the URDF,
 // "none", or a path) and `tip` ("" = the default). The robot is loaded once here, so a bad file
 // throws std::invalid_argument naming it. The scenario's start joints belonged to its own robot:
-// the new one starts in its home posture (ChainConfiguration::Neutral, the sidecar's `home`).
-// The world and the task (start base, goal, targets, reference) stay.
+// the new one starts in its posture of the scenario's `start_posture` name (error when its
+// sidecar has none), else in its home posture (ChainConfiguration::Neutral, the sidecar's
+// `home`). The world and the task (start base, goal, targets, reference) stay, except that a
+// multifaceted task's under_bar target and reference are regenerated for the new robot's start
+// posture (MultifacetedGenerator::folded_tool).
 void SetScenarioRobot(Scenario* scenario, const std::string& urdf, const std::string& sidecar = "",
                       const std::string& tip = "");
 

@@ -46,6 +46,10 @@ struct MultifacetedGenerator {
   double bar_x = 2.5;
   double bar_bottom = 0.75;  // underside height of the bar
   double bookcase_x = 5.2;  // x of the bookcase's open front face (centred on y = 0)
+  // Tool position in the base frame at the robot's start posture: the under_bar stage asks for
+  // it again with the base 0.8 m past the bar. The scenario loader sets it from the forward
+  // kinematics of `task.start`; the default is gen3_mobile's folded posture of multifaceted.yaml.
+  Eigen::Vector3d folded_tool = Eigen::Vector3d(0.8583256918, 0.00135, 0.2618311044);
 
   bool IsValid(std::string* why) const;
 };
