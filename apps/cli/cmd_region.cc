@@ -106,10 +106,7 @@ std::vector<ObstacleBox> ReadObstacles(const std::string& path) {
   return boxes;
 }
 
-void Run(const RegionArgs& a) {
-  if (a.cloud.empty() == a.obstacles.empty()) {
-    throw UsageError("expected exactly one of --cloud FILE or --obstacles FILE");
-  }
+LinkSeed SeedFromArgs(const RegionArgs& a) {
   const std::vector<double> seg = ParseList(a.segment, 6, "--segment", "x1,y1,z1,x2,y2,z2");
   const std::vector<double> abc = ParseList(a.box, 3, "--box", "a,b,c");
   LinkSeed seed;
@@ -118,7 +115,10 @@ void Run(const RegionArgs& a) {
   seed.box = Eigen::Vector3d(abc[0], abc[1], abc[2]);
   std::string why;
   if (!seed.IsValid(&why)) throw UsageError("--segment/--box: " + why);
+  return seed;
+}
 
+RegionOptions OptionsFromArgs(const RegionArgs& a) {
   RegionOptions options;
   try {
     options.method = ParseRegionMethod(a.method);
@@ -134,76 +134,79 @@ void Run(const RegionArgs& a) {
     options.bounds =
         Eigen::AlignedBox3d(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]));
   }
+  std::string why;
   if (!options.IsValid(&why)) throw UsageError(why);
+  return options;
+}
 
-  PointCloud cloud;
-  std::string source;
-  CloudReadInfo read;
+// The cloud of --cloud (read) or of --obstacles (sampled); `source` says which for the report.
+PointCloud CloudFromArgs(const RegionArgs& a, CloudReadInfo* read, std::string* source) {
   if (!a.cloud.empty()) {
+    PointCloud cloud;
     try {
-      cloud = ReadPointCloud(a.cloud, &read);  // errors name the file and line
+      cloud = ReadPointCloud(a.cloud, read);  // errors name the file and line
     } catch (const std::runtime_error& e) {
       throw UsageError(e.what());
     }
-    source = a.cloud;
-    if (read.non_finite_dropped > 0) {
+    *source = a.cloud;
+    if (read->non_finite_dropped > 0) {
       std::cerr << fmt::format(
           "spatialchain: warning: {}: dropped {} of {} points with a non-finite coordinate\n",
-          a.cloud, read.non_finite_dropped, read.points_in_file);
+          a.cloud, read->non_finite_dropped, read->points_in_file);
     }
-  } else {
-    if (!(a.resolution > 0.0)) throw UsageError("--resolution: expected > 0 to sample --obstacles");
-    const std::vector<ObstacleBox> boxes = ReadObstacles(a.obstacles);
-    cloud = SampleBoxSurfaces(boxes, a.resolution);
-    source = fmt::format("{} ({} boxes sampled at {} m)", a.obstacles, boxes.size(), a.resolution);
+    return cloud;
   }
-  const auto t0 = std::chrono::steady_clock::now();
-  const KdTreeCloud tree(std::move(cloud));
-  const double tree_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  RegionBuilder builder(options);
-  const Region r = builder.Build(tree, seed);
-  if (!r.usable()) {
-    throw std::runtime_error(fmt::format("no region ({}): {}", ToString(r.status), r.message));
-  }
-  if (!r.safe()) std::cerr << "spatialchain: warning: " << r.message << "\n";
+  if (!(a.resolution > 0.0)) throw UsageError("--resolution: expected > 0 to sample --obstacles");
+  const std::vector<ObstacleBox> boxes = ReadObstacles(a.obstacles);
+  *source = fmt::format("{} ({} boxes sampled at {} m)", a.obstacles, boxes.size(), a.resolution);
+  return SampleBoxSurfaces(boxes, a.resolution);
+}
 
-  if (a.json) {
-    auto rows = [](const Eigen::MatrixXd& m) {
-      std::vector<std::vector<double>> out(static_cast<std::size_t>(m.rows()));
-      for (Eigen::Index i = 0; i < m.rows(); ++i) {
-        for (Eigen::Index k = 0; k < m.cols(); ++k) out[i].push_back(m(i, k) + 0.0);  // no -0
-      }
-      return out;
-    };
-    nlohmann::ordered_json j;
-    j["A"] = rows(r.A);
-    j["b"] = std::vector<double>(r.b.data(), r.b.data() + r.b.size());
-    j["vertices"] = rows(r.vertices.transpose());
-    j["volume"] = r.volume;
-    j["center"] = {r.center.x(), r.center.y(), r.center.z()};
-    j["us"] = r.build_time_us;
-    j["cloud_points"] = tree.size();
-    j["non_finite_dropped"] = read.non_finite_dropped;
-    std::cout << j.dump() << "\n";
-    return;
-  }
+void PrintJson(const Region& r, long cloud_points, const CloudReadInfo& read) {
+  auto rows = [](const Eigen::MatrixXd& m) {
+    std::vector<std::vector<double>> out(static_cast<std::size_t>(m.rows()));
+    for (Eigen::Index i = 0; i < m.rows(); ++i) {
+      for (Eigen::Index k = 0; k < m.cols(); ++k) out[i].push_back(m(i, k) + 0.0);  // no -0
+    }
+    return out;
+  };
+  nlohmann::ordered_json j;
+  j["A"] = rows(r.A);
+  j["b"] = std::vector<double>(r.b.data(), r.b.data() + r.b.size());
+  j["vertices"] = rows(r.vertices.transpose());
+  j["volume"] = r.volume;
+  j["center"] = {r.center.x(), r.center.y(), r.center.z()};
+  j["us"] = r.build_time_us;
+  j["cloud_points"] = cloud_points;
+  j["non_finite_dropped"] = read.non_finite_dropped;
+  std::cout << j.dump() << "\n";
+}
+
+struct RegionReport {
+  long cloud_points = 0;
+  std::string source;
+  CloudReadInfo read;
+  double tree_us = 0.0;
+  double plane_shift = 0.0;
+};
+
+void PrintText(const Region& r, const RegionReport& rep) {
   std::cout << fmt::format("region: {} ({}), {} half-spaces, {} vertices\n", ToString(r.status),
                            ToString(r.method), r.A.rows(), r.vertices.cols());
-  std::cout << fmt::format("  cloud: {} points from {}; {} in the local box\n", tree.size(), source,
-                           r.cloud_points);
-  if (read.non_finite_dropped > 0) {
-    std::cout << fmt::format("  dropped {} non-finite points\n", read.non_finite_dropped);
+  std::cout << fmt::format("  cloud: {} points from {}; {} in the local box\n", rep.cloud_points,
+                           rep.source, r.cloud_points);
+  if (rep.read.non_finite_dropped > 0) {
+    std::cout << fmt::format("  dropped {} non-finite points\n", rep.read.non_finite_dropped);
   }
   std::cout << fmt::format(
       "  k-d tree {:.1f} us, region {:.1f} us (one cold call; per-tick figures: sc_bench)\n",
-      tree_us, r.build_time_us);
+      rep.tree_us, r.build_time_us);
   std::cout << fmt::format("  volume {:.6g} m^3, center ({:.6f}, {:.6f}, {:.6f})\n", r.volume,
                            r.center.x(), r.center.y(), r.center.z());
   std::cout << fmt::format(
       "  plane shift {:.4f} m (resolution/sqrt2 + margin), min clearance {:.4f} m, "
       "{} obstacle planes, {} clamped\n",
-      options.PlaneShift(), r.min_clearance, r.obstacle_planes, r.clamped_planes);
+      rep.plane_shift, r.min_clearance, r.obstacle_planes, r.clamped_planes);
   std::cout << "half-spaces (A x <= b):\n";
   for (Eigen::Index i = 0; i < r.A.rows(); ++i) {
     std::cout << fmt::format("  [{:+.6f} {:+.6f} {:+.6f}] x <= {:+.6f}\n", r.A(i, 0) + 0.0,
@@ -213,6 +216,33 @@ void Run(const RegionArgs& a) {
   for (Eigen::Index v = 0; v < r.vertices.cols(); ++v) {
     std::cout << fmt::format("  ({:+.6f}, {:+.6f}, {:+.6f})\n", r.vertices(0, v), r.vertices(1, v),
                              r.vertices(2, v));
+  }
+}
+
+void Run(const RegionArgs& a) {
+  if (a.cloud.empty() == a.obstacles.empty()) {
+    throw UsageError("expected exactly one of --cloud FILE or --obstacles FILE");
+  }
+  const LinkSeed seed = SeedFromArgs(a);
+  const RegionOptions options = OptionsFromArgs(a);
+  RegionReport rep;
+  PointCloud cloud = CloudFromArgs(a, &rep.read, &rep.source);
+  const auto t0 = std::chrono::steady_clock::now();
+  const KdTreeCloud tree(std::move(cloud));
+  rep.tree_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  rep.cloud_points = static_cast<long>(tree.size());
+  rep.plane_shift = options.PlaneShift();
+  RegionBuilder builder(options);
+  const Region r = builder.Build(tree, seed);
+  if (!r.usable()) {
+    throw std::runtime_error(fmt::format("no region ({}): {}", ToString(r.status), r.message));
+  }
+  if (!r.safe()) std::cerr << "spatialchain: warning: " << r.message << "\n";
+  if (a.json) {
+    PrintJson(r, rep.cloud_points, rep.read);
+  } else {
+    PrintText(r, rep);
   }
 }
 
