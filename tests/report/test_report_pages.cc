@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "base64.h"
 #include "common/error_of.h"
 #include "csv.h"
 #include "page.h"
@@ -36,16 +37,25 @@ fs::path TempDir(const std::string& name) {
   return d;
 }
 
-// The page's embedded data (what the scripts read).
-nlohmann::json PageData(const std::string& html) {
-  const std::string open = "<script type=\"application/json\" id=\"sc-data\">";
-  const std::size_t a = html.find(open), b = html.find("</script>", a);
-  EXPECT_NE(a, std::string::npos);
+// The text of the page's <script type="TYPE" id="ID"> element; *at: where it starts.
+std::string Block(const std::string& html, const std::string& type, const std::string& id,
+                  std::size_t* at = nullptr) {
+  const std::string open = "<script type=\"" + type + "\" id=\"" + id + "\">";
+  const std::size_t a = html.find(open);
+  if (at) *at = a;
+  EXPECT_NE(a, std::string::npos) << id;
+  if (a == std::string::npos) return "";
+  const std::size_t b = html.find("</script>", a);
   std::string text = html.substr(a + open.size(), b - a - open.size());
   for (std::size_t p = text.find("<\\/"); p != std::string::npos; p = text.find("<\\/", p)) {
     text.replace(p, 3, "</");
   }
-  return nlohmann::json::parse(text);
+  return text;
+}
+
+// The page's embedded data (what the scripts read first).
+nlohmann::json PageData(const std::string& html) {
+  return nlohmann::json::parse(Block(html, "application/json", "sc-data"));
 }
 
 void ExpectSelfContained(const std::string& html) {
@@ -58,8 +68,8 @@ void ExpectSelfContained(const std::string& html) {
 }
 
 TEST(ReportAssets, AreEmbeddedByteForByte) {
-  for (const char* name : {"episode.js", "experiment.js", "common.js", "guard.js", "report.css",
-                           "episode.html", "experiment.html"}) {
+  for (const char* name : {"episode.js", "episode_late.js", "experiment.js", "common.js",
+                           "guard.js", "report.css", "episode.html", "experiment.html"}) {
     EXPECT_EQ(Asset(name), Slurp(std::string(SC_SOURCE_DIR) + "/apps/report/assets/" + name))
         << name;
   }
@@ -79,8 +89,9 @@ TEST(EpisodeReport, InlinesLibrariesSummaryStepsAndReplay) {
   const nlohmann::json data = PageData(html);
   EXPECT_EQ(data["kind"], "episode");
   EXPECT_EQ(data["summary"]["scenario"], "synthetic_line");
-  ASSERT_EQ(data["steps"]["t"].size(), 50u);
-  EXPECT_NEAR(data["steps"]["step_ms"][0].get<double>(),
+  const nlohmann::json steps = nlohmann::json::parse(Block(html, "application/json", "sc-steps"));
+  ASSERT_EQ(steps["t"].size(), 50u);
+  EXPECT_NEAR(steps["step_ms"][0].get<double>(),
               ToNumber(ReadCsv((dir / "steps.csv").string()).rows[0][15]) * 1e-3, 1e-9);
   EXPECT_NEAR(data["period_ms"].get<double>(), 50.0, 1e-9);
   EXPECT_NEAR(data["margin_m"].get<double>(), 0.02, 1e-12);
@@ -92,6 +103,65 @@ TEST(EpisodeReport, InlinesLibrariesSummaryStepsAndReplay) {
       PageData(Slurp(WriteEpisodeReport(dir.string(), (dir / "b.html").string())));
   EXPECT_TRUE(plots_only["replay"].is_null());
   EXPECT_NEAR(plots_only["period_ms"].get<double>(), 50.0, 1e-6);  // from the steps' times
+}
+
+// The first frame does not wait for the bulk: the early data carries every stream but the cloud
+// and the regions whole, those only for tick 0; the whole streams come after the viewer's script,
+// byte for byte as in replay.json.
+TEST(EpisodeReport, PutsTheBulkyStreamsAfterTheFirstFrame) {
+  const fs::path dir = TempDir("late");
+  testing::FixtureOptions fo;
+  fo.ticks = 50;
+  testing::WriteEpisodeFolder(dir.string(), fo);
+  const std::string html = Slurp(WriteReport(dir.string()));
+  const std::string replay_text = Slurp((dir / "replay.json").string());
+  const nlohmann::json full = nlohmann::json::parse(replay_text);
+  const nlohmann::json early = PageData(html)["replay"];
+  const std::size_t viewer = html.find("SC.episodeLate = function");
+  ASSERT_NE(viewer, std::string::npos);
+  EXPECT_GT(html.find("Chart.js v3"), viewer);  // the plots' library after the first frame
+  std::size_t data_at = 0, steps_at = 0;
+  Block(html, "application/json", "sc-data", &data_at);
+  Block(html, "application/json", "sc-steps", &steps_at);
+  EXPECT_LT(data_at, viewer);
+  EXPECT_GT(steps_at, viewer);
+  EXPECT_GT(html.rfind("SC.episodeLate();"), steps_at);
+  EXPECT_LT(PageData(html).dump().size(), replay_text.size() / 5);
+
+  const std::string counts = Base64Decode(full["streams"]["cloud_count"]["data"]);
+  const std::size_t tick0_cloud =
+      static_cast<unsigned char>(counts[0]) | static_cast<unsigned char>(counts[1]) << 8;
+  ASSERT_GT(tick0_cloud, 0u);
+  for (const char* name : {"cloud", "region_vertices", "region_triangles"}) {
+    SCOPED_TRACE(name);
+    const nlohmann::json& whole = full["streams"][name];
+    EXPECT_EQ(early["late"][name]["type"], whole["type"]);
+    EXPECT_EQ(early["late"][name]["count"], whole["count"]);
+    const std::string bytes = Base64Decode(whole["data"]);
+    std::string chunks;
+    for (int k = 0; k < early["late"][name]["chunks"].get<int>(); ++k) {
+      std::size_t late_at = 0;
+      const std::string id = std::string("sc-late-") + name + "-" + std::to_string(k);
+      chunks += Base64Decode(Block(html, "text/plain", id, &late_at));  // each decodes alone
+      EXPECT_GT(late_at, viewer);
+    }
+    EXPECT_EQ(chunks, bytes);
+    if (std::string(name) == "cloud") {
+      EXPECT_GT(early["late"][name]["chunks"].get<int>(), 1);
+    }
+    const std::string prefix = Base64Decode(early["streams"][name]["data"]);
+    EXPECT_GT(prefix.size(), 0u);
+    EXPECT_LT(prefix.size(), bytes.size() / 10);
+    EXPECT_EQ(prefix, bytes.substr(0, prefix.size()));
+    EXPECT_EQ(early["streams"][name]["count"].get<std::size_t>() * 2, prefix.size());
+  }
+  EXPECT_EQ(early["streams"]["cloud"]["count"].get<std::size_t>(), 3 * tick0_cloud);
+  for (const char* name : {"t", "poses", "carrot", "clearance", "contact", "closest", "cloud_count",
+                           "region_ticks", "region_counts"}) {
+    EXPECT_EQ(early["streams"][name], full["streams"][name]) << name;
+  }
+  EXPECT_EQ(early["links"], full["links"]);
+  EXPECT_EQ(early["grid"], full["grid"]);
 }
 
 TEST(EpisodeReport, NamesWhatIsMissing) {

@@ -6,11 +6,26 @@
   SC.palette = ['#1f77b4', '#ff7f0e', '#2ca02c', '#9467bd', '#8c564b', '#e377c2', '#17becf',
                 '#bcbd22', '#7f7f7f', '#aec7e8', '#ffbb78', '#98df8a'];
 
-  // A typed array from a replay stream {type, count, data}.
+  function base64Bytes(text) {
+    if (Uint8Array.fromBase64) return Uint8Array.fromBase64(text);  // native, where there is one
+    var bin = atob(text), bytes = new Uint8Array(bin.length);
+    for (var i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    return bytes;
+  }
+
+  // A typed array from a replay stream {type, count, data}; data: base64, or an array of base64
+  // chunks of whole 3-byte groups (the episode page's late streams).
   SC.decode = function (stream) {
     if (!stream) return null;
-    var bin = atob(stream.data), bytes = new Uint8Array(bin.length);
-    for (var i = 0; i < bin.length; ++i) bytes[i] = bin.charCodeAt(i);
+    var bytes;
+    if (typeof stream.data === 'string') {
+      bytes = base64Bytes(stream.data);
+    } else {
+      var parts = stream.data.map(base64Bytes), size = 0, at = 0;
+      parts.forEach(function (p) { size += p.length; });
+      bytes = new Uint8Array(size);
+      parts.forEach(function (p) { bytes.set(p, at); at += p.length; });
+    }
     var T = {f32: Float32Array, u8: Uint8Array, i16: Int16Array, u16: Uint16Array,
              u32: Uint32Array}[stream.type];
     if (!T) throw new Error('unknown stream type ' + stream.type);
@@ -102,12 +117,18 @@
       ctx.restore();
     }
   };
-  Chart.register(overlay);
-  Chart.defaults.animation = false;
-  Chart.defaults.font.size = 11;
-  Chart.defaults.maintainAspectRatio = false;
-
-  SC.chart = function (id, config) { return new Chart(document.getElementById(id), config); };
+  // Chart.js is set up on first use: the episode page loads it after its first frame.
+  var chartReady = false;
+  SC.chart = function (id, config) {
+    if (!chartReady) {
+      Chart.register(overlay);
+      Chart.defaults.animation = false;
+      Chart.defaults.font.size = 11;
+      Chart.defaults.maintainAspectRatio = false;
+      chartReady = true;
+    }
+    return new Chart(document.getElementById(id), config);
+  };
 
   // True when the canvas (2-D) has more than one colour: a chart was drawn on it.
   SC.canvasDrawn = function (canvas) {

@@ -2,7 +2,7 @@
 (function () {
   'use strict';
   var scriptStart = performance.now();
-  var D = SC.data, S = D.steps, R = D.replay, opts = SC.hash();
+  var D = SC.data, S = null, R = D.replay, opts = SC.hash();  // S: steps, at the end of the page
   var hidden = (opts.hide || '').split(',').filter(Boolean);
   if (opts.view === 'plots') document.body.classList.add('view-plots');
 
@@ -27,9 +27,11 @@
   }
 
   // ---- replay data -------------------------------------------------------------------
+  // The streams of r.late hold only tick 0's values until complete() (replay_page.h).
   function Replay(r) {
     var st = r.streams, self = this;
     this.r = r;
+    this.late = r.late || {};
     this.n = r.ticks;
     this.nl = r.links.length;
     ['t', 'poses', 'carrot', 'clearance', 'contact', 'closest', 'cloud_count', 'cloud',
@@ -49,6 +51,27 @@
     this.minTick = 0;
     for (var j = 1; j < this.n; ++j) if (this.clearance[j] < this.clearance[this.minTick]) this.minTick = j;
   }
+  // Swaps the late streams' first-tick values for the whole streams (end of the page).
+  Replay.prototype.complete = function () {
+    var self = this;
+    Object.keys(this.late).forEach(function (k) {
+      var late = self.late[k], chunks = [];
+      for (var c = 0; c < late.chunks; ++c) {
+        var el = document.getElementById('sc-late-' + k + '-' + c);
+        if (!el) throw new Error('the page has no chunk ' + c + ' of the replay stream ' + k);
+        chunks.push(el.textContent);
+      }
+      self[k] = SC.decode({type: late.type, count: late.count, data: chunks});
+    });
+    this.late = {};
+  };
+  Replay.prototype.pending = function () { return Object.keys(this.late).length > 0; };
+  Replay.prototype.hasCloud = function (i) { return 3 * this.cloudStart[i + 1] <= this.cloud.length; };
+  Replay.prototype.hasRegionSet = function (k) {
+    var end = (k + 1) * this.nl;
+    return 3 * this.vStart[end] <= this.region_vertices.length &&
+           3 * this.tStart[end] <= this.region_triangles.length;
+  };
   // Index of the stored region set in force at tick i (the latest at or before), -1: none.
   Replay.prototype.regionSet = function (i) {
     var a = this.region_ticks, lo = 0, hi = a.length - 1, best = -1;
@@ -212,6 +235,7 @@
 
   Viewer.prototype.updateRegions = function (i) {
     var rep = this.rep, set = rep.regionSet(i), layer = this.layer('regions');
+    if (set >= 0 && !rep.hasRegionSet(set)) set = -1;  // not in yet: drawn once it is
     if (set === this.regionSet) return;
     this.regionSet = set;
     this.regionMeshes.forEach(function (m) { layer.remove(m); m.traverse(function (o) { if (o.geometry) o.geometry.dispose(); }); });
@@ -256,7 +280,7 @@
       m.material = k === close ? this.closeMaterial : this.obstacleMaterial;
     }, this);
     this.carrot.position.fromArray(rep.carrot, 3 * i);
-    var c0 = rep.cloudStart[i], nc = rep.cloud_count[i], g = rep.r.grid;
+    var c0 = rep.cloudStart[i], nc = rep.hasCloud(i) ? rep.cloud_count[i] : 0, g = rep.r.grid;
     for (var j = 0; j < 3 * nc; ++j) this.cloudPositions[j] = g.origin[j % 3] + g.quantum * rep.cloud[3 * c0 + j];
     this.cloud.geometry.setDrawRange(0, nc);
     this.cloud.geometry.attributes.position.needsUpdate = true;
@@ -358,14 +382,17 @@
   }
 
   // ---- wiring ------------------------------------------------------------------------
+  // main() runs where the parser reaches episode.js, before the bulky part of the page: it
+  // draws the first frame from the early data and wires the controls. SC.episodeLate() runs at
+  // the end of the page: whole streams, plots, self-check. P holds what the two share.
+  var P = null;
+
   function main() {
     var marks = {}, t0 = performance.now();
     function mark(name) { var now = performance.now(); marks[name] = (now - t0).toFixed(0); t0 = now; }
     summaryTable();
-    var charts = buildPlots(), viewer = null, rep = null;
-    mark('plots_ms');
+    var viewer = null, rep = null, times = null;
     var slider = document.getElementById('slider'), label = document.getElementById('tlabel');
-    var times = R ? null : S.t;
     if (R) {
       rep = new Replay(R);
       mark('decode_ms');
@@ -378,30 +405,33 @@
           '<div id="no-replay">No replay.json in this episode folder: the 3-D replay needs the ' +
           'per-tick file written by <code>simulate --out</code> (README "File formats"). Plots only.</div>';
     }
-    var n = times.length;
-    slider.max = Math.max(0, n - 1);
+    P = {marks: marks, rep: rep, viewer: viewer, charts: [], times: times,
+         n: times ? times.length : 0, slider: slider, moved: false};
     var lastCursor = 0;
     function tickAt(t) {
-      var lo = 0, hi = n - 1;
-      while (lo < hi) { var m = (lo + hi + 1) >> 1; if (times[m] <= t + 1e-9) lo = m; else hi = m - 1; }
+      var lo = 0, hi = P.n - 1;
+      while (lo < hi) { var m = (lo + hi + 1) >> 1; if (P.times[m] <= t + 1e-9) lo = m; else hi = m - 1; }
       return lo;
     }
     function show(i, fromPlay) {
-      if (!n) return;  // an episode without steps: nothing to show
+      var n = P.n;
+      if (!n) return;  // an episode without steps (or before the late data): nothing to show
       i = Math.max(0, Math.min(n - 1, i | 0));
       slider.value = i;
-      label.textContent = 't = ' + (n ? times[i].toFixed(2) : '0') + ' s  (tick ' + i + ')';
+      label.textContent = 't = ' + P.times[i].toFixed(2) + ' s  (tick ' + i + ')' +
+          (rep && rep.pending() ? '  loading the cloud and regions…' : '');
       if (viewer) viewer.setTick(i);
       var now = performance.now();
       if (!fromPlay || now - lastCursor > 150) {
         lastCursor = now;
-        charts.forEach(function (c) { c.options.plugins.sc.cursor = n ? times[i] : undefined; c.update('none'); });
+        P.charts.forEach(function (c) { c.options.plugins.sc.cursor = P.times[i]; c.update('none'); });
       }
     }
-    slider.addEventListener('input', function () { show(+slider.value); });
-    charts.forEach(function (c) {
-      c.options.onClick = function (e) { show(tickAt(c.scales.x.getValueForPixel(e.x))); };
-    });
+    P.show = show;
+    P.tickAt = tickAt;
+    P.setRange = function () { slider.max = Math.max(0, P.n - 1); };
+    P.setRange();
+    slider.addEventListener('input', function () { P.moved = true; show(+slider.value); });
     var playing = false, last = 0, simTime = 0, play = document.getElementById('play');
     function frame(now) {
       if (!playing) return;
@@ -409,15 +439,16 @@
       last = now;
       var i = tickAt(simTime);
       show(i, true);
-      if (i >= n - 1) { toggle(); return; }
+      if (i >= P.n - 1) { toggle(); return; }
       requestAnimationFrame(frame);
     }
     function toggle() {
-      playing = !playing && n > 1;
+      playing = !playing && P.n > 1;
       play.innerHTML = playing ? '&#10074;&#10074; pause' : '&#9654; play';
       if (playing) {
-        if (+slider.value >= n - 1) show(0);
-        simTime = times[+slider.value];
+        P.moved = true;
+        if (+slider.value >= P.n - 1) show(0);
+        simTime = P.times[+slider.value];
         last = performance.now();
         requestAnimationFrame(frame);
       }
@@ -431,33 +462,87 @@
       document.querySelectorAll('[data-camera]').forEach(function (b) { b.classList.toggle('on', viewer && b.dataset.camera === viewer.cameraMode); });
     }
     document.getElementById('closest').addEventListener('click', function () {
+      if (rep) { P.moved = true; show(rep.minTick); return; }
+      if (!S) return;  // plots only, before the late data
       var minI = 0;
       for (var i = 1; i < S.clearance.length; ++i) if (S.clearance[i] !== null && S.clearance[i] < S.clearance[minI]) minI = i;
-      show(rep ? rep.minTick : tickAt(S.t[minI]));
+      P.moved = true;
+      show(tickAt(S.t[minI]));
     });
     if (viewer) {
       viewer.controls.addEventListener('start', function () { viewer.cameraMode = 'free'; markCamera(); });
       viewer.setCamera(opts.camera || 'follow');
       markCamera();
     }
-    var start = opts.tick !== undefined ? +opts.tick : (opts.t !== undefined ? tickAt(+opts.t) : 0);
-    show(start);
+    P.start = function () { return opts.tick !== undefined ? +opts.tick : (opts.t !== undefined ? tickAt(+opts.t) : 0); };
+    show(P.start());
     mark('first_render_ms');
-    var fields = {page: 'episode', ticks: n, tick: +slider.value, replay: !!R,
-                  scripts_ms: scriptStart.toFixed(0), first_frame_ms: performance.now().toFixed(0)};
-    Object.keys(marks).forEach(function (k) { fields[k] = marks[k]; });
+    P.firstFrame = performance.now();
+    // The first animation frame after the render: the browser got to present the canvas.
+    requestAnimationFrame(function () { P.firstPaint = performance.now(); });
+  }
+
+  // Time of slider jumps to `count` ticks spread over the episode (URL option jumps=COUNT):
+  // "median/max ms", the page's own responsiveness figure (bench/report_first_frame.sh).
+  function timeJumps(count) {
+    var ms = [];
+    for (var k = 0; k < count && P.n; ++k) {
+      var t = performance.now();
+      P.show((997 * k + 13) % P.n);
+      ms.push(performance.now() - t);
+    }
+    ms.sort(function (a, b) { return a - b; });
+    return ms.length ? ms[ms.length >> 1].toFixed(1) + '/' + ms[ms.length - 1].toFixed(1) : 'n/a';
+  }
+
+  function late() {
+    var rep = P.rep, viewer = P.viewer, marks = P.marks, t0 = performance.now();
+    function since(t) { return (performance.now() - t).toFixed(0); }
+    marks.parse_rest_ms = (t0 - P.firstFrame).toFixed(0);  // the bulky part, parsed
+    S = JSON.parse(document.getElementById('sc-steps').textContent);
+    if (rep) rep.complete();
+    marks.streams_ms = since(t0);
+    var t1 = performance.now();
+    P.charts = buildPlots();
+    P.charts.forEach(function (c) {
+      c.options.onClick = function (e) { P.moved = true; P.show(P.tickAt(c.scales.x.getValueForPixel(e.x))); };
+    });
+    if (!rep) {
+      P.times = S.t;
+      P.n = S.t.length;
+      P.setRange();
+    }
+    marks.plots_ms = since(t1);
+    var fields = {page: 'episode', ticks: P.n, tick: 0, replay: !!R,
+                  scripts_ms: scriptStart.toFixed(0), first_frame_ms: P.firstFrame.toFixed(0),
+                  first_paint_ms: P.firstPaint ? P.firstPaint.toFixed(0) : 'later'};
+    var t2 = performance.now(), tick = P.moved ? +P.slider.value : P.start();
+    P.show(tick);  // now with the cloud, the regions and the plots' cursor
+    marks.complete_render_ms = since(t2);
+    fields.complete_ms = performance.now().toFixed(0);
+    if (opts.jumps) {
+      fields.jump_ms = timeJumps(+opts.jumps);
+      P.show(tick);
+    }
+    fields.tick = +P.slider.value;
+    Object.keys(P.marks).forEach(function (k) { fields[k] = P.marks[k]; });
     var problems = [];
     if (viewer) {
       fields.canvas_variance = viewer.pixelVariance().toFixed(1);
       var r = viewer.renderer.domElement.getBoundingClientRect();
       fields.viewer_rect = [r.left, r.top, r.width, r.height].map(Math.round).join(',');
-      fields.cloud_points = rep.cloud_count[+slider.value];
+      fields.cloud_points = rep.cloud_count[fields.tick];
       fields.region_sets = rep.region_ticks.length;
     }
-    charts.forEach(function (c, k) { if (!SC.canvasDrawn(c.canvas)) problems.push('plot ' + k + ' is blank'); });
-    fields.plots = charts.length;
+    P.charts.forEach(function (c, k) { if (!SC.canvasDrawn(c.canvas)) problems.push('plot ' + k + ' is blank'); });
+    fields.plots = P.charts.length;
     SC.finish(fields, problems);
   }
+
+  SC.episodeLate = function () {
+    if (!P) return;  // main() failed: the status already says why
+    try { late(); } catch (e) { SC.fail(e); }
+  };
 
   function buildToggles(viewer) {
     var layers = document.getElementById('layers'), links = document.getElementById('links');

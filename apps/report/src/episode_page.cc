@@ -9,6 +9,7 @@
 
 #include "csv.h"
 #include "page.h"
+#include "replay_page.h"
 #include "spatialchain/report/intervals.h"
 #include "spatialchain/report/replay.h"
 #include "spatialchain/report/report.h"
@@ -87,12 +88,12 @@ std::string WriteEpisodeReport(const std::string& dir, const std::string& out,
   if (!summary.is_object()) throw std::invalid_argument(summary_path + ": expected a JSON object");
   const CsvTable steps = ReadCsv(steps_path);
 
-  json data = {{"kind", "episode"}, {"summary", summary}, {"steps", StepsJson(steps, steps_path)}};
+  json data = {{"kind", "episode"}, {"summary", summary}, {"replay", nullptr}};
   double period_s = MedianStep(steps);
-  std::string replay_text = "null";
+  PageParts parts;
   const std::string replay_path = dir + "/replay.json";
   if (fs::exists(replay_path)) {
-    replay_text = ReadFile(replay_path);
+    const std::string replay_text = ReadFile(replay_path);
     ReplayData replay;
     try {
       replay = DecodeReplay(replay_text);
@@ -101,21 +102,29 @@ std::string WriteEpisodeReport(const std::string& dir, const std::string& out,
     }
     period_s = replay.dt;
     data["margin_m"] = replay.margin;
+    // Validated above, so the split cannot meet a malformed stream.
+    PageReplay split = SplitReplayForPage(json::parse(replay_text));
+    data["replay"] = std::move(split.early);
+    for (LateStream& s : split.late) {
+      for (std::size_t k = 0; k < s.chunks.size(); ++k) {
+        parts.late_data.push_back(
+            {"sc-late-" + s.name + "-" + std::to_string(k), "text/plain", std::move(s.chunks[k])});
+      }
+    }
   }
   data["period_ms"] = Finite(1e3 * period_s);
   const std::string scenario = summary.value("scenario", std::string("episode"));
   const std::string backend = summary.value("backend", std::string(""));
   data["title"] = scenario + (backend.empty() ? "" : " with " + backend);
-  // The replay is inlined verbatim (validated above): no second 20 MB serialisation.
-  std::string data_text = data.dump();
-  data_text.pop_back();
-  data_text += ",\"replay\":" + replay_text + "}";
 
-  PageParts parts;
+  // Early: what the first frame needs; late (after the first frame): the plots' data and the
+  // bulky replay streams (replay_page.h).
   parts.template_asset = "episode.html";
   parts.title = "spatialchain: " + data["title"].get<std::string>();
-  parts.data_json = std::move(data_text);
+  parts.data_json = data.dump();
   parts.scripts = {"common.js", "episode.js"};
+  parts.late_data.push_back({"sc-steps", "application/json", StepsJson(steps, steps_path).dump()});
+  parts.late_scripts = {"episode_late.js"};
   const std::string path = out.empty() ? dir + "/report.html" : out;
   WriteFile(path, BuildPage(parts, options));
   return path;

@@ -14,20 +14,23 @@ namespace {
 struct Library {
   const char* package;
   const char* path;  // under ReportOptions::javascript_dir
+  bool plots;        // Chart.js (else three.js)
 };
 
 // three r111 (Debian 12): the classic examples/js builds attach to the global THREE.
 const Library kLibraries[] = {
-    {"libjs-three", "three/build/three.min.js"},
-    {"libjs-three", "three/examples/js/controls/OrbitControls.js"},
-    {"libjs-three", "three/examples/js/math/ConvexHull.js"},
-    {"libjs-three", "three/examples/js/geometries/ConvexGeometry.js"},
-    {"libjs-chart.js", "chart.js/chart.min.js"},
+    {"libjs-three", "three/build/three.min.js", false},
+    {"libjs-three", "three/examples/js/controls/OrbitControls.js", false},
+    {"libjs-three", "three/examples/js/math/ConvexHull.js", false},
+    {"libjs-three", "three/examples/js/geometries/ConvexGeometry.js", false},
+    {"libjs-chart.js", "chart.js/chart.min.js", true},
 };
 
-std::string LibraryScripts(const ReportOptions& o) {
+// The <script> elements of the three.js libraries (plots false) or of Chart.js (plots true).
+std::string LibraryScripts(const ReportOptions& o, bool plots) {
   std::string out;
   for (const Library& lib : kLibraries) {
+    if (lib.plots != plots) continue;
     const std::string path = o.javascript_dir + "/" + lib.path;
     std::ifstream in(path, std::ios::binary);
     if (!in) {
@@ -55,18 +58,36 @@ const std::string& Asset(const std::string& name) {
   return it->second;
 }
 
+namespace {
+
+std::string ScriptAssets(const std::vector<std::string>& names) {
+  std::string out;
+  for (const auto& s : names) out += "<script>\n" + ScriptSafe(Asset(s)) + "\n</script>\n";
+  return out;
+}
+
+std::string DataScript(const DataBlock& b) {
+  return "<script type=\"" + b.type + "\" id=\"" + b.id + "\">" + ScriptSafe(b.text) +
+         "</script>\n";
+}
+
+}  // namespace
+
 std::string BuildPage(const PageParts& parts, const ReportOptions& options) {
-  std::string scripts;
-  for (const auto& s : parts.scripts)
-    scripts += "<script>\n" + ScriptSafe(Asset(s)) + "\n</script>\n";
+  std::string late_data;
+  for (const DataBlock& b : parts.late_data) late_data += DataScript(b);
+  const std::string three = LibraryScripts(options, false), chart = LibraryScripts(options, true);
   const std::map<std::string, std::string> values = {
       {"TITLE", HtmlEscape(parts.title)},
       {"STYLE", Asset("report.css")},
       {"GUARD", "<script>\n" + ScriptSafe(Asset("guard.js")) + "\n</script>"},
-      {"LIBS", LibraryScripts(options)},
-      {"DATA", "<script type=\"application/json\" id=\"sc-data\">" + ScriptSafe(parts.data_json) +
-                   "</script>"},
-      {"SCRIPTS", scripts}};
+      {"LIBS", three + chart},
+      {"LIBS_3D", three},
+      {"LIBS_PLOTS", chart},
+      {"DATA", DataScript({"sc-data", "application/json", parts.data_json})},
+      {"SCRIPTS", ScriptAssets(parts.scripts)},
+      {"LATE_DATA", late_data},
+      {"LATE_SCRIPTS", ScriptAssets(parts.late_scripts)}};
   // One pass over the template: inserted text is never searched for placeholders.
   const std::string& t = Asset(parts.template_asset);
   std::string out;
