@@ -432,6 +432,23 @@
     P.setRange = function () { slider.max = Math.max(0, P.n - 1); };
     P.setRange();
     slider.addEventListener('input', function () { P.moved = true; show(+slider.value); });
+    wireControls(viewer, rep);
+    if (viewer) {
+      viewer.controls.addEventListener('start', function () { viewer.cameraMode = 'free'; P.markCamera(); });
+      viewer.setCamera(opts.camera || 'follow');
+      P.markCamera();
+    }
+    P.start = function () { return opts.tick !== undefined ? +opts.tick : (opts.t !== undefined ? tickAt(+opts.t) : 0); };
+    show(P.start());
+    mark('first_render_ms');
+    P.firstFrame = performance.now();
+    // The first animation frame after the render: the browser got to present the canvas.
+    requestAnimationFrame(function () { P.firstPaint = performance.now(); });
+  }
+
+  // Play / pause, camera presets and the closest-approach jump (P.show and P.tickAt from main).
+  function wireControls(viewer, rep) {
+    var slider = P.slider, show = P.show, tickAt = P.tickAt;
     var playing = false, last = 0, simTime = 0, play = document.getElementById('play');
     function frame(now) {
       if (!playing) return;
@@ -469,17 +486,7 @@
       P.moved = true;
       show(tickAt(S.t[minI]));
     });
-    if (viewer) {
-      viewer.controls.addEventListener('start', function () { viewer.cameraMode = 'free'; markCamera(); });
-      viewer.setCamera(opts.camera || 'follow');
-      markCamera();
-    }
-    P.start = function () { return opts.tick !== undefined ? +opts.tick : (opts.t !== undefined ? tickAt(+opts.t) : 0); };
-    show(P.start());
-    mark('first_render_ms');
-    P.firstFrame = performance.now();
-    // The first animation frame after the render: the browser got to present the canvas.
-    requestAnimationFrame(function () { P.firstPaint = performance.now(); });
+    P.markCamera = markCamera;
   }
 
   // Time of slider jumps to `count` ticks spread over the episode (URL option jumps=COUNT):
