@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 
 #include "command.h"
+#include "spatialchain/report/report.h"
 #include "spatialchain/sim/ablation.h"
 #include "spatialchain/sim/ablation_grid.h"
 
@@ -104,29 +105,36 @@ struct MergeArgs {
   bool json = false;
 };
 
+void RunMerge(const MergeArgs& a) {
+  AblationMergeSummary s;
+  try {
+    // table.json always: the report page (and a later `spatialchain report OUT`) reads it.
+    s = MergeAblation(a.dirs, a.out, true);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+  std::cout << (a.json ? s.table_json : s.table_md);
+  std::cerr << fmt::format("merged {} of {} runs ({} duplicates, {} differing) into {}\n",
+                           s.present, s.runs, s.duplicates, s.conflicting_duplicates, a.out);
+  // Like experiment: the tables are the result; a page that cannot be written is a warning.
+  try {
+    std::cerr << "open " << report::WriteAblationReport(a.out) << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "warning: no report page: " << e.what() << "\n";
+  }
+}
+
 void SetupMerge(CLI::App& top) {
   auto args = std::make_shared<MergeArgs>();
   CLI::App* cmd = top.add_subcommand(
-      "merge", "Merge ablation run folders into table.md (and table.json) with paired tests");
+      "merge",
+      "Merge ablation run folders into table.md, table.json and report.html with paired tests");
   cmd->add_option("dirs", args->dirs, "run folders of one grid (ablate --out)")->required();
-  cmd->add_option("--out", args->out, "folder for episodes.jsonl, table.md, table.json")
+  cmd->add_option("--out", args->out,
+                  "folder for episodes.jsonl, table.md, table.json and report.html")
       ->required();
-  cmd->add_flag("--json", args->json, "also write table.json (and print it)");
-  cmd->callback([args] {
-    AblationMergeSummary s;
-    try {
-      s = MergeAblation(args->dirs, args->out, args->json);
-    } catch (const std::invalid_argument& e) {
-      throw UsageError(e.what());
-    }
-    if (args->json) {
-      std::cout << s.table_json;
-    } else {
-      std::cout << s.table_md;
-    }
-    std::cerr << fmt::format("merged {} of {} runs ({} duplicates, {} differing) into {}\n",
-                             s.present, s.runs, s.duplicates, s.conflicting_duplicates, args->out);
-  });
+  cmd->add_flag("--json", args->json, "print table.json instead of table.md");
+  cmd->callback([args] { RunMerge(*args); });
 }
 
 }  // namespace

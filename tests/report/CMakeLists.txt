@@ -6,7 +6,7 @@ target_include_directories(sc_report_fixture PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(sc_report_fixture PUBLIC sc_report PRIVATE nlohmann_json::nlohmann_json
                       fmt::fmt spatialchain_warnings)
 
-sc_add_test(test_report SOURCES test_replay.cc test_report_pages.cc
+sc_add_test(test_report SOURCES test_replay.cc test_report_pages.cc test_ablation_page.cc
             LIBS sc_report_fixture nlohmann_json::nlohmann_json)
 # The internal helpers (base64, CSV, embedded assets) are tested too.
 if(TARGET test_report)

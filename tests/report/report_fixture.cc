@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialchain/report/experiment_rows.h"
+#include "spatialchain/sim/statistics.h"
 
 namespace spatialchain::report::testing {
 namespace {
@@ -226,6 +227,128 @@ void WriteExperimentFolder(const std::string& dir, unsigned seed) {
   std::ofstream(dir + "/table.md")
       << "| Algorithm | Density | Success Rate |\n|---|---|---|\n| ours (alddp) | 0.4 | 0.89 |\n"
          "\nPaper (Table I): ours 0.9 / 26.24 m.\n";
+}
+
+}  // namespace spatialchain::report::testing
+
+namespace spatialchain::report::testing {
+namespace {
+
+nlohmann::json CiJson(const MeanCi& m) {
+  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  return {{"mean", num(m.mean)}, {"ci", {num(m.ci.lo), num(m.ci.hi)}}, {"n", m.n}};
+}
+
+struct SyntheticEpisode {
+  bool refused = false, success = false, contact = false;
+  double path = 0.0, p50 = 0.0, failures = 0.0, stuck = 0.0;
+};
+
+std::vector<SyntheticEpisode> SyntheticEpisodes(std::size_t cell, int n, std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<SyntheticEpisode> out(n);
+  for (auto& e : out) {
+    e.refused = cell == 2;
+    e.success = u(*rng) < (cell == 0 ? 0.9 : 0.55);
+    e.contact = !e.success && u(*rng) < 0.3;
+    e.path = 20.0 + 5.0 * u(*rng);
+    e.p50 = 0.3 + 0.4 * u(*rng);
+    e.failures = std::floor(20.0 * u(*rng) * static_cast<double>(cell));
+    e.stuck = e.success ? 0.0 : 30.0 * u(*rng);
+  }
+  return out;
+}
+
+// One row of table.json as merge writes it (cell 0 is the baseline).
+nlohmann::json AblationCell(const std::string& name, const std::vector<SyntheticEpisode>& eps,
+                            const std::vector<SyntheticEpisode>& base, bool baseline) {
+  int ran = 0, successes = 0, contacts = 0, errors = 0, b = 0, c = 0;
+  std::vector<double> lengths, failures, stuck, path, base_path, p50, base_p50;
+  for (std::size_t i = 0; i < eps.size(); ++i) {
+    const SyntheticEpisode& e = eps[i];
+    if (e.refused) {
+      ++errors;
+      continue;
+    }
+    ++ran;
+    successes += e.success;
+    contacts += e.contact;
+    if (e.success) lengths.push_back(e.path);
+    failures.push_back(e.failures);
+    stuck.push_back(e.stuck);
+    b += base[i].success && !e.success;
+    c += !base[i].success && e.success;
+    const bool both = base[i].success && e.success;
+    path.push_back(both ? e.path : NAN);
+    base_path.push_back(both ? base[i].path : NAN);
+    p50.push_back(e.p50);
+    base_p50.push_back(base[i].p50);
+  }
+  const Interval w = WilsonInterval(successes, ran);
+  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json j = {{"cell", name},
+                      {"episodes", eps.size()},
+                      {"expected", eps.size()},
+                      {"errors", errors},
+                      {"successes", successes},
+                      {"success_rate", ran ? num(static_cast<double>(successes) / ran) : nullptr},
+                      {"success_ci", {w.lo, w.hi}},
+                      {"contacts", contacts},
+                      {"path_length_m", CiJson(MeanWithInterval(lengths))},
+                      {"solve_failures_mean", num(MeanWithInterval(failures).mean)},
+                      {"stuck_time_mean_s", num(MeanWithInterval(stuck).mean)}};
+  if (ran) {  // the step quantiles come from the episodes that ran
+    std::vector<double> steps;
+    for (const auto& e : eps) steps.push_back(e.p50);
+    j["step_p50_ms"] = Quantile(steps, 0.5);
+    j["step_p99_ms"] = Quantile(steps, 0.99) * 20.0;
+  }
+  if (!baseline) {
+    j["vs_baseline"] = {{"pairs", ran},
+                        {"b", b},
+                        {"c", c},
+                        {"mcnemar_p", McNemarExactP(b, c)},
+                        {"path_length_diff_m", CiJson(PairedDifference(base_path, path))},
+                        {"step_p50_diff_ms", CiJson(PairedDifference(base_p50, p50))}};
+  }
+  return j;
+}
+
+}  // namespace
+
+std::vector<std::string> AblationCellNames() {
+  return {"shipped", "collision_form=alpha", "refused & <all>",
+          "x</script><script>alert(\"pwn\")</script><b>&amp;"};
+}
+
+void WriteAblationFolder(const std::string& dir, unsigned seed) {
+  std::mt19937 rng(seed);
+  const std::vector<std::string> names = AblationCellNames();
+  nlohmann::json groups = nlohmann::json::array();
+  for (const std::string group : {"forest 0.4", "forest 0.7", "multifaceted"}) {
+    std::vector<std::vector<SyntheticEpisode>> cells;
+    for (std::size_t c = 0; c < names.size(); ++c) cells.push_back(SyntheticEpisodes(c, 12, &rng));
+    nlohmann::json g = {{"group", group}, {"cells", nlohmann::json::array()}};
+    for (std::size_t c = 0; c < names.size(); ++c)
+      g["cells"].push_back(AblationCell(names[c], cells[c], cells[0], c == 0));
+    groups.push_back(g);
+  }
+  const int runs = static_cast<int>(3 * 12 * names.size());
+  const nlohmann::json table = {{"format", "spatialchain-ablation-table"},
+                                {"version", 1},
+                                {"grid", "tiny</title><i>grid"},
+                                {"hash", "0123456789abcdef"},
+                                {"timing", true},
+                                {"runs", runs},
+                                {"present", runs},
+                                {"duplicates", 0},
+                                {"conflicting_duplicates", 0},
+                                {"groups", groups}};
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/table.json") << table.dump(1) << "\n";
+  std::ofstream(dir + "/grid.json")
+      << nlohmann::json({{"format", "spatialchain-ablation"}, {"hash", "0123456789abcdef"}}).dump()
+      << "\n";
 }
 
 }  // namespace spatialchain::report::testing

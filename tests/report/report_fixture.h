@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "spatialchain/report/replay.h"
 
@@ -22,5 +23,12 @@ ReplayData MakeReplay(const FixtureOptions& options);
 void WriteEpisodeFolder(const std::string& dir, const FixtureOptions& options);
 // Writes DIR/episodes.csv, table.md, rows.json and episode folders for some of the episodes.
 void WriteExperimentFolder(const std::string& dir, unsigned seed = 11);
+
+// The cell names of the synthetic ablation: the baseline first, one name that tries to break
+// out of the page's <script> and markup, and a cell whose episodes were all refused.
+std::vector<std::string> AblationCellNames();
+// Writes DIR/table.json in the format of `spatialchain merge` (three groups, the cells above,
+// seeded outcomes through the merge's statistics: Wilson, McNemar, paired t) and DIR/grid.json.
+void WriteAblationFolder(const std::string& dir, unsigned seed = 5);
 
 }  // namespace spatialchain::report::testing

@@ -7,6 +7,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ablation_page.h"
 #include "csv.h"
 #include "page.h"
 #include "spatialchain/report/intervals.h"
@@ -133,15 +134,21 @@ FolderKind DetectFolder(const std::string& dir) {
   if (!fs::is_directory(dir)) throw std::invalid_argument(dir + ": not a folder");
   if (fs::exists(dir + "/summary.json")) return FolderKind::kEpisode;
   if (fs::exists(dir + "/episodes.csv")) return FolderKind::kExperiment;
-  throw std::invalid_argument(dir +
-                              ": neither an episode folder (summary.json, steps.csv) nor an "
-                              "experiment folder (episodes.csv)");
+  if (IsAblationFolder(dir)) return FolderKind::kAblation;
+  throw std::invalid_argument(NotAReportFolder(dir));
 }
 
 std::string WriteReport(const std::string& dir, const std::string& out,
                         const ReportOptions& options) {
-  return DetectFolder(dir) == FolderKind::kEpisode ? WriteEpisodeReport(dir, out, options)
-                                                   : WriteExperimentReport(dir, out, options);
+  switch (DetectFolder(dir)) {
+    case FolderKind::kEpisode:
+      return WriteEpisodeReport(dir, out, options);
+    case FolderKind::kExperiment:
+      return WriteExperimentReport(dir, out, options);
+    case FolderKind::kAblation:
+      break;
+  }
+  return WriteAblationReport(dir, out, options);
 }
 
 }  // namespace spatialchain::report
