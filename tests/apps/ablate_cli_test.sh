@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # CLI test of `spatialchain ablate` / `merge` and scripts/cluster/ablate-slurm.sh:
 #  - three shards written into ONE folder (the GNU parallel recipe) merge to the same table and
-#    lines as the unsharded run with two workers;
+#    lines as the unsharded run with two workers; merge writes the report page (report.html);
 #  - the Slurm script, with a stand-in sbatch that runs the array tasks and the merge locally,
 #    gives the same table;
 #  - a grid whose cell sets a wrong value is refused with exit code 2, naming the cell and key.
@@ -16,6 +16,13 @@ for k in 1 2 3; do "$bin" ablate --grid "$grid" --shard $k/3 --out "$work/one" -
 cmp "$work/m_all/table.md" "$work/m_one/table.md"
 cmp "$work/m_all/episodes.jsonl" "$work/m_one/episodes.jsonl"
 grep -q '"present": 9' "$work/m_one/table.json"
+# merge writes the ablation page too; `report` rewrites it from table.json.
+for f in "$work/m_all/report.html" "$work/m_one/report.html"; do
+  grep -q '"kind":"ablation"' "$f" || { echo "$f: no ablation page"; exit 1; }
+  grep -q '"cell":"controller.collision_form=faces"' "$f" || { echo "$f: a cell is missing"; exit 1; }
+done
+"$bin" report "$work/m_all" --out "$work/again.html" > /dev/null
+grep -q 'ablation tiny (grid ' "$work/again.html" || { echo "report: no ablation page"; exit 1; }
 
 cat > "$work/sbatch" <<'FAKE'
 #!/usr/bin/env bash

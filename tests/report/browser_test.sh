@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Browser test of the report pages (ctest label "browser"): headless Chromium loads a synthetic
-# episode page and experiment page from disk and checks that
+# episode page, experiment page and ablation page from disk and checks that
 #   - each page's self-check passes and nothing was logged as an error (console, exceptions),
 #   - the 3-D canvas is not blank (luminance variance of a screenshot of it),
 #   - moving the slider (URL #t=...) moves the robot's drawn pose (robot-only screenshots differ).
@@ -20,9 +20,12 @@ if [ -n "$cli" ]; then
   "$fixture" experiment "$work/experiment"
   "$cli" report "$work/episode"
   "$cli" report "$work/experiment"
+  "$fixture" ablation "$work/ablation"
+  "$cli" report "$work/ablation"
 else
   "$fixture" episode "$work/episode" 200 --report
   "$fixture" experiment "$work/experiment" --report
+  "$fixture" ablation "$work/ablation" --report
 fi
 
 chrome() {  # chrome LOG ARGS... : one headless run with its own profile
@@ -68,6 +71,10 @@ rect=$(sed -n 's/.*viewer_rect=\([0-9,]*\).*/\1/p' <<<"$s")
 ex=$(cat "$work/experiment.status")
 links=$(sed -n 's/.* links=\([0-9]*\).*/\1/p' <<<"$ex")
 [ "${links:-0}" -gt 0 ] || fail "experiment: no links to episode replays"
+# The ablation page (hostile cell names included): a drawn chart per group, every cell listed.
+check_page "file://$work/ablation/report.html" ablation
+ab=$(cat "$work/ablation.status")
+[[ $ab == *" groups=3 cells=12 charts=3 "* ]] || fail "ablation: expected 3 groups, 12 cells, 3 charts"
 # Not blank: the full scene at t = 2 s.
 chrome "$work/shot_full.log" --screenshot="$work/full.png" "$ep#t=2"
 var=$($stats variance "$work/full.png" "$rect")

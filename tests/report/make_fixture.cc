@@ -1,6 +1,6 @@
-// report_fixture episode DIR [TICKS] | experiment DIR [--report]: writes the synthetic folders
-// of report_fixture.h (and, with --report, their pages) for the browser test and the
-// first-frame benchmark.
+// report_fixture episode DIR [TICKS] | experiment DIR | ablation DIR [--report]: writes the
+// synthetic folders of report_fixture.h (and, with --report, their pages) for the browser test
+// and the first-frame benchmark.
 #include <chrono>
 #include <cstdlib>
 #include <iostream>
@@ -12,7 +12,7 @@
 int main(int argc, char** argv) {
   using namespace spatialchain::report;
   if (argc < 3) {
-    std::cerr << "usage: report_fixture episode|experiment DIR [TICKS] [--report]\n";
+    std::cerr << "usage: report_fixture episode|experiment|ablation DIR [TICKS] [--report]\n";
     return 2;
   }
   const std::string kind = argv[1], dir = argv[2];
@@ -31,6 +31,8 @@ int main(int argc, char** argv) {
       testing::WriteEpisodeFolder(dir, options);
     } else if (kind == "experiment") {
       testing::WriteExperimentFolder(dir);
+    } else if (kind == "ablation") {
+      testing::WriteAblationFolder(dir);
     } else {
       std::cerr << "report_fixture: unknown kind '" << kind << "'\n";
       return 2;

@@ -24,11 +24,12 @@
 
   function row(c) {
     var v = c.vs_baseline, timing = D.timing;
+    // No pairs (every episode refused on one side): no test to show.
     var test = c.baseline || !v ? {text: 'baseline', cls: 'muted'} :
-        {text: count(v.b) + ' / ' + count(v.c) + ', p = ' + num(v.mcnemar_p, 4),
-         cls: ok(v.mcnemar_p) && v.mcnemar_p < 0.05 ? 'bad' : ''};
+        (v.pairs === 0 ? DASH : {text: count(v.b) + ' / ' + count(v.c) + ', p = ' + num(v.mcnemar_p, 4),
+                                 cls: ok(v.mcnemar_p) && v.mcnemar_p < 0.05 ? 'bad' : ''});
     return [c.cell, count(c.episodes) + '/' + count(c.expected),
-            {text: num(c.success_rate, 2) + interval(c.success_ci, 2),
+            {text: ok(c.success_rate) ? num(c.success_rate, 2) + interval(c.success_ci, 2) : DASH,
              cls: ok(c.success_rate) && c.success_rate < 1 ? 'bad' : ''},
             {text: count(c.contacts), cls: c.contacts > 0 ? 'bad' : ''},
             {text: count(c.errors), cls: c.errors > 0 ? 'bad' : ''},
@@ -36,6 +37,15 @@
             timing ? num(c.step_p50_ms, 2) + ' / ' + num(c.step_p99_ms, 2) : DASH,
             v ? (timing ? diff(v.step_p50_diff_ms, 3) : DASH) : '',
             num(c.solve_failures_mean, 1), num(c.stuck_time_mean_s, 2)];
+  }
+
+  // The names must come out as text (user grids): the first column holds exactly them.
+  function checkNames(t, g, problems) {
+    var rows = t.querySelectorAll('tr');
+    g.cells.forEach(function (c, i) {
+      var td = rows[i + 1] && rows[i + 1].firstChild;
+      if (!td || !td.firstChild || td.firstChild.nodeValue !== c.cell) problems.push('cell ' + i + ' of ' + g.group + ' not shown as text');
+    });
   }
 
   function table(g) {
@@ -63,7 +73,7 @@
                 plugins: {legend: {display: false},
                           title: {display: true, align: 'start',
                                   text: g.group + ': success rate per cell (95 % Wilson; grey: baseline)'},
-                          sc: {errorBars: g.cells.map(function (c) { return c.success_ci; })}}}});
+                          sc: {errorBars: g.cells.map(function (c) { return ok(c.success_rate) ? c.success_ci : null; })}}}});
   }
 
   function header() {
@@ -81,12 +91,14 @@
 
   function main() {
     header();
-    var box = document.getElementById('groups'), charts = [], cells = 0;
+    var box = document.getElementById('groups'), charts = [], cells = 0, problems = [];
     D.groups.forEach(function (g, i) {
       var sec = SC.el('section', {class: 'group'}), wrap = SC.el('div', {class: 'wrap'});
       var plot = SC.el('div', {class: 'plot'}), canvas = SC.el('canvas', {id: 'chart-' + i});
+      var t = table(g);
+      checkNames(t, g, problems);
       sec.appendChild(SC.el('h2', {}, g.group));
-      wrap.appendChild(table(g));
+      wrap.appendChild(t);
       sec.appendChild(wrap);
       plot.appendChild(canvas);
       sec.appendChild(plot);
@@ -94,7 +106,6 @@
       charts.push(chart(canvas, g));
       cells += g.cells.length;
     });
-    var problems = [];
     charts.forEach(function (c, k) { if (!SC.canvasDrawn(c.canvas)) problems.push('chart ' + k + ' is blank'); });
     SC.finish({page: 'ablation', groups: D.groups.length, cells: cells, charts: charts.length,
                first_frame_ms: performance.now().toFixed(0)}, problems);
