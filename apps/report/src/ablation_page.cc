@@ -84,9 +84,8 @@ json GroupsJson(const json& table, const std::string& path) {
       cells.push_back(CellJson(in.at("cells")[c], where + " cell " + std::to_string(c)));
     }
     const json name = in.value("group", json());
-    groups.push_back(
-        {{"group", name.is_string() ? name : json("group " + std::to_string(g + 1))},
-         {"cells", cells}});
+    groups.push_back({{"group", name.is_string() ? name : json("group " + std::to_string(g + 1))},
+                      {"cells", cells}});
   }
   return groups;
 }
@@ -118,8 +117,7 @@ bool IsAblationFolder(const std::string& dir) {
 
 std::string NotAReportFolder(const std::string& dir) {
   if (fs::exists(dir + "/grid.json")) {
-    return dir +
-           ": an ablation folder without table.json: run `spatialchain merge " + dir +
+    return dir + ": an ablation folder without table.json: run `spatialchain merge " + dir +
            " --out OUT` (it writes OUT/table.json and OUT/report.html)";
   }
   return dir +
