@@ -1,4 +1,4 @@
-// spatialchain report: a self-contained HTML page for an episode or an experiment folder.
+// spatialchain report: a self-contained HTML page for an episode, experiment or ablation folder.
 #include <iostream>
 #include <stdexcept>
 
@@ -31,11 +31,11 @@ void Run(const ReportArgs& a) {
 
 void Setup(CLI::App& top) {
   auto args = std::make_shared<ReportArgs>();
-  CLI::App* cmd =
-      top.add_subcommand("report",
-                         "Write an offline HTML page for an episode folder (simulate --out) or an "
-                         "experiment folder (experiment --out)");
-  cmd->add_option("PATH", args->path, "episode or experiment folder")->required();
+  CLI::App* cmd = top.add_subcommand(
+      "report",
+      "Write an offline HTML page for an episode folder (simulate --out), an "
+      "experiment folder (experiment --out) or an ablation folder (merge --out)");
+  cmd->add_option("PATH", args->path, "episode, experiment or ablation folder")->required();
   cmd->add_option("--out", args->out, "HTML file to write (default PATH/report.html)");
   cmd->add_option("--js-dir", args->options.javascript_dir,
                   "where libjs-three and libjs-chart.js are installed")
