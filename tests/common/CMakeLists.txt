@@ -15,6 +15,9 @@ endif()
 function(sc_link_examples_into_bench)
   if(TARGET sc_bench)
     target_link_libraries(sc_bench PRIVATE sc_test_examples)
+    if(TARGET sc_test_generic_arm)
+      target_link_libraries(sc_bench PRIVATE sc_test_generic_arm)
+    endif()
   endif()
 endfunction()
 cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL sc_link_examples_into_bench)
@@ -27,3 +30,12 @@ add_library(sc_test_mpc_examples mpc_examples.cc)
 target_link_libraries(sc_test_mpc_examples PUBLIC sc_test_examples sc_formulation
                       PRIVATE spatialchain_warnings)
 target_compile_definitions(sc_test_mpc_examples PRIVATE SC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Generic N-joint arms on the default base (chain-length benchmark `chain/…` of sc_bench).
+if(TARGET sc_compare)
+  add_library(sc_test_generic_arm generic_arm.cc)
+  target_link_libraries(sc_test_generic_arm PUBLIC sc_test_examples sc_formulation
+                        PRIVATE sc_compare spatialchain_warnings)
+  sc_add_test(test_generic_arm SOURCES test_generic_arm.cc
+              LIBS sc_test_generic_arm sc_solvers sc_formulation)
+endif()
