@@ -10,8 +10,8 @@
 // Skipped with the reason (SkipWithError), never dropped: a backend that declines the problem,
 // and one whose untimed first solve takes longer than kMaxFirstSolveS (a run of the family must
 // stay within minutes on one core). Each run lasts at least kMinTimeS (Google Benchmark's
-// default is 0.5 s) and at least one solve. Counters: stages, iterations and solved (1/0) of the
-// last solve, backend_us = the backend's own DoSolve time.
+// default is 0.5 s) and at least one solve. Counters: stages, iterations, solved (1/0) and cost of
+// the last solve (the backends should agree on it), backend_us = the backend's own DoSolve time.
 #include <benchmark/benchmark.h>
 
 #include <chrono>
@@ -56,11 +56,15 @@ void BM_ChainLength(benchmark::State& state, const std::string& id, int joints) 
   }
   for (auto _ : state) {
     r = solver->Solve(*ex.problem, ex.initial_guess, options);
-    benchmark::DoNotOptimize(r.cost);
+    // A const copy: Debian 12's libbenchmark 1.7.1 with GCC 12 (-O2) overwrites a non-const
+    // double passed to DoNotOptimize (its "+m,r" constraint); r.cost is reported below.
+    const double cost = r.cost;
+    benchmark::DoNotOptimize(cost);
   }
   state.counters["stages"] = ex.problem->num_stages();
   state.counters["iterations"] = r.iterations;
   state.counters["solved"] = r.solved() ? 1.0 : 0.0;
+  state.counters["cost"] = r.cost;
   state.counters["backend_us"] = r.solve_time_s * 1e6;
 }
 
