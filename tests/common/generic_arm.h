@@ -5,10 +5,10 @@
 // ∝ (2N − i) so that the links shrink to half the first one's length towards the tool and add
 // up to `reach`; each link a capsule along its joint frame's z axis. At q = 0 the arm is a
 // planar arc from straight up to pointing forward (`bend`), so that the start posture of the
-// problem sets is bent for every N. The base is gen3_mobile's
-// (box 0.762 × 0.612 × 0.26 m, velocity limits 0.5, 0.5, 1.0, arm mount at (0.2625, 0, 0.2745)).
-// The robot is written as a URDF and sidecar string and read by ParseRobotModel: the same
-// loader, defaults and region boxes as a robot from a file. Deterministic.
+// problem sets is bent for every N. The base is gen3_mobile's (box 0.762 × 0.612 × 0.26 m,
+// velocity limits 0.5, 0.5, 1.0, arm mount at (0.2625, 0, 0.2745)). The robot is written as a
+// URDF and a sidecar string and read by ParseRobotModel: the same loader, defaults and region
+// boxes as a robot from a file. Deterministic.
 #pragma once
 
 #include <string>
