@@ -93,7 +93,9 @@ void BM_AlphaClosedForm(benchmark::State& state) {
   const Eigen::VectorXd x = BenchPose();
   for (auto _ : state) {
     AlphaResult r = model.Evaluate(region, x);
-    benchmark::DoNotOptimize(r.alpha);
+    const double alpha_copy =
+        r.alpha;  // a const copy: libbenchmark 1.7.1 + GCC 12 can clobber a non-const double
+    benchmark::DoNotOptimize(alpha_copy);
     benchmark::DoNotOptimize(r.gradient.data());
   }
   state.SetLabel(c.name);
@@ -110,7 +112,9 @@ void BM_AlphaSos(benchmark::State& state, const std::string& backend) {
   for (auto _ : state) {
     AlphaResult r = model.Evaluate(region, x);
     if (r.status == AlphaStatus::kSdpFailed) state.SkipWithError(r.message.c_str());
-    benchmark::DoNotOptimize(r.alpha);
+    const double alpha_copy =
+        r.alpha;  // a const copy: libbenchmark 1.7.1 + GCC 12 can clobber a non-const double
+    benchmark::DoNotOptimize(alpha_copy);
   }
   state.SetLabel(c.name + " degree " + std::to_string(model.program(0)->degree()) + ", " +
                  std::to_string(region.num_faces()) + " SDPs");

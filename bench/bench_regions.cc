@@ -202,7 +202,9 @@ void BM_RegionOneLink(benchmark::State& state) {
   for (auto _ : state) {
     const Spot& spot = scene.spots[i++ % scene.spots.size()];
     Region r = builder.Build(*spot.tree, spot.seeds[link]);
-    benchmark::DoNotOptimize(r.volume);
+    const double volume_copy =
+        r.volume;  // a const copy: libbenchmark 1.7.1 + GCC 12 can clobber a non-const double
+    benchmark::DoNotOptimize(volume_copy);
   }
   state.SetLabel(link == 0 ? "base" : "arm link " + std::to_string(link));
 }
@@ -245,7 +247,9 @@ void BM_RegionDenseCloud(benchmark::State& state) {
   Region r = builder.Build(*dense.tree, dense.seed);
   for (auto _ : state) {
     r = builder.Build(*dense.tree, dense.seed);
-    benchmark::DoNotOptimize(r.volume);
+    const double volume_copy =
+        r.volume;  // a const copy: libbenchmark 1.7.1 + GCC 12 can clobber a non-const double
+    benchmark::DoNotOptimize(volume_copy);
   }
   state.counters["cloud_pts"] = static_cast<double>(dense.cloud.cols());
   state.counters["box_pts"] = r.cloud_points;

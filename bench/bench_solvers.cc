@@ -43,7 +43,9 @@ void BM_Solve(benchmark::State& state, const std::string& id, const ExampleProbl
   if (Declined(state, r)) return;
   for (auto _ : state) {
     r = solver->Solve(*ex.problem, ex.initial_guess, options);
-    benchmark::DoNotOptimize(r.cost);
+    const double cost_copy =
+        r.cost;  // a const copy: libbenchmark 1.7.1 + GCC 12 can clobber a non-const double
+    benchmark::DoNotOptimize(cost_copy);
   }
   Report(state, r);
 }
@@ -56,7 +58,9 @@ void BM_SolveWarm(benchmark::State& state, const std::string& id, const ExampleP
   SolveResult r;
   for (auto _ : state) {
     r = solver->Solve(*ex.problem, ex.initial_guess, options, &first.warm_start);
-    benchmark::DoNotOptimize(r.cost);
+    const double cost_copy =
+        r.cost;  // a const copy: libbenchmark 1.7.1 + GCC 12 can clobber a non-const double
+    benchmark::DoNotOptimize(cost_copy);
   }
   Report(state, r);
 }

@@ -64,7 +64,7 @@
 
   function chart(canvas, g) {
     var colors = g.cells.map(function (c) { return c.baseline ? '#5d6778' : SC.palette[0]; });
-    return new Chart(canvas, {
+    return SC.chart(canvas, {
       type: 'bar',
       data: {labels: g.cells.map(function (c) { return c.cell; }),
              datasets: [{label: 'success rate', backgroundColor: colors,

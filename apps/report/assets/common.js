@@ -117,7 +117,8 @@
       ctx.restore();
     }
   };
-  // Chart.js is set up on first use: the episode page loads it after its first frame.
+  // Chart.js is set up on first use: the episode page loads it after its first frame. `id`: an
+  // element id or the canvas itself.
   var chartReady = false;
   SC.chart = function (id, config) {
     if (!chartReady) {
@@ -127,7 +128,7 @@
       Chart.defaults.maintainAspectRatio = false;
       chartReady = true;
     }
-    return new Chart(document.getElementById(id), config);
+    return new Chart(typeof id === 'string' ? document.getElementById(id) : id, config);
   };
 
   // True when the canvas (2-D) has more than one colour: a chart was drawn on it.
