@@ -69,9 +69,11 @@ PageReplay SplitReplayForPage(json replay) {
     }
     late[name] = {{"type", type}, {"count", total}, {"chunks", stream.chunks.size()}};
     out.late.push_back(std::move(stream));
-    const std::string bytes = Base64Decode(whole);
+    // Decode only the whole 4-character groups that hold tick 0's bytes, not the stream.
+    const std::size_t need = count * ValueBytes(type);
+    const std::string bytes = Base64Decode(whole.substr(0, (need + 2) / 3 * 4));
     st["count"] = count;
-    st["data"] = Base64Encode(bytes.substr(0, count * ValueBytes(type)));
+    st["data"] = Base64Encode(bytes.substr(0, need));
   }
   replay["late"] = std::move(late);
   out.early = std::move(replay);

@@ -507,9 +507,13 @@ Eigen::VectorXd NamedPosture(const RobotModel& robot, const std::string& name) {
                               name + "'");
 }
 
-// Tool position in the base frame with the arm at `joints` (empty: home).
-Eigen::Vector3d StartToolInBase(const RobotModel& robot, const Eigen::VectorXd& joints) {
+// Tool position with the base at `base` (x, y, yaw) and the arm at `joints` (empty: home).
+Eigen::Vector3d StartTool(const RobotModel& robot, const Eigen::Vector3d& base,
+                          const Eigen::VectorXd& joints) {
   ChainConfiguration c = ChainConfiguration::Neutral(robot);
+  c.x = base.x();
+  c.y = base.y();
+  c.yaw = base.z();
   if (joints.size() > 0) c.q = joints;
   std::vector<Eigen::Isometry3d> bodies;
   Eigen::Isometry3d tool;
@@ -616,15 +620,7 @@ void ParseTask(const Reader& r, const YAML::Node& n, const RobotModel& robot, Sc
   } else if (!generated) {
     if (task.targets.empty()) r.Fail(t, "task.targets", "required for kind tool_targets");
     if (task.reference.empty()) {
-      ChainConfiguration c = ChainConfiguration::Neutral(robot);
-      c.x = task.start_base.x();
-      c.y = task.start_base.y();
-      c.yaw = task.start_base.z();
-      if (task.start_joints.size() > 0) c.q = task.start_joints;
-      std::vector<Eigen::Isometry3d> bodies;
-      Eigen::Isometry3d tool;
-      ForwardKinematics(robot, c, &bodies, &tool);
-      task.reference.push_back(tool.translation());
+      task.reference.push_back(StartTool(robot, task.start_base, task.start_joints));
       for (const TaskTarget& tg : task.targets)
         task.reference.push_back(tg.tool_pose.translation());
     }
@@ -950,7 +946,8 @@ Scenario ParseScenarioTree(const YAML::Node& root, const std::string& source,
   }
   ParseWorld(r, root["world"], &sc);
   ParseTask(r, root["task"], robot, &sc);
-  if (sc.multifaceted) sc.multifaceted->folded_tool = StartToolInBase(robot, sc.task.start_joints);
+  if (sc.multifaceted)
+    sc.multifaceted->folded_tool = StartTool(robot, Eigen::Vector3d::Zero(), sc.task.start_joints);
   ParsePerception(r, root["perception"], &sc.perception, &sc.sensor);
   ParseController(r, root["controller"], &sc.controller);
   ParseSimulation(r, root["simulation"], &sc.simulation);
@@ -1038,7 +1035,7 @@ void SetScenarioRobot(Scenario* sc, const std::string& urdf, const std::string& 
   sc->task.start_joints = start_joints;
   if (sc->multifaceted) {
     // Same seed, same boxes: only the under_bar target and the reference follow the new robot.
-    sc->multifaceted->folded_tool = StartToolInBase(robot, start_joints);
+    sc->multifaceted->folded_tool = StartTool(robot, Eigen::Vector3d::Zero(), start_joints);
     Task regenerated = sc->task;
     GenerateMultifaceted(*sc->multifaceted, &regenerated);
     sc->task.targets = regenerated.targets;
