@@ -171,7 +171,11 @@ Shape ReadShape(const YAML::Node& n, const std::string& source, const std::strin
     if (type == "superellipsoid") {
       CheckKeys(n, {"type", "semi_axes", "exponent", "origin"}, source, where);
       const double p = ReadNumber(need("exponent"), source, where + ".exponent");
-      if (p != std::floor(p)) Fail(source, where + ".exponent: expected an even integer");
+      // Range first: casting a double beyond int's range is undefined.
+      if (p != std::floor(p) || p < 2 || p > kMaxSuperellipsoidExponent || std::fmod(p, 2.0) != 0) {
+        Fail(source, where + ".exponent: expected an even integer in [2, " +
+                         std::to_string(kMaxSuperellipsoidExponent) + "]");
+      }
       return Shape::Superellipsoid(ReadVec3(need("semi_axes"), source, where + ".semi_axes"),
                                    static_cast<int>(p));
     }
@@ -202,8 +206,9 @@ Shape ReadShape(const YAML::Node& n, const std::string& source, const std::strin
         for (std::size_t t = 0; t < ineqs[i].size(); ++t) {
           const auto v = ReadNumbers(ineqs[i][t], 4, source, w + "[" + std::to_string(t) + "]");
           for (int e = 1; e < 4; ++e) {
-            if (v[e] < 0 || v[e] != std::floor(v[e])) {
-              Fail(source, w + ": exponents must be non-negative integers");
+            if (v[e] < 0 || v[e] > kMaxMonomialExponent || v[e] != std::floor(v[e])) {
+              Fail(source, w + ": exponents must be integers in [0, " +
+                               std::to_string(kMaxMonomialExponent) + "]");
             }
           }
           p.push_back(Monomial3{v[0], static_cast<int>(v[1]), static_cast<int>(v[2]),

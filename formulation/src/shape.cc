@@ -121,8 +121,9 @@ Shape Shape::Superellipsoid(const Eigen::Vector3d& a, int p) {
   for (int i = 0; i < 3; ++i) {
     RequirePositive(a[i], "superellipsoid semi-axis " + std::to_string(i));
   }
-  if (p < 2 || p % 2 != 0) {
-    throw std::invalid_argument("superellipsoid exponent must be even and >= 2, got " +
+  if (p < 2 || p % 2 != 0 || p > kMaxSuperellipsoidExponent) {
+    throw std::invalid_argument("superellipsoid exponent must be even and in [2, " +
+                                std::to_string(kMaxSuperellipsoidExponent) + "], got " +
                                 std::to_string(p));
   }
   Shape s;
@@ -154,8 +155,10 @@ Shape Shape::PolynomialSet(std::vector<Polynomial3Terms> inequalities,
   for (int i = 0; i < 3; ++i) RequirePositive(bounds[i], "polynomial set bound " + std::to_string(i));
   for (const auto& p : inequalities) {
     for (const auto& m : p) {
-      if (!std::isfinite(m.coefficient) || m.ex < 0 || m.ey < 0 || m.ez < 0) {
-        throw std::invalid_argument("polynomial set: bad monomial (non-finite or negative exponent)");
+      if (!std::isfinite(m.coefficient) || m.ex < 0 || m.ey < 0 || m.ez < 0 ||
+          std::max({m.ex, m.ey, m.ez}) > kMaxMonomialExponent) {
+        throw std::invalid_argument("polynomial set: bad monomial (non-finite coefficient or exponent outside [0, " +
+                                    std::to_string(kMaxMonomialExponent) + "])");
       }
     }
   }
@@ -418,6 +421,11 @@ Shape Shape::Parse(const std::string& spec) {
   if (kind == "superellipsoid") {
     RequireCount(v, 4, spec, "semi-axes a,b,c and even exponent p");
     if (v[3] != std::floor(v[3])) throw std::invalid_argument("shape '" + spec + "': p must be an integer");
+    // Range check before the cast: a double beyond int's range makes the cast undefined.
+    if (v[3] < 2.0 || v[3] > kMaxSuperellipsoidExponent) {
+      throw std::invalid_argument("shape '" + spec + "': p must be even and in [2, " +
+                                  std::to_string(kMaxSuperellipsoidExponent) + "]");
+    }
     return Superellipsoid({v[0], v[1], v[2]}, static_cast<int>(v[3]));
   }
   throw std::invalid_argument("shape '" + spec + "': unknown kind '" + kind +

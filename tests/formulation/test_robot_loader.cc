@@ -135,6 +135,22 @@ TEST(RobotLoader, SidecarErrorsNameFileAndKey) {
     ParseRobotModel(xml, "arm", "", "base: {velocity_limits: [1, .nan, 1]}\n", "side.yaml");
   });
   EXPECT_NE(e.find("base.velocity_limits"), std::string::npos) << e;
+  // Exponents beyond int's range are refused by name, not cast (UBSan found the cast).
+  e = ErrorOf([&] {
+    ParseRobotModel(xml, "arm", "",
+                    "links:\n  hand:\n    shapes:\n      - {type: superellipsoid, semi_axes: "
+                    "[0.1, 0.1, 0.1], exponent: 3.0e17}\n",
+                    "side.yaml");
+  });
+  EXPECT_NE(e.find("links.hand.shapes[0].exponent"), std::string::npos) << e;
+  e = ErrorOf([&] {
+    ParseRobotModel(xml, "arm", "",
+                    "links:\n  hand:\n    shapes:\n      - {type: polynomial, bounds: [1, 1, 1], "
+                    "inequalities: [[[1, 0, 0, 0], [-1, 1.0e12, 0, 0]]]}\n",
+                    "side.yaml");
+  });
+  EXPECT_NE(e.find("links.hand.shapes[0].inequalities[0]"), std::string::npos) << e;
+  EXPECT_NE(e.find("exponents must be integers in [0, 64]"), std::string::npos) << e;
   e = ErrorOf([&] { ParseRobotModel(xml, "arm", "", "links: [unclosed\n", "side.yaml"); });
   EXPECT_NE(e.find("not valid YAML"), std::string::npos) << e;
   // A valid sidecar shape is attached with its origin composed with the link offset.

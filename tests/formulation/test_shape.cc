@@ -51,6 +51,11 @@ TEST(Shape, ParseRoundTripAndErrors) {
   EXPECT_THROW(Shape::Parse("box:0.1,-0.2,0.3"), std::invalid_argument);
   EXPECT_THROW(Shape::Parse("blob:1"), std::invalid_argument);
   EXPECT_THROW(Shape::Parse("superellipsoid:1,1,1,3"), std::invalid_argument);
+  // Found by fuzz_shape_spec: an exponent beyond int's range must be refused, not cast.
+  EXPECT_THROW(Shape::Parse("superellipsoid:0.1,0.2,0.1,333333333333333331"),
+               std::invalid_argument);
+  EXPECT_THROW(Shape::Parse("superellipsoid:1,1,1,66"), std::invalid_argument);
+  EXPECT_NO_THROW(Shape::Parse("superellipsoid:1,1,1,64"));
   EXPECT_THROW(Shape::Parse("polytope:0,0,0;1,0,0;0,1,0;1,1,0"), std::invalid_argument);  // flat
   EXPECT_THROW(Shape::Parse("sphere"), std::invalid_argument);
 }

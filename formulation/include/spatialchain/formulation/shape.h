@@ -30,6 +30,12 @@ struct Monomial3 {
 };
 using Polynomial3Terms = std::vector<Monomial3>;
 
+// Largest superellipsoid exponent: beyond it the shape is a box to the last digit and
+// a^p overflows for semi-axes above ~1e4.
+inline constexpr int kMaxSuperellipsoidExponent = 64;
+// Largest exponent of one variable in a polynomial-set monomial (same reason).
+inline constexpr int kMaxMonomialExponent = 64;
+
 class Shape {
  public:
   static Shape Box(const Eigen::Vector3d& half_extents);
