@@ -146,6 +146,10 @@ struct SpatialChainController::Impl {
   std::vector<std::pair<Eigen::Vector2d, double>> pockets;
   double recover_until = -1e300;
   Eigen::Vector2d backoff_target = Eigen::Vector2d::Zero();
+  // The base carrot of the last tick that was not a back-off: where the base was heading. A
+  // pocket lies that way, which after a guided detour is not the reference's direction.
+  Eigen::Vector2d heading_carrot = Eigen::Vector2d::Zero();
+  bool has_heading = false;
   bool last_moving = false;
   double base_radius = 0.0;  // of the base shapes about the base axis, in the floor plane
   double base_top = 0.0;     // highest point of the base shapes above the floor
@@ -260,20 +264,24 @@ void SpatialChainController::DoReset(const Task& task, const ChainConfiguration&
   m.pockets.clear();
   m.obstacles.Reset();
   m.recover_until = -1e300;
+  m.has_heading = false;
   m.last_moving = false;
 }
 
-// The tracked point's progress; at a stuck event (base tasks) the pocket ahead becomes an
-// obstacle of the guide and the base backs off along its own path for recovery_time.
+// The tracked point's progress; at a stuck event (base tasks) the pocket ahead — the way the
+// base was heading, its last guided carrot, else the plain one — becomes an obstacle of the
+// guide and the base backs off along its own path for recovery_time.
 void SpatialChainController::Impl::WatchProgress(const Observation& obs,
                                                  const Eigen::Vector2d& point,
                                                  const Eigen::Vector2d& plain_carrot,
                                                  ControlCommand* cmd) {
   if (!monitor.Update(obs.time, tracker.progress(), point, last_moving)) return;
   cmd->stuck = true;
+  const Eigen::Vector2d towards =
+      has_heading && (heading_carrot - point).norm() > 1e-6 ? heading_carrot : plain_carrot;
   if (!tracker.reference().empty() && settings.guide_distance > 0.0 &&
-      (plain_carrot - point).norm() > 1e-6) {
-    const Eigen::Vector2d ahead = (plain_carrot - point).normalized();
+      (towards - point).norm() > 1e-6) {
+    const Eigen::Vector2d ahead = (towards - point).normalized();
     pockets.emplace_back(point + (settings.pocket_radius + 0.3) * ahead, obs.time);
     recover_until = obs.time + settings.recovery_time;
     backoff_target = monitor.BackAlongPath(settings.backoff_distance);
@@ -485,6 +493,10 @@ void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Tas
       cmd->recovering = true;
     } else if (settings.guide_distance > 0.0 && target.base_guide_goal) {
       GuideBase(obs, &carrot, cmd, *target.base_guide_goal);
+    }
+    if (!cmd->recovering) {
+      heading_carrot = carrot;
+      has_heading = true;
     }
     cmd->carrot = carrot;
     PoseTarget t;
