@@ -130,5 +130,19 @@ TEST(ClosedLoopRegression, ShippedColumnsForestReachesTheGoal) {
   EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
 }
 
+// A columns episode (pair 1, seed 1002) where the guide detours ~110° from the reference into
+// a gap the base cannot pass: the pocket used to be placed along the reference, off the guided
+// route, so after each back-off the guide led the base into the same gap (22 stuck events, the
+// time limit). With the pocket where the base was heading it leaves after one event.
+TEST(ClosedLoopRegression, PocketBlocksTheGuidedRouteNotTheReference) {
+  Scenario sc = LoadScenario(kScenarios + "forest_columns.yaml", 1002u);
+  SetForestEpisode(&sc, 0.0, 1);
+  const EpisodeResult r = RunEpisode(sc);
+  EXPECT_FALSE(r.contact) << r.contact_body << " with " << r.contact_obstacle;
+  EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
+  EXPECT_GE(r.stuck_events, 1);  // the gap still stops it once: the case is exercised
+  EXPECT_LE(r.stuck_events, 3);
+}
+
 }  // namespace
 }  // namespace spatialchain
