@@ -152,7 +152,9 @@ TEST_F(RegionSafety, RecoveryPushesALinkBackOutOfTheObstacleMargin) {
     if (c.relaxed_links == 0) break;
     const double away =
         -(std::sin(obs.measured.yaw) * c.u[0] + std::cos(obs.measured.yaw) * c.u[1]);
-    if (ticks == 0) EXPECT_GE(away * recover.dt, 0.9 * recover.recovery_fraction * lost);
+    if (ticks == 0) {
+      EXPECT_GE(away * recover.dt, 0.9 * recover.recovery_fraction * lost);
+    }
     EXPECT_GE(away, -1e-3) << "tick " << ticks;
     // The plant: body velocities rotated into the world, one period.
     const double cy = std::cos(obs.measured.yaw), sy = std::sin(obs.measured.yaw);
