@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "page.h"
+#include "spatialchain/report/ablation_table.h"
 #include "spatialchain/report/report.h"
 
 namespace spatialchain::report {
@@ -15,6 +16,7 @@ namespace {
 
 using nlohmann::json;
 namespace fs = std::filesystem;
+namespace key = ablation_table;
 
 json ParseTable(const std::string& path) {
   try {
@@ -39,53 +41,58 @@ json Pair(const json& j, const char* key) {
 }
 
 // {mean, ci: [lo, hi], n} (the merge's mean-with-interval), each part null when absent.
-json MeanCi(const json& j, const char* key) {
-  const json m = j.is_object() && j.contains(key) ? j.at(key) : json();
-  return {{"mean", Number(m, "mean")}, {"ci", Pair(m, "ci")}, {"n", Number(m, "n")}};
+json MeanCi(const json& j, const char* name) {
+  const json m = j.is_object() && j.contains(name) ? j.at(name) : json();
+  return {{key::kMean, Number(m, key::kMean)},
+          {key::kCi, Pair(m, key::kCi)},
+          {key::kN, Number(m, key::kN)}};
 }
 
+// The page's cell keeps the table's names (ablation.js reads them) and adds "baseline".
 json CellJson(const json& c, const std::string& where) {
-  if (!c.is_object() || !c.contains("cell") || !c.at("cell").is_string()) {
-    throw std::invalid_argument(where + ": no cell name (\"cell\")");
+  if (!c.is_object() || !c.contains(key::kCell) || !c.at(key::kCell).is_string()) {
+    throw std::invalid_argument(where + ": no cell name (\"" + key::kCell + "\")");
   }
-  json out = {{"cell", c.at("cell")}, {"baseline", !c.contains("vs_baseline")}};
-  for (const char* k : {"episodes", "expected", "errors", "successes", "success_rate", "contacts",
-                        "step_p50_ms", "step_p99_ms", "solve_failures_mean", "stuck_time_mean_s"}) {
+  json out = {{key::kCell, c.at(key::kCell)}, {"baseline", !c.contains(key::kVsBaseline)}};
+  for (const char* k : {key::kEpisodes, key::kExpected, key::kErrors, key::kSuccesses,
+                        key::kSuccessRate, key::kContacts, key::kStepP50, key::kStepP99,
+                        key::kSolveFailuresMean, key::kStuckTimeMean}) {
     out[k] = Number(c, k);
   }
-  out["success_ci"] = Pair(c, "success_ci");
-  out["path_length_m"] = MeanCi(c, "path_length_m");
-  out["vs_baseline"] = nullptr;
-  if (c.contains("vs_baseline")) {
-    const json& v = c.at("vs_baseline");
-    out["vs_baseline"] = {{"pairs", Number(v, "pairs")},
-                          {"b", Number(v, "b")},
-                          {"c", Number(v, "c")},
-                          {"mcnemar_p", Number(v, "mcnemar_p")},
-                          {"path_length_diff_m", MeanCi(v, "path_length_diff_m")},
-                          {"step_p50_diff_ms", MeanCi(v, "step_p50_diff_ms")}};
+  out[key::kSuccessCi] = Pair(c, key::kSuccessCi);
+  out[key::kPathLength] = MeanCi(c, key::kPathLength);
+  out[key::kVsBaseline] = nullptr;
+  if (c.contains(key::kVsBaseline)) {
+    const json& v = c.at(key::kVsBaseline);
+    out[key::kVsBaseline] = {{key::kPairs, Number(v, key::kPairs)},
+                             {key::kB, Number(v, key::kB)},
+                             {key::kC, Number(v, key::kC)},
+                             {key::kMcnemarP, Number(v, key::kMcnemarP)},
+                             {key::kPathLengthDiff, MeanCi(v, key::kPathLengthDiff)},
+                             {key::kStepP50Diff, MeanCi(v, key::kStepP50Diff)}};
   }
   return out;
 }
 
 json GroupsJson(const json& table, const std::string& path) {
-  if (!table.contains("groups") || !table.at("groups").is_array()) {
-    throw std::invalid_argument(path + ": no \"groups\" array");
+  if (!table.contains(key::kGroups) || !table.at(key::kGroups).is_array()) {
+    throw std::invalid_argument(path + ": no \"" + key::kGroups + "\" array");
   }
   json groups = json::array();
-  for (std::size_t g = 0; g < table.at("groups").size(); ++g) {
-    const json& in = table.at("groups")[g];
+  for (std::size_t g = 0; g < table.at(key::kGroups).size(); ++g) {
+    const json& in = table.at(key::kGroups)[g];
     const std::string where = path + ": group " + std::to_string(g);
-    if (!in.is_object() || !in.contains("cells") || !in.at("cells").is_array()) {
-      throw std::invalid_argument(where + ": no \"cells\" array");
+    if (!in.is_object() || !in.contains(key::kCells) || !in.at(key::kCells).is_array()) {
+      throw std::invalid_argument(where + ": no \"" + key::kCells + "\" array");
     }
     json cells = json::array();
-    for (std::size_t c = 0; c < in.at("cells").size(); ++c) {
-      cells.push_back(CellJson(in.at("cells")[c], where + " cell " + std::to_string(c)));
+    for (std::size_t c = 0; c < in.at(key::kCells).size(); ++c) {
+      cells.push_back(CellJson(in.at(key::kCells)[c], where + " cell " + std::to_string(c)));
     }
-    const json name = in.value("group", json());
-    groups.push_back({{"group", name.is_string() ? name : json("group " + std::to_string(g + 1))},
-                      {"cells", cells}});
+    const json name = in.value(key::kGroup, json());
+    groups.push_back(
+        {{key::kGroup, name.is_string() ? name : json("group " + std::to_string(g + 1))},
+         {key::kCells, cells}});
   }
   return groups;
 }
@@ -98,10 +105,10 @@ std::string Text(const json& j, const char* key, const std::string& fallback) {
 // table.json parsed, or an error naming it when it is not JSON or of another format.
 json ReadAblationTable(const std::string& path) {
   const json table = ParseTable(path);
-  const std::string format = table.is_object() ? Text(table, "format", "") : "";
-  if (format != kAblationTableFormat) {
+  const std::string format = table.is_object() ? Text(table, key::kFormat, "") : "";
+  if (format != key::kFormatTag) {
     throw std::invalid_argument(path + ": format is '" + format + "', expected '" +
-                                kAblationTableFormat + "' (spatialchain merge)");
+                                key::kFormatTag + "' (spatialchain merge)");
   }
   return table;
 }
@@ -109,39 +116,42 @@ json ReadAblationTable(const std::string& path) {
 }  // namespace
 
 bool IsAblationFolder(const std::string& dir) {
-  const std::string path = dir + "/table.json";
+  const std::string path = dir + "/" + key::kTableFile;
   if (!fs::exists(path)) return false;
   ReadAblationTable(path);
   return true;
 }
 
 std::string NotAReportFolder(const std::string& dir) {
-  if (fs::exists(dir + "/grid.json")) {
-    return dir + ": an ablation folder without table.json: run `spatialchain merge " + dir +
-           " --out OUT` (it writes OUT/table.json and OUT/report.html)";
+  const std::string table = key::kTableFile;
+  if (fs::exists(dir + "/" + key::kGridFile)) {
+    return dir + ": an ablation folder without " + table + ": run `spatialchain merge " + dir +
+           " --out OUT` (it writes OUT/" + table + " and OUT/report.html)";
   }
   return dir +
          ": neither an episode folder (summary.json, steps.csv) nor an experiment folder "
-         "(episodes.csv) nor an ablation folder (table.json of spatialchain merge)";
+         "(episodes.csv) nor an ablation folder (" +
+         table + " of spatialchain merge)";
 }
 
 std::string WriteAblationReport(const std::string& dir, const std::string& out,
                                 const ReportOptions& options) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("report options: " + why);
-  const std::string table_path = dir + "/table.json";
+  const std::string table_path = dir + "/" + key::kTableFile;
   const json table = ReadAblationTable(table_path);  // "cannot read" when absent
-  const std::string grid = Text(table, "grid", "?"), hash = Text(table, "hash", "?");
+  const std::string grid = Text(table, key::kGrid, "?"), hash = Text(table, key::kHash, "?");
+  // The page's data keeps the table's names (ablation.js reads them).
   json data = {{"kind", "ablation"},
                {"title", "ablation " + grid + " (grid " + hash + ")"},
-               {"grid", grid},
-               {"hash", hash},
-               {"timing", !table.contains("timing") || table.at("timing") != false},
-               {"runs", Number(table, "runs")},
-               {"present", Number(table, "present")},
-               {"duplicates", Number(table, "duplicates")},
-               {"conflicting_duplicates", Number(table, "conflicting_duplicates")},
-               {"groups", GroupsJson(table, table_path)}};
+               {key::kGrid, grid},
+               {key::kHash, hash},
+               {key::kTiming, !table.contains(key::kTiming) || table.at(key::kTiming) != false},
+               {key::kRuns, Number(table, key::kRuns)},
+               {key::kPresent, Number(table, key::kPresent)},
+               {key::kDuplicates, Number(table, key::kDuplicates)},
+               {key::kConflictingDuplicates, Number(table, key::kConflictingDuplicates)},
+               {key::kGroups, GroupsJson(table, table_path)}};
 
   PageParts parts;
   parts.template_asset = "ablation.html";

@@ -5,9 +5,8 @@
 
 namespace spatialchain::report {
 
-inline constexpr const char* kAblationTableFormat = "spatialchain-ablation-table";
-
-// True when DIR/table.json has format kAblationTableFormat; false when there is no table.json.
+// True when DIR/table.json has format ablation_table::kFormatTag; false when there is no
+// table.json.
 // Throws std::invalid_argument naming DIR/table.json when it is not JSON or of another format.
 bool IsAblationFolder(const std::string& dir);
 

@@ -7,9 +7,11 @@
 
 #include <nlohmann/json.hpp>
 
+#include "spatialchain/report/ablation_table.h"
+
 namespace spatialchain::ablation {
 
-constexpr const char* kManifest = "grid.json";
+constexpr const char* kManifest = report::ablation_table::kGridFile;
 constexpr const char* kFormat = "spatialchain-ablation";
 
 std::string Fnv1a64Hex(const std::string& text);

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 
 #include "ablation_io.h"
+#include "spatialchain/report/ablation_table.h"
 #include "spatialchain/sim/ablation.h"
 #include "spatialchain/sim/statistics.h"
 
@@ -18,6 +19,7 @@ namespace spatialchain {
 namespace {
 
 namespace fs = std::filesystem;
+namespace key = report::ablation_table;
 using nlohmann::json;
 constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
@@ -30,7 +32,8 @@ bool Flag(const json& line, const char* key) { return Ok(line) && line.value(key
 
 json Finite(double v) { return std::isfinite(v) ? json(v) : json(); }
 json CiJson(const MeanCi& m) {
-  return {{"n", m.n}, {"mean", Finite(m.mean)}, {"ci", {Finite(m.ci.lo), Finite(m.ci.hi)}}};
+  return {
+      {key::kN, m.n}, {key::kMean, Finite(m.mean)}, {key::kCi, {Finite(m.ci.lo), Finite(m.ci.hi)}}};
 }
 
 // Pooled step-time quantile of the lines' histograms (bin centres, 2.3 % bins).
@@ -88,30 +91,30 @@ json CellJson(const std::string& name, const std::vector<const json*>& lines,
     base_p50.push_back(Num(*k, "step_p50_ms"));
   }
   const Interval w = WilsonInterval(successes, n - errors);
-  json j = {{"cell", name},
-            {"episodes", n},
-            {"expected", lines.size()},
-            {"errors", errors},
-            {"successes", successes},
-            {"success_rate",
+  json j = {{key::kCell, name},
+            {key::kEpisodes, n},
+            {key::kExpected, lines.size()},
+            {key::kErrors, errors},
+            {key::kSuccesses, successes},
+            {key::kSuccessRate,
              Finite(n - errors > 0 ? static_cast<double>(successes) / (n - errors) : kNan)},
-            {"success_ci", {w.lo, w.hi}},
-            {"contacts", contacts},
-            {"path_length_m", CiJson(MeanWithInterval(lengths))},
-            {"solve_failures_mean", Finite(MeanWithInterval(failures).mean)},
-            {"stuck_time_mean_s", Finite(MeanWithInterval(stuck).mean)}};
+            {key::kSuccessCi, {w.lo, w.hi}},
+            {key::kContacts, contacts},
+            {key::kPathLength, CiJson(MeanWithInterval(lengths))},
+            {key::kSolveFailuresMean, Finite(MeanWithInterval(failures).mean)},
+            {key::kStuckTimeMean, Finite(MeanWithInterval(stuck).mean)}};
   if (timing) {
-    j["step_p50_ms"] = Finite(HistogramQuantile(present, 0.5));
-    j["step_p99_ms"] = Finite(HistogramQuantile(present, 0.99));
+    j[key::kStepP50] = Finite(HistogramQuantile(present, 0.5));
+    j[key::kStepP99] = Finite(HistogramQuantile(present, 0.99));
   }
   if (!is_baseline) {
-    json v = {{"pairs", pairs},
-              {"b", b},
-              {"c", c},
-              {"mcnemar_p", McNemarExactP(b, c)},
-              {"path_length_diff_m", CiJson(PairedDifference(base_path, path))}};
-    if (timing) v["step_p50_diff_ms"] = CiJson(PairedDifference(base_p50, p50));
-    j["vs_baseline"] = v;
+    json v = {{key::kPairs, pairs},
+              {key::kB, b},
+              {key::kC, c},
+              {key::kMcnemarP, McNemarExactP(b, c)},
+              {key::kPathLengthDiff, CiJson(PairedDifference(base_path, path))}};
+    if (timing) v[key::kStepP50Diff] = CiJson(PairedDifference(base_p50, p50));
+    j[key::kVsBaseline] = v;
   }
   return j;
 }
@@ -120,60 +123,66 @@ std::string Fixed(const json& v, int digits) {
   return v.is_number() ? fmt::format("{:.{}f}", v.get<double>(), digits) : "n/a";
 }
 std::string MeanCiText(const json& m, int digits) {
-  if (!m.at("mean").is_number()) return "n/a";
-  if (m.at("n").get<int>() < 2) return Fixed(m.at("mean"), digits) + " (n=1)";
-  const double half = (m.at("ci").at(1).get<double>() - m.at("ci").at(0).get<double>()) / 2;
-  return fmt::format("{} ± {:.{}f}", Fixed(m.at("mean"), digits), half, digits);
+  const json& mean = m.at(key::kMean);
+  if (!mean.is_number()) return "n/a";
+  if (m.at(key::kN).get<int>() < 2) return Fixed(mean, digits) + " (n=1)";
+  const json& ci = m.at(key::kCi);
+  const double half = (ci.at(1).get<double>() - ci.at(0).get<double>()) / 2;
+  return fmt::format("{} ± {:.{}f}", Fixed(mean, digits), half, digits);
 }
 std::string DiffText(const json& m, int digits) {
-  if (!m.at("mean").is_number()) return "n/a";
-  return fmt::format("{:+.{}f} [{}, {}] (n={})", m.at("mean").get<double>(), digits,
-                     Fixed(m.at("ci").at(0), digits), Fixed(m.at("ci").at(1), digits),
-                     m.at("n").get<int>());
+  if (!m.at(key::kMean).is_number()) return "n/a";
+  const json& ci = m.at(key::kCi);
+  return fmt::format("{:+.{}f} [{}, {}] (n={})", m.at(key::kMean).get<double>(), digits,
+                     Fixed(ci.at(0), digits), Fixed(ci.at(1), digits), m.at(key::kN).get<int>());
+}
+
+// One row of a group's table.
+std::string CellMarkdown(const json& c, bool timing) {
+  const json& ci = c.at(key::kSuccessCi);
+  std::string md =
+      fmt::format("| {} | {}/{} | {} [{:.2f}, {:.2f}] | {} | {} | {} |",
+                  c.at(key::kCell).get<std::string>(), c.at(key::kEpisodes).get<int>(),
+                  c.at(key::kExpected).get<int>(), Fixed(c.at(key::kSuccessRate), 2),
+                  ci.at(0).get<double>(), ci.at(1).get<double>(), c.at(key::kContacts).get<int>(),
+                  c.at(key::kErrors).get<int>(), MeanCiText(c.at(key::kPathLength), 2));
+  if (timing) {
+    md += fmt::format(" {} / {} |", Fixed(c.at(key::kStepP50), 2), Fixed(c.at(key::kStepP99), 2));
+  }
+  md += fmt::format(" {} | {} |", Fixed(c.at(key::kSolveFailuresMean), 1),
+                    Fixed(c.at(key::kStuckTimeMean), 2));
+  if (!c.contains(key::kVsBaseline)) return md + (timing ? " baseline | | |\n" : " baseline | |\n");
+  const json& v = c.at(key::kVsBaseline);
+  md +=
+      fmt::format(" {} / {}, p = {:.4f} | {} |", v.at(key::kB).get<int>(), v.at(key::kC).get<int>(),
+                  v.at(key::kMcnemarP).get<double>(), DiffText(v.at(key::kPathLengthDiff), 2));
+  md += timing ? " " + DiffText(v.at(key::kStepP50Diff), 3) + " |\n" : "\n";
+  return md;
 }
 
 std::string TableMarkdown(const json& t) {
-  const bool timing = t.at("timing").get<bool>();
-  std::string md = fmt::format("# Ablation `{}` (grid {})\n\n", t.at("grid").get<std::string>(),
-                               t.at("hash").get<std::string>());
-  md += fmt::format("{} of {} runs present", t.at("present").get<std::size_t>(),
-                    t.at("runs").get<std::size_t>());
-  md += t.at("present") == t.at("runs") ? ".\n" : " — INCOMPLETE: rows count only what ran.\n";
+  const bool timing = t.at(key::kTiming).get<bool>();
+  std::string md = fmt::format("# Ablation `{}` (grid {})\n\n", t.at(key::kGrid).get<std::string>(),
+                               t.at(key::kHash).get<std::string>());
+  md += fmt::format("{} of {} runs present", t.at(key::kPresent).get<std::size_t>(),
+                    t.at(key::kRuns).get<std::size_t>());
+  md += t.at(key::kPresent) == t.at(key::kRuns) ? ".\n"
+                                                : " — INCOMPLETE: rows count only what ran.\n";
   md +=
       "Success: 95 % Wilson interval; path length over successful episodes, mean ± 95 % "
       "Student-t half-width; vs baseline: exact McNemar on success (b = baseline only, c = "
       "cell only), paired differences (cell − baseline) with 95 % t intervals over the "
       "episodes both ran (path length: both successful).\n";
   if (!timing) md += "Timing left out of this run (--no-timing).\n";
-  for (const json& g : t.at("groups")) {
-    md += fmt::format("\n## {}\n\n", g.at("group").get<std::string>());
+  for (const json& g : t.at(key::kGroups)) {
+    md += fmt::format("\n## {}\n\n", g.at(key::kGroup).get<std::string>());
     md += "| Cell | Episodes | Success [95 % CI] | Contacts | Errors | Path length [m] |";
     md += timing ? " Step p50 / p99 [ms] |" : "";
     md += " Solve failures / ep. | Stuck time / ep. [s] | McNemar b / c, p | Δ path [m] |";
     md += timing ? " Δ step p50 [ms] |\n" : "\n";
     md += timing ? "|---|---|---|---|---|---|---|---|---|---|---|---|\n"
                  : "|---|---|---|---|---|---|---|---|---|---|\n";
-    for (const json& c : g.at("cells")) {
-      md += fmt::format("| {} | {}/{} | {} [{:.2f}, {:.2f}] | {} | {} | {} |",
-                        c.at("cell").get<std::string>(), c.at("episodes").get<int>(),
-                        c.at("expected").get<int>(), Fixed(c.at("success_rate"), 2),
-                        c.at("success_ci").at(0).get<double>(),
-                        c.at("success_ci").at(1).get<double>(), c.at("contacts").get<int>(),
-                        c.at("errors").get<int>(), MeanCiText(c.at("path_length_m"), 2));
-      if (timing)
-        md +=
-            fmt::format(" {} / {} |", Fixed(c.at("step_p50_ms"), 2), Fixed(c.at("step_p99_ms"), 2));
-      md += fmt::format(" {} | {} |", Fixed(c.at("solve_failures_mean"), 1),
-                        Fixed(c.at("stuck_time_mean_s"), 2));
-      if (!c.contains("vs_baseline")) {
-        md += timing ? " baseline | | |\n" : " baseline | |\n";
-        continue;
-      }
-      const json& v = c.at("vs_baseline");
-      md += fmt::format(" {} / {}, p = {:.4f} | {} |", v.at("b").get<int>(), v.at("c").get<int>(),
-                        v.at("mcnemar_p").get<double>(), DiffText(v.at("path_length_diff_m"), 2));
-      md += timing ? " " + DiffText(v.at("step_p50_diff_ms"), 3) + " |\n" : "\n";
-    }
+    for (const json& c : g.at(key::kCells)) md += CellMarkdown(c, timing);
   }
   return md;
 }
@@ -244,9 +253,9 @@ json GroupsJson(const json& grid, const std::vector<std::vector<json>>& table, b
         if (groups[e] == g) rows[c].push_back(table[c][e].is_null() ? nullptr : &table[c][e]);
       }
     }
-    json gj = {{"group", g}, {"cells", json::array()}};
+    json gj = {{key::kGroup, g}, {key::kCells, json::array()}};
     for (std::size_t c = 0; c < cells; ++c) {
-      gj["cells"].push_back(
+      gj[key::kCells].push_back(
           CellJson(grid.at("cells")[c].at("name"), rows[c], rows[0], c == 0, timing));
     }
     out.push_back(gj);
@@ -277,23 +286,23 @@ AblationMergeSummary MergeAblation(const std::vector<std::string>& dirs, const s
     table[key.first][key.second] = json::parse(text);
   }
   const bool timing = grid.at("timing").get<bool>();
-  const json t = {{"format", "spatialchain-ablation-table"},
-                  {"version", 1},
-                  {"grid", grid.at("name")},
-                  {"hash", manifest.at("hash")},
-                  {"timing", timing},
-                  {"runs", sum.runs},
-                  {"present", sum.present},
-                  {"duplicates", sum.duplicates},
-                  {"conflicting_duplicates", sum.conflicting_duplicates},
-                  {"groups", GroupsJson(grid, table, timing)}};
+  const json t = {{key::kFormat, key::kFormatTag},
+                  {key::kVersion, key::kFormatVersion},
+                  {key::kGrid, grid.at("name")},
+                  {key::kHash, manifest.at("hash")},
+                  {key::kTiming, timing},
+                  {key::kRuns, sum.runs},
+                  {key::kPresent, sum.present},
+                  {key::kDuplicates, sum.duplicates},
+                  {key::kConflictingDuplicates, sum.conflicting_duplicates},
+                  {key::kGroups, GroupsJson(grid, table, timing)}};
   sum.table_md = TableMarkdown(t);
   sum.table_json = t.dump(1) + "\n";
   fs::create_directories(out);
   WriteFile(out + "/" + ablation::kManifest, manifest.dump(1) + "\n");
   WriteFile(out + "/episodes.jsonl", lines_text);
   WriteFile(out + "/table.md", sum.table_md);
-  if (json_out) WriteFile(out + "/table.json", sum.table_json);
+  if (json_out) WriteFile(out + "/" + key::kTableFile, sum.table_json);
   return sum;
 }
 
