@@ -4,12 +4,14 @@
 #include <filesystem>
 #include <map>
 #include <stdexcept>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
 #include "ablation_page.h"
 #include "csv.h"
 #include "page.h"
+#include "replay_decode.h"
 #include "replay_page.h"
 #include "spatialchain/report/intervals.h"
 #include "spatialchain/report/replay.h"
@@ -95,16 +97,18 @@ std::string WriteEpisodeReport(const std::string& dir, const std::string& out,
   const std::string replay_path = dir + "/replay.json";
   if (fs::exists(replay_path)) {
     const std::string replay_text = ReadFile(replay_path);
+    json replay_json;
     ReplayData replay;
     try {
-      replay = DecodeReplay(replay_text);
+      replay_json = ParseReplayJson(replay_text);  // once: checked here, split below
+      replay = DecodeReplayJson(replay_json, replay_text.size());
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(replay_path + ": " + e.what());
     }
     period_s = replay.dt;
     data["margin_m"] = replay.margin;
     // Validated above, so the split cannot meet a malformed stream.
-    PageReplay split = SplitReplayForPage(json::parse(replay_text));
+    PageReplay split = SplitReplayForPage(std::move(replay_json));
     data["replay"] = std::move(split.early);
     for (LateStream& s : split.late) {
       for (std::size_t k = 0; k < s.chunks.size(); ++k) {

@@ -1,4 +1,6 @@
 // DecodeReplay: the inverse of EncodeReplay (tests, and the report's checks of its input).
+#include "replay_decode.h"
+
 #include <stdexcept>
 
 #include <nlohmann/json.hpp>
@@ -89,13 +91,19 @@ void ReadRegions(StreamSet* s, std::size_t nl, const Vec3& origin, double q, Rep
 
 }  // namespace
 
-ReplayData DecodeReplay(const std::string& text, ReplayStats* stats) {
-  json j;
+json ParseReplayJson(const std::string& text) {
   try {
-    j = json::parse(text);
+    return json::parse(text);
   } catch (const json::exception& e) {
     throw std::invalid_argument(std::string("replay.json: not JSON: ") + e.what());
   }
+}
+
+ReplayData DecodeReplay(const std::string& text, ReplayStats* stats) {
+  return DecodeReplayJson(ParseReplayJson(text), text.size(), stats);
+}
+
+ReplayData DecodeReplayJson(const json& j, std::size_t bytes, ReplayStats* stats) {
   Need(j.value("format", "") == "spatialchain-replay", "format is not spatialchain-replay");
   Need(j.value("version", 0) == 1, "unsupported version " + j.value("version", json()).dump());
   ReplayData d;
@@ -136,7 +144,7 @@ ReplayData DecodeReplay(const std::string& text, ReplayStats* stats) {
     }
     Need(3 * c == cloud.size(), "stream cloud is too long");
     ReadRegions(&s, nl, origin, q, &d);
-    st.bytes = text.size();
+    st.bytes = bytes;
     st.region_stride = j.at("region_stride").get<int>();
     st.cloud_bound = j.at("cloud_bound").get<int>();
     st.region_frames = static_cast<int>(s.u32("region_ticks").size());
