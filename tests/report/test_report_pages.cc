@@ -183,6 +183,12 @@ TEST(EpisodeReport, NamesWhatIsMissing) {
   std::ofstream(dir / "replay.json") << "{\"format\": \"spatialchain-replay\", \"version\": 1}";
   EXPECT_NE(testing_util::ErrorOf([&] { WriteEpisodeReport(dir.string()); }).find("replay.json"),
             std::string::npos);
+  std::ofstream(dir / "replay.json") << "[1, 2]";  // JSON, but not an object
+  const std::string array_error =
+      testing_util::ErrorOf([&] { WriteEpisodeReport(dir.string()); });
+  EXPECT_NE(array_error.find("replay.json: replay.json: expected a JSON object, got array"),
+            std::string::npos)
+      << array_error;
   fs::remove(dir / "steps.csv");
   EXPECT_NE(testing_util::ErrorOf([&] {
               WriteEpisodeReport(dir.string());

@@ -219,7 +219,9 @@ TEST(BackendOptions, UnknownBackendsAndNamesAreErrorsListingTheKnownOnes) {
   }
   for (const auto& id : SolverIds()) {
     const auto s = MakeSolver(id);
-    if (s->available()) EXPECT_FALSE(s->OptionNames().empty()) << id;
+    if (s->available()) {
+      EXPECT_FALSE(s->OptionNames().empty()) << id;
+    }
   }
 }
 

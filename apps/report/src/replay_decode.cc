@@ -104,6 +104,7 @@ ReplayData DecodeReplay(const std::string& text, ReplayStats* stats) {
 }
 
 ReplayData DecodeReplayJson(const json& j, std::size_t bytes, ReplayStats* stats) {
+  Need(j.is_object(), "expected a JSON object, got " + std::string(j.type_name()));
   Need(j.value("format", "") == "spatialchain-replay", "format is not spatialchain-replay");
   Need(j.value("version", 0) == 1, "unsupported version " + j.value("version", json()).dump());
   ReplayData d;
