@@ -33,12 +33,21 @@ bool Usable(SolveStatus s) {
          s == SolveStatus::kTimeLimit;
 }
 
-// Constraint rows whose name says they keep a link in its region.
+// The largest value of the constraint rows that keep a link in its region (models whose name
+// says "collision"), in the stacked order of ProblemData::constraints. One name per model, not
+// per row: the row names cost ~1 300 string allocations per tick.
 double CollisionViolation(const StagewiseProblem& problem, const ProblemData& data) {
   double v = 0.0;
-  const auto names = problem.ConstraintRowNames();
-  for (int i = 0; i < data.constraints.size(); ++i) {
-    if (names[i].find("collision") != std::string::npos) v = std::max(v, data.constraints[i]);
+  int row = 0;
+  const int n = problem.num_stages();
+  for (int k = 0; k <= n; ++k) {
+    const auto& models = k < n ? problem.stage(k).constraints : problem.terminal().constraints;
+    for (const auto& c : models) {
+      if (c->nc() > 0 && c->name().find("collision") != std::string::npos) {
+        v = std::max(v, data.constraints.segment(row, c->nc()).maxCoeff());
+      }
+      row += c->nc();
+    }
   }
   return v;
 }
