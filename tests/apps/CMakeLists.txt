@@ -5,6 +5,7 @@ sc_add_test(test_forest_episode SOURCES test_forest_episode.cc LIBS sc_apps)
 sc_add_test(test_closed_loop_regression SOURCES test_closed_loop_regression.cc LIBS sc_apps)
 sc_add_test(test_tool_guide SOURCES test_tool_guide.cc LIBS sc_apps)
 sc_add_test(test_local_guide SOURCES test_local_guide.cc LIBS sc_apps)
+sc_add_test(test_base_clearance SOURCES test_base_clearance.cc LIBS sc_apps)
 sc_add_test(test_statistics SOURCES test_statistics.cc LIBS sc_apps)
 sc_add_test(test_ablation SOURCES test_ablation.cc LIBS sc_apps)
 # Not under ASan (label "rrt"): OMPL pulls in ODE, whose dFree clashes with DSDP's under the

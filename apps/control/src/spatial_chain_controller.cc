@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "spatialchain/control/base_clearance.h"
 #include "spatialchain/control/local_guide.h"
 #include "spatialchain/control/obstacle_tracker.h"
 #include "spatialchain/control/stuck_monitor.h"
@@ -68,20 +69,6 @@ RegionOptions MakeRegionOptions(const ControllerSettings& c, const PerceptionSet
   // Moving obstacles: what an obstacle can cover before the next command takes effect.
   o.margin = c.region_margin + p.max_obstacle_speed * c.dt * (1 + c.command_delay_steps);
   return o;
-}
-
-// The region of an arm link cut by the floor: z ≥ margin. The floor is known to the robot (it
-// stands on it) but is no point of the cloud, so the regions alone would let a link dip into it.
-ConvexRegion AboveTheFloor(const Region& r, double margin) {
-  Eigen::MatrixX3d A(r.A.rows() + 1, 3);
-  Eigen::VectorXd b(r.b.size() + 1);
-  A.topRows(r.A.rows()) = r.A;
-  b.head(r.b.size()) = r.b;
-  A.row(r.A.rows()) = Eigen::RowVector3d(0.0, 0.0, -1.0);
-  b[r.b.size()] = -margin;
-  Eigen::Vector3d center = r.center;
-  center.z() = std::max(center.z(), margin + 1e-3);  // the centre stays strictly inside
-  return ConvexRegion::FromHalfspaces(A, b, center);
 }
 
 // Balls (body frame) whose hull holds a body's shapes: generators where the shape has them
@@ -160,6 +147,9 @@ struct SpatialChainController::Impl {
   Eigen::Vector2d heading_carrot = Eigen::Vector2d::Zero();
   bool has_heading = false;
   bool last_moving = false;
+  // The base shapes' box (base frame) and the arm bodies that keep clear of it (base_clearance.h).
+  Eigen::AlignedBox3d base_box;
+  std::vector<char> clear_of_base;
   double base_radius = 0.0;  // of the base shapes about the base axis, in the floor plane
   double base_top = 0.0;     // highest point of the base shapes above the floor
   // This tick's link poses.
@@ -194,6 +184,8 @@ struct SpatialChainController::Impl {
   void TrackCarrot(const Observation& obs, const Task& goal, SpatialChainTask* task,
                    ControlCommand* cmd);
   bool AddCollisionConstraints(SpatialChainTask* task, ControlCommand* cmd);
+  void ChooseClearOfBase();
+  ConvexRegion LinkRegion(const Region& r, int body) const;
   bool BuildProblem(const ChainConfiguration& measured, SpatialChainTask* task, ControlCommand* cmd,
                     double recovery);
   void ApplySafeCommand(const SolveResult& res, ControlCommand* cmd);
@@ -236,10 +228,34 @@ SpatialChainController::SpatialChainController(const RobotModel& robot, const Co
         impl_->base_top = std::max(impl_->base_top, kp(2, i) + kr[i]);
       }
     }
+    if (&body == &robot.bodies.front()) {
+      for (int i = 0; i < kp.cols(); ++i) {
+        impl_->base_box.extend(kp.col(i) + Eigen::Vector3d::Constant(kr[i]));
+        impl_->base_box.extend(kp.col(i) - Eigen::Vector3d::Constant(kr[i]));
+      }
+    }
     impl_->keep_points.push_back(kp);
     impl_->keep_radii.push_back(kr);
     impl_->alpha_models.push_back(
         body.shapes.empty() ? nullptr : std::make_shared<const AlphaModel>(body.shapes, c.alpha));
+  }
+  impl_->ChooseClearOfBase();
+}
+
+// Arm bodies farther than kAttachedGap from the base's box at home get the base plane; nearer
+// ones sit on the base by design (the mount, the shoulder) and move about it, not towards it.
+void SpatialChainController::Impl::ChooseClearOfBase() {
+  constexpr double kAttachedGap = 0.05;
+  clear_of_base.assign(robot.bodies.size(), 0);
+  if (base_box.isEmpty()) return;
+  std::vector<Eigen::Isometry3d> home;
+  Eigen::Isometry3d home_tool;
+  ForwardKinematics(robot, ChainConfiguration::Neutral(robot), &home, &home_tool);
+  for (std::size_t b = 1; b < robot.bodies.size(); ++b) {
+    if (keep_points[b].cols() == 0) continue;
+    const internal::BasePlane p = internal::ClosestBasePlane(
+        base_box, home[0], home[b] * keep_points[b], keep_radii[b], 0.0);
+    clear_of_base[b] = p.separation > kAttachedGap;
   }
 }
 
@@ -532,6 +548,45 @@ void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Tas
   }
 }
 
+// A link's region for its collision rows: the free region, for arm links cut by the floor
+// (z ≥ floor_margin) and, for those clear of the base at home, by the base plane.
+ConvexRegion SpatialChainController::Impl::LinkRegion(const Region& r, int b) const {
+  if (b == 0) return ConvexRegion::FromHalfspaces(r.A, r.b, r.center);
+  const bool floor = settings.floor_margin >= 0.0;
+  const bool base = settings.base_clearance >= 0.0 && clear_of_base[b];
+  if (!floor && !base) return ConvexRegion::FromHalfspaces(r.A, r.b, r.center);
+  Eigen::MatrixX3d A(r.A.rows() + floor + base, 3);
+  Eigen::VectorXd rhs(A.rows());
+  A.topRows(r.A.rows()) = r.A;
+  rhs.head(r.b.size()) = r.b;
+  Eigen::Vector3d center = r.center;
+  int row = static_cast<int>(r.A.rows());
+  if (floor) {
+    A.row(row) = Eigen::RowVector3d(0.0, 0.0, -1.0);
+    rhs[row++] = -settings.floor_margin;
+    center.z() = std::max(center.z(), settings.floor_margin + 1e-3);  // strictly inside
+  }
+  if (base) {
+    const Eigen::Matrix3Xd points = bodies[b] * keep_points[b];
+    // What the base can move, relative to the link, until the next command takes effect.
+    double reach = 0.0;
+    for (int i = 0; i < points.cols(); ++i) {
+      reach = std::max(reach, (points.col(i) - bodies[0].translation()).head<2>().norm());
+    }
+    const BaseLimits& l = robot.base_limits;
+    const double sweep = settings.dt * (1 + settings.command_delay_steps) *
+                         (std::hypot(l.vx, l.vy) + l.wz * reach);
+    const internal::BasePlane p = internal::ClosestBasePlane(
+        base_box, bodies[0], points, keep_radii[b], settings.base_clearance + sweep);
+    A.row(row) = -p.normal.transpose();
+    rhs[row] = -p.offset;
+    if (-p.normal.dot(center) >= -p.offset - 1e-3) {
+      return ConvexRegion::FromHalfspaces(A, rhs);  // the centre is cut off: the centroid
+    }
+  }
+  return ConvexRegion::FromHalfspaces(A, rhs, center);
+}
+
 bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* task,
                                                            ControlCommand* cmd) {
   link_regions.clear();
@@ -546,9 +601,7 @@ bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* tas
     }
     const int knot = RobotModel::BodyKnot(b);
     try {
-      link_regions.push_back(b > 0 && settings.floor_margin >= 0.0
-                                 ? AboveTheFloor(r, settings.floor_margin)
-                                 : ConvexRegion::FromHalfspaces(r.A, r.b, r.center));
+      link_regions.push_back(LinkRegion(r, b));
       task->constraints.push_back(
           {knot, MakeCollisionConstraint(alpha_models[b], link_regions.back(),
                                          ChainConstraintNu(robot, knot), collision)});

@@ -80,6 +80,7 @@
 //     max_iterations: N                 # >= 1
 //     cut_short_resume: B               # warm start from a solve cut short (default true)
 //     floor_margin: M                   # arm links stay M above z = 0 (negative: no floor plane)
+//     base_clearance: M                 # arm links clear of the base at home stay M off its box (negative: none)
 //     recovery_fraction: F              # share of lost clearance won back per tick, [0, 1]
 //     stuck_time, stuck_progress, recovery_time, backoff_distance, pocket_radius: X
 //                                       # stuck detection and recovery (settings.h)
@@ -709,6 +710,9 @@ void ParsePerception(const Reader& r, const YAML::Node& n, PerceptionSettings* s
 void ParseControllerRecovery(const Reader& r, const YAML::Node& n, const std::string& p,
                              ControllerSettings* s) {
   if (n["floor_margin"]) s->floor_margin = r.Double(n["floor_margin"], p + ".floor_margin");
+  if (n["base_clearance"]) {
+    s->base_clearance = r.Double(n["base_clearance"], p + ".base_clearance");
+  }
   for (const auto& [key, value] :
        {std::pair<const char*, double*>{"stuck_progress", &s->stuck_progress},
         {"recovery_time", &s->recovery_time},
@@ -858,6 +862,7 @@ void ParseController(const Reader& r, const YAML::Node& n, ControllerSettings* s
           "backoff_distance",
           "pocket_radius",
           "floor_margin",
+          "base_clearance",
           "cut_short_resume"});
   ParseControllerRecovery(r, n, p, s);
   ParseControllerId(r, n, p, s);

@@ -42,6 +42,9 @@ struct ControllerSettings {
   // Arm links keep this far above the floor z = 0 (a plane added to their regions) [m];
   // negative: no floor plane (the session-3 behaviour, for ablations).
   double floor_margin = 0.02;
+  // Arm links clear of the base at home keep this from the base's box (base_clearance.h: one
+  // face plane per link and tick, grown by what the base moves in a command); negative: none.
+  double base_clearance = 0.02;
   // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
   // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
   bool keep_link_inside = true;
