@@ -52,8 +52,20 @@ struct Metric {
   }
 };
 
+// A cropped point not yet behind a plane of the ellipsoid method.
+struct Remaining {
+  Eigen::Vector3d world;
+  double rho2;
+  int index;
+};
+// The order in which the points get planes: nearest in the metric, then lowest index.
+inline bool Before(const Remaining& x, const Remaining& y) {
+  return x.rho2 < y.rho2 || (!(y.rho2 < x.rho2) && x.index < y.index);  // as std::pair's <
+}
+
 // Per-thread buffers, reused every tick.
 struct Scratch {
+  std::vector<Remaining> rest;
   std::vector<int> indices;
   std::vector<Eigen::Vector3d> world;
   std::vector<Eigen::Vector3d> local;
@@ -170,85 +182,103 @@ Plane ShiftedPlane(const Eigen::Vector3d& n, const Eigen::Vector3d& x, const Lin
   return plane;
 }
 
+// The half-space for the next point (world x, segment frame l); *clamped_out: held at the seed.
+Plane PointPlane(const LocalBox& box, const LinkSeed& seed, const RegionOptions& options,
+                 const Metric& metric, const Eigen::Vector3d& x, const Eigen::Vector3d& l,
+                 bool* clamped_out) {
+  const double shift = options.PlaneShift();
+  const double half = 0.5 * box.seed_length;
+  Eigen::Vector3d n = box.axes * metric.Gradient(l);
+  n.normalize();
+  // The tangent plane separates the point from the seed (the ellipsoid holds the seed and no
+  // point strictly inside). When its shifted copy would cut the seed (or rounding broke the
+  // separation), use the plane normal to the point's shortest way to the seed instead: it has
+  // the largest possible gap, dist(point, seed), so clamping happens only for points closer
+  // to the seed than the shift.
+  bool clamped = false;
+  Plane plane{n, 0.0, 0.0};
+  bool done = false;
+  if (n.allFinite()) {
+    plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
+    const bool keep = seed.keep_points.cols() > 0;
+    bool cuts_link = keep && clamped;  // a plane clamped to the segment cuts the hull too
+    if (keep) {
+      if (!clamped) ShiftedPlane(n, x, seed, shift, options.seed_tolerance, true, &cuts_link);
+      // The tangent plane would cut the link's present shape: a plane between the shape and
+      // the point along their shortest way instead — `shift` from the point when the link
+      // clears that, else held just outside the link (clamped). Along the shortest way the
+      // link then cannot get any closer to the point during the step.
+      Eigen::Vector3d sep;
+      const double gap = cuts_link ? seed.Separation(x, &sep) : 0.0;
+      if (cuts_link && gap > shift + options.seed_tolerance) {
+        plane = Plane{sep, sep.dot(x), sep.dot(x) - shift};
+        done = true;
+      } else if (cuts_link && gap > 2.0 * options.seed_tolerance &&
+                 options.band == BandPolicy::kKeepShift) {
+        // Inside the band: the plane keeps its shift from the point and cuts the link (the
+        // caller holds the link where it is across it); only the segment stops it.
+        plane = ShiftedPlane(sep, x, seed, shift, options.seed_tolerance, false, &clamped);
+        plane.covers = false;
+        done = plane.c >= plane.b;
+      } else if (cuts_link && gap > 2.0 * options.seed_tolerance) {
+        const double c = sep.dot(x);
+        plane = Plane{sep, c, c - gap + std::min(options.seed_tolerance, 0.5 * gap)};
+        clamped = true;
+        done = true;
+      }
+    }
+    if (cuts_link && !done) clamped = true;  // the link touches the point: its direction below
+  }
+  // (At shift 0 the plane passes through the point, c == b: Liu's plane, kept.)
+  if (!done && (!n.allFinite() || clamped || !(plane.c >= plane.b))) {
+    n = (box.axes * (l - ClosestOnSeed(l, half))).normalized();
+    plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
+  }
+  if (seed.keep_points.cols() > 0 && !done) {
+    plane.covers = plane.b > seed.Support(plane.n) + options.seed_tolerance;
+  }
+  *clamped_out = clamped;
+  return plane;
+}
+
 // Liu et al. half-spaces from the cropped points (ws->world/local). False: max_planes reached.
 bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOptions& options,
                      Scratch* ws, Region* region) {
   const Metric metric = GrowEllipsoid(box, ws);
   const int n_points = static_cast<int>(ws->world.size());
-  // Remaining points as (ρ², index); each new covering plane drops the points behind it, and
-  // the next point is the remaining one nearest in the metric (lowest index on ties) — the
-  // order of a full sort, at the cost of one pass over the remaining points per plane.
-  ws->order.clear();
-  for (int k = 0; k < n_points; ++k) ws->order.emplace_back(metric.Rho2(ws->local[k]), k);
-  const double shift = options.PlaneShift();
-  const double half = 0.5 * box.seed_length;
-  std::size_t remaining = ws->order.size();
+  // Remaining points, compact (world point, ρ², index); each new covering plane drops the
+  // points behind it, and the next point is the remaining one nearest in the metric (lowest
+  // index on ties) — the order of a full sort. The drop pass also finds the next point, so
+  // each plane costs one pass over the points still remaining.
+  std::vector<Remaining>& rest = ws->rest;
+  rest.resize(n_points);
+  std::size_t remaining = rest.size();
+  std::size_t best = 0;
+  for (int k = 0; k < n_points; ++k) {
+    rest[k] = Remaining{ws->world[k], metric.Rho2(ws->local[k]), k};
+    if (Before(rest[k], rest[best])) best = k;
+  }
   while (remaining > 0) {
-    std::size_t best = 0;
-    for (std::size_t i = 1; i < remaining; ++i) {
-      if (ws->order[i] < ws->order[best]) best = i;
-    }
-    const int index = ws->order[best].second;
-    ws->order[best] = ws->order[--remaining];  // taken
-    const Eigen::Vector3d& x = ws->world[index];
+    const int index = rest[best].index;
+    rest[best] = rest[--remaining];  // taken
     if (static_cast<int>(ws->planes.size()) >= options.max_planes) return false;
-    const Eigen::Vector3d& l = ws->local[index];
-    Eigen::Vector3d n = box.axes * metric.Gradient(l);
-    n.normalize();
-    // The tangent plane separates the point from the seed (the ellipsoid holds the seed and no
-    // point strictly inside). When its shifted copy would cut the seed (or rounding broke the
-    // separation), use the plane normal to the point's shortest way to the seed instead: it has
-    // the largest possible gap, dist(point, seed), so clamping happens only for points closer
-    // to the seed than the shift.
     bool clamped = false;
-    Plane plane{n, 0.0, 0.0};
-    bool done = false;
-    if (n.allFinite()) {
-      plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
-      const bool keep = seed.keep_points.cols() > 0;
-      bool cuts_link = keep && clamped;  // a plane clamped to the segment cuts the hull too
-      if (keep) {
-        if (!clamped) ShiftedPlane(n, x, seed, shift, options.seed_tolerance, true, &cuts_link);
-        // The tangent plane would cut the link's present shape: a plane between the shape and
-        // the point along their shortest way instead — `shift` from the point when the link
-        // clears that, else held just outside the link (clamped). Along the shortest way the
-        // link then cannot get any closer to the point during the step.
-        Eigen::Vector3d sep;
-        const double gap = cuts_link ? seed.Separation(x, &sep) : 0.0;
-        if (cuts_link && gap > shift + options.seed_tolerance) {
-          plane = Plane{sep, sep.dot(x), sep.dot(x) - shift};
-          done = true;
-        } else if (cuts_link && gap > 2.0 * options.seed_tolerance &&
-                   options.band == BandPolicy::kKeepShift) {
-          // Inside the band: the plane keeps its shift from the point and cuts the link (the
-          // caller holds the link where it is across it); only the segment stops it.
-          plane = ShiftedPlane(sep, x, seed, shift, options.seed_tolerance, false, &clamped);
-          plane.covers = false;
-          done = plane.c >= plane.b;
-        } else if (cuts_link && gap > 2.0 * options.seed_tolerance) {
-          const double c = sep.dot(x);
-          plane = Plane{sep, c, c - gap + std::min(options.seed_tolerance, 0.5 * gap)};
-          clamped = true;
-          done = true;
-        }
-      }
-      if (cuts_link && !done) clamped = true;  // the link touches the point: its direction below
-    }
-    // (At shift 0 the plane passes through the point, c == b: Liu's plane, kept.)
-    if (!done && (!n.allFinite() || clamped || !(plane.c >= plane.b))) {
-      n = (box.axes * (l - ClosestOnSeed(l, half))).normalized();
-      plane = ShiftedPlane(n, x, seed, shift, options.seed_tolerance, false, &clamped);
-    }
-    if (seed.keep_points.cols() > 0 && !done) {
-      plane.covers = plane.b > seed.Support(plane.n) + options.seed_tolerance;
-    }
+    const Plane plane =
+        PointPlane(box, seed, options, metric, ws->world[index], ws->local[index], &clamped);
     ws->planes.push_back(plane);
     if (clamped) ++region->clamped_planes;
-    if (!plane.covers) continue;
+    best = 0;
+    if (!plane.covers) {
+      for (std::size_t i = 1; i < remaining; ++i) {
+        if (Before(rest[i], rest[best])) best = i;
+      }
+      continue;
+    }
     for (std::size_t i = 0; i < remaining;) {  // drop the points behind the new plane
-      if (plane.n.dot(ws->world[ws->order[i].second]) >= plane.c) {
-        ws->order[i] = ws->order[--remaining];
+      if (plane.n.dot(rest[i].world) >= plane.c) {
+        rest[i] = rest[--remaining];
       } else {
+        if (Before(rest[i], rest[best])) best = i;
         ++i;
       }
     }
@@ -355,8 +385,9 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
   ws->world.resize(n_points);
   ws->local.resize(n_points);
   const double half = 0.5 * box.seed_length;
+  const PointCloud& points = cloud.cloud();  // direct column access (point() is out of line)
   for (int k = 0; k < n_points; ++k) {
-    ws->world[k] = cloud.point(ws->indices[k]);
+    ws->world[k] = points.col(ws->indices[k]);
     ws->local[k] = box.ToLocal(ws->world[k]);
     const double dist2 = (ws->local[k] - ClosestOnSeed(ws->local[k], half)).squaredNorm();
     if (dist2 <= options.seed_tolerance * options.seed_tolerance) {
