@@ -71,6 +71,7 @@ struct KdTreeCloud::Impl {
   PointCloud cloud;
   CloudAdaptor adaptor;
   std::unique_ptr<Tree> tree;
+  std::vector<Eigen::Vector3d> ordered;  // ordered[i] = cloud.col(vAcc[i]): leaves contiguous
 
   void Build() {
     if (!cloud.allFinite()) {
@@ -81,6 +82,24 @@ struct KdTreeCloud::Impl {
     if (cloud.cols() > 0) {
       tree = std::make_unique<Tree>(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(16));
     }
+    ordered.clear();
+    if (!tree) return;
+    const auto& vacc = SC_KD_VACC(*tree);
+    ordered.resize(vacc.size());
+    for (std::size_t i = 0; i < ordered.size(); ++i) ordered[i] = cloud.col(vacc[i]);
+  }
+
+  // Calls leaf(begin, end) for the vAcc range of every leaf whose cell meets [lo, hi].
+  template <class Leaf>
+  void ForLeaves(const typename Tree::Node* node, const Eigen::Vector3d& lo,
+                 const Eigen::Vector3d& hi, const Leaf& leaf) const {
+    if (node->child1 == nullptr && node->child2 == nullptr) {
+      leaf(node->node_type.lr.left, node->node_type.lr.right);
+      return;
+    }
+    const int f = node->node_type.sub.divfeat;
+    if (lo[f] <= node->node_type.sub.divlow) ForLeaves(node->child1, lo, hi, leaf);
+    if (hi[f] >= node->node_type.sub.divhigh) ForLeaves(node->child2, lo, hi, leaf);
   }
 
   // Collects the indices of the points in [lo, hi] below `node` (nanoflann: child1 holds the
@@ -195,6 +214,49 @@ void KdTreeCloud::PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix
   }
   indices->resize(kept);
   SortDistinctIndices(size(), indices);
+}
+
+void KdTreeCloud::PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix3d& axes,
+                              const Eigen::Vector3d& half_extents, std::vector<int>* indices,
+                              std::vector<Eigen::Vector3d>* world,
+                              std::vector<Eigen::Vector3d>* local) const {
+  indices->clear();
+  world->clear();
+  local->clear();
+  if (empty()) return;
+  const Eigen::Vector3d reach = axes.cwiseAbs() * half_extents;
+  const Eigen::Vector3d lo = center - reach, hi = center + reach;
+  const Eigen::Matrix3d axes_t = axes.transpose();
+  const auto& vacc = SC_KD_VACC(*impl_->tree);
+  const std::vector<Eigen::Vector3d>& ordered = impl_->ordered;
+  // Leaves first, then one pass into outputs sized for all their points (no push_back).
+  thread_local std::vector<std::pair<std::size_t, std::size_t>> leaves;
+  leaves.clear();
+  std::size_t bound = 0;
+  impl_->ForLeaves(SC_KD_ROOT(*impl_->tree), lo, hi, [&](std::size_t begin, std::size_t end) {
+    leaves.emplace_back(begin, end);
+    bound += end - begin;
+  });
+  indices->resize(bound);
+  world->resize(bound);
+  local->resize(bound);
+  std::size_t n = 0;
+  for (const auto& leaf : leaves) {
+    for (std::size_t i = leaf.first; i < leaf.second; ++i) {
+      const Eigen::Vector3d& p = ordered[i];
+      if (!((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())) continue;
+      // The same tests, in the same arithmetic, as the sorted PointsInBox above.
+      const Eigen::Vector3d in_box = axes_t * (p - center);
+      if (!(in_box.cwiseAbs().array() <= half_extents.array()).all()) continue;
+      (*indices)[n] = static_cast<int>(vacc[i]);
+      (*world)[n] = p;
+      (*local)[n] = axes.transpose() * (p - center);  // as LocalBox::ToLocal
+      ++n;
+    }
+  }
+  indices->resize(n);
+  world->resize(n);
+  local->resize(n);
 }
 
 }  // namespace spatialchain

@@ -25,6 +25,26 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Point3 = Kernel::Point_3;
 
+// [begin, end) of ints, for range-for.
+struct Span {
+  const int* b;
+  const int* e;
+  const int* begin() const { return b; }
+  const int* end() const { return e; }
+};
+
+// Per-thread buffers of IntersectHalfspaces, reused call after call (no allocation once warm).
+struct HullScratch {
+  std::vector<int> src, by_coords, hull_row, facet_vertex, vertex_id;
+  std::vector<Eigen::Vector3d> normal, verts, used;
+  std::vector<double> offset;
+  std::vector<Point3> dual, hull_points;
+  std::vector<std::array<std::size_t, 3>> hull_faces;
+  std::vector<int> incident_start, incident_size, incident;  // per hull vertex, flat
+  std::vector<std::size_t> kept;
+  std::vector<std::pair<double, int>> angle;
+};
+
 bool Fail(std::string* why, const std::string& message) {
   if (why) *why = message;
   return false;
@@ -47,12 +67,13 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
 
   // Unit rows and their slack at the interior point.
   const int m = static_cast<int>(A.rows());
-  std::vector<int> src;
-  std::vector<Eigen::Vector3d> normal;
-  std::vector<double> offset;
-  src.reserve(m);
-  normal.reserve(m);
-  offset.reserve(m);
+  thread_local HullScratch ws;
+  std::vector<int>& src = ws.src;
+  std::vector<Eigen::Vector3d>& normal = ws.normal;
+  std::vector<double>& offset = ws.offset;
+  src.clear();
+  normal.clear();
+  offset.clear();
   for (int i = 0; i < m; ++i) {
     const Eigen::Vector3d a = A.row(i).transpose();
     const double norm = a.norm();
@@ -91,26 +112,31 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
   const int k = static_cast<int>(src.size());
   if (k < 4) return Fail(why, "the intersection is unbounded (fewer than 4 half-spaces)");
 
-  std::vector<Point3> dual(k);
+  std::vector<Point3>& dual = ws.dual;
+  dual.resize(k);
   for (int i = 0; i < k; ++i) {
     const Eigen::Vector3d y = normal[i] / (offset[i] - normal[i].dot(interior));
     dual[i] = Point3(y.x(), y.y(), y.z());
   }
-  std::vector<Point3> hull_points;
-  std::vector<std::array<std::size_t, 3>> hull_faces;
+  std::vector<Point3>& hull_points = ws.hull_points;
+  std::vector<std::array<std::size_t, 3>>& hull_faces = ws.hull_faces;
+  hull_points.clear();
+  hull_faces.clear();
   CGAL::convex_hull_3(dual.begin(), dual.end(), hull_points, hull_faces);
   if (hull_faces.size() < 4) return Fail(why, "the intersection is unbounded (flat dual hull)");
 
   // Hull points are copies of input points: find their rows by exact coordinates (duplicated
   // rows map to the first one).
-  std::vector<int> by_coords(k);
+  std::vector<int>& by_coords = ws.by_coords;
+  by_coords.resize(k);
   std::iota(by_coords.begin(), by_coords.end(), 0);
   auto less = [&](int i, int j) {
     if (dual[i] != dual[j]) return CGAL::lexicographically_xyz_smaller(dual[i], dual[j]);
     return i < j;
   };
   std::sort(by_coords.begin(), by_coords.end(), less);
-  std::vector<int> hull_row(hull_points.size());
+  std::vector<int>& hull_row = ws.hull_row;
+  hull_row.resize(hull_points.size());
   for (std::size_t h = 0; h < hull_points.size(); ++h) {
     auto it = std::lower_bound(
         by_coords.begin(), by_coords.end(), hull_points[h],
@@ -122,8 +148,10 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
   }
 
   // One polytope vertex per hull facet; facets of one dual plane give the same vertex (merged).
-  std::vector<Eigen::Vector3d> verts;
-  std::vector<int> facet_vertex(hull_faces.size());
+  std::vector<Eigen::Vector3d>& verts = ws.verts;
+  std::vector<int>& facet_vertex = ws.facet_vertex;
+  verts.clear();
+  facet_vertex.resize(hull_faces.size());
   CGAL::Orientation first_side = CGAL::COPLANAR;
   for (std::size_t f = 0; f < hull_faces.size(); ++f) {
     const int r0 = hull_row[hull_faces[f][0]];
@@ -153,6 +181,9 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
     }
     int id = -1;
     for (std::size_t u = 0; u < verts.size(); ++u) {
+      // |dx| > max(2 tol, 1e-100) implies a norm > tol (no underflow): skips the square root.
+      const double dx = std::abs(verts[u].x() - v.x());
+      if (dx > 2.0 * merge_tolerance && dx > 1e-100) continue;
       if ((verts[u] - v).norm() <= merge_tolerance) {
         id = static_cast<int>(u);
         break;
@@ -168,43 +199,61 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
   // Facet of each hull vertex (row): the distinct polytope vertices of its incident hull
   // facets, ordered counter-clockwise about the row's normal. Fewer than 3: the row only touches
   // the polytope (weakly redundant) and is dropped.
-  std::vector<std::vector<int>> incident(hull_points.size());
+  // (Flat lists: hull vertex h owns incident[start[h], start[h] + size[h]), in order of first
+  // appearance over the hull facets.)
+  const std::size_t n_hull = hull_points.size();
+  std::vector<int>& start = ws.incident_start;
+  std::vector<int>& count = ws.incident_size;
+  std::vector<int>& incident = ws.incident;
+  start.assign(n_hull + 1, 0);
+  for (const auto& face : hull_faces) {
+    for (std::size_t c = 0; c < 3; ++c) ++start[face[c] + 1];
+  }
+  for (std::size_t h = 0; h < n_hull; ++h) start[h + 1] += start[h];
+  count.assign(n_hull, 0);
+  incident.resize(static_cast<std::size_t>(start[n_hull]));
   for (std::size_t f = 0; f < hull_faces.size(); ++f) {
     for (std::size_t c = 0; c < 3; ++c) {
-      std::vector<int>& list = incident[hull_faces[f][c]];
-      if (std::find(list.begin(), list.end(), facet_vertex[f]) == list.end()) {
-        list.push_back(facet_vertex[f]);
+      const std::size_t h = hull_faces[f][c];
+      int* list = incident.data() + start[h];
+      if (std::find(list, list + count[h], facet_vertex[f]) == list + count[h]) {
+        list[count[h]++] = facet_vertex[f];
       }
     }
   }
-  std::vector<std::size_t> kept;
-  for (std::size_t h = 0; h < hull_points.size(); ++h) {
-    if (incident[h].size() >= 3) kept.push_back(h);
+  std::vector<std::size_t>& kept = ws.kept;
+  kept.clear();
+  for (std::size_t h = 0; h < n_hull; ++h) {
+    if (count[h] >= 3) kept.push_back(h);
   }
   std::sort(kept.begin(), kept.end(),
             [&](std::size_t x, std::size_t y) { return hull_row[x] < hull_row[y]; });
   if (kept.size() < 4) return Fail(why, "degenerate intersection (fewer than 4 facets)");
 
-  std::vector<int> vertex_id(verts.size(), -1);
-  std::vector<Eigen::Vector3d> used;
+  std::vector<int>& vertex_id = ws.vertex_id;
+  std::vector<Eigen::Vector3d>& used = ws.used;
+  vertex_id.assign(verts.size(), -1);
+  used.clear();
   out->A.resize(static_cast<Eigen::Index>(kept.size()), 3);
   out->b.resize(static_cast<Eigen::Index>(kept.size()));
   out->rows.clear();
-  out->faces.assign(kept.size(), {});
+  out->faces.resize(kept.size());  // (inner lists keep their capacity)
   double volume = 0.0;
   Eigen::Vector3d moment = Eigen::Vector3d::Zero();
-  std::vector<std::pair<double, int>> angle;
+  std::vector<std::pair<double, int>>& angle = ws.angle;
   for (std::size_t j = 0; j < kept.size(); ++j) {
     const int row = hull_row[kept[j]];
     const Eigen::Vector3d& n = normal[row];
     out->A.row(static_cast<Eigen::Index>(j)) = n.transpose();
     out->b[static_cast<Eigen::Index>(j)] = offset[row];
     out->rows.push_back(src[row]);
-    const std::vector<int>& ids = incident[kept[j]];
+    const int* ids_begin = incident.data() + start[kept[j]];
+    const int n_ids = count[kept[j]];
+    const Span ids{ids_begin, ids_begin + n_ids};
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (int id : ids) mean += verts[id];
-    mean /= static_cast<double>(ids.size());
-    int far = ids[0];
+    mean /= static_cast<double>(n_ids);
+    int far = ids_begin[0];
     for (int id : ids) {
       if ((verts[id] - mean).squaredNorm() > (verts[far] - mean).squaredNorm()) far = id;
     }
@@ -217,6 +266,7 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
     }
     std::sort(angle.begin(), angle.end());
     std::vector<int>& face = out->faces[j];
+    face.clear();
     for (const auto& a : angle) {
       if (vertex_id[a.second] < 0) {
         vertex_id[a.second] = static_cast<int>(used.size());

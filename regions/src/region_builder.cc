@@ -32,6 +32,12 @@ struct Plane {
 Eigen::Vector3d ClosestOnSeed(const Eigen::Vector3d& local, double half) {
   return Eigen::Vector3d(std::clamp(local.x(), -half, half), 0.0, 0.0);
 }
+// (local − ClosestOnSeed(local)).squaredNorm() in the same arithmetic, without the temporary
+// (GCC spills it to the stack and the reload stalls on store forwarding in the crop loops).
+inline double SeedDist2(const Eigen::Vector3d& l, double half) {
+  const double dx = l.x() - std::clamp(l.x(), -half, half);
+  return dx * dx + l.y() * l.y() + l.z() * l.z();
+}
 
 // The ellipsoid metric about the seed midpoint, in segment-frame coordinates: semi-axes s along
 // d, e1 = cosθ h + sinθ v and e2 = −sinθ h + cosθ v.
@@ -56,11 +62,12 @@ struct Metric {
 struct Remaining {
   Eigen::Vector3d world;
   double rho2;
-  int index;
+  int id;     // cloud index
+  int index;  // position in the crop
 };
-// The order in which the points get planes: nearest in the metric, then lowest index.
+// The order in which the points get planes: nearest in the metric, then lowest cloud index.
 inline bool Before(const Remaining& x, const Remaining& y) {
-  return x.rho2 < y.rho2 || (!(y.rho2 < x.rho2) && x.index < y.index);  // as std::pair's <
+  return x.rho2 < y.rho2 || (!(y.rho2 < x.rho2) && x.id < y.id);  // as std::pair's <
 }
 
 // Per-thread buffers, reused every tick.
@@ -98,6 +105,7 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
   const double f = 0.5 * box.seed_length;
   metric.s = Eigen::Vector3d::Constant(f);
   const std::vector<Eigen::Vector3d>& local = ws->local;
+  const std::vector<int>& id = ws->indices;  // ties: the lower cloud index
   // Every semi-axis stays ≤ f, so ρ² ≥ ‖l‖²/f²: only points in the ball of radius f about the
   // midpoint can ever be inside (the margin covers the rounding of ρ²).
   ws->candidates.clear();
@@ -117,7 +125,7 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
     double best_rho2 = metric.Rho2(local[best]);
     for (int k : ws->inside) {
       const double r2 = metric.Rho2(local[k]);
-      if (r2 < best_rho2) best = k, best_rho2 = r2;
+      if (r2 < best_rho2 || (r2 == best_rho2 && id[k] < id[best])) best = k, best_rho2 = r2;
     }
     const Eigen::Vector3d& l = local[best];
     const double radial = std::hypot(l.y(), l.z());  // > seed_tolerance: checked by the caller
@@ -145,7 +153,7 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
     double best_rho2 = metric.Rho2(local[best]);
     for (int k : ws->inside) {
       const double r2 = metric.Rho2(local[k]);
-      if (r2 < best_rho2) best = k, best_rho2 = r2;
+      if (r2 < best_rho2 || (r2 == best_rho2 && id[k] < id[best])) best = k, best_rho2 = r2;
     }
     const Eigen::Vector3d e = metric.ToEllipse(local[best]);
     const double dd = 1.0 - (e.x() / f) * (e.x() / f) - (e.y() / s1) * (e.y() / s1);
@@ -255,7 +263,7 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
   std::size_t remaining = rest.size();
   std::size_t best = 0;
   for (int k = 0; k < n_points; ++k) {
-    rest[k] = Remaining{ws->world[k], metric.Rho2(ws->local[k]), k};
+    rest[k] = Remaining{ws->world[k], metric.Rho2(ws->local[k]), ws->indices[k], k};
     if (Before(rest[k], rest[best])) best = k;
   }
   while (remaining > 0) {
@@ -298,9 +306,13 @@ void BoxWalls(const LocalBox& box, const RegionOptions& options, Scratch* ws, Re
   ws->order.clear();
   for (int k = 0; k < n_points; ++k) {
     const Eigen::Vector3d& l = ws->local[k];
-    ws->order.emplace_back((l - ClosestOnSeed(l, half)).squaredNorm(), k);
+    ws->order.emplace_back(SeedDist2(l, half), k);
   }
-  std::sort(ws->order.begin(), ws->order.end());
+  // Nearest to the seed first, ties by cloud index (the crop is in the tree's order).
+  const std::vector<int>& id = ws->indices;
+  std::sort(ws->order.begin(), ws->order.end(), [&](const auto& x, const auto& y) {
+    return x.first < y.first || (!(y.first < x.first) && id[x.second] < id[y.second]);
+  });
   int moved = 0;
   for (const auto& entry : ws->order) {
     const Eigen::Vector3d& l = ws->local[entry.second];
@@ -379,25 +391,25 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
 
   // Crop to the local box grown by the shift: a sample farther out is ≥ shift from the region,
   // so the surface around it (within resolution/√2) cannot reach inside.
-  cloud.PointsInBox(box.center, box.axes, box.half_extents.array() + shift, &ws->indices);
+  cloud.PointsInBox(box.center, box.axes, box.half_extents.array() + shift, &ws->indices,
+                    &ws->world, &ws->local);
   const int n_points = static_cast<int>(ws->indices.size());
   region->cloud_points = n_points;
-  ws->world.resize(n_points);
-  ws->local.resize(n_points);
   const double half = 0.5 * box.seed_length;
-  const PointCloud& points = cloud.cloud();  // direct column access (point() is out of line)
+  const double tol2 = options.seed_tolerance * options.seed_tolerance;
+  int on_seed = -1;  // the lowest cloud index on the seed
   for (int k = 0; k < n_points; ++k) {
-    ws->world[k] = points.col(ws->indices[k]);
-    ws->local[k] = box.ToLocal(ws->world[k]);
-    const double dist2 = (ws->local[k] - ClosestOnSeed(ws->local[k], half)).squaredNorm();
-    if (dist2 <= options.seed_tolerance * options.seed_tolerance) {
-      const double dist = std::sqrt(dist2);
-      std::ostringstream msg;
-      msg << "cloud point " << ws->indices[k] << " (" << ws->world[k].transpose()
-          << ") is on the seed (distance " << dist << " <= seed_tolerance "
-          << options.seed_tolerance << ")";
-      return finish(RegionStatus::kObstacleOnSeed, msg.str());
-    }
+    const double dist2 = SeedDist2(ws->local[k], half);
+    if (dist2 <= tol2 && (on_seed < 0 || ws->indices[k] < ws->indices[on_seed])) on_seed = k;
+  }
+  if (on_seed >= 0) {
+    const Eigen::Vector3d& l = ws->local[on_seed];
+    const double dist = std::sqrt(SeedDist2(l, half));
+    std::ostringstream msg;
+    msg << "cloud point " << ws->indices[on_seed] << " (" << ws->world[on_seed].transpose()
+        << ") is on the seed (distance " << dist << " <= seed_tolerance "
+        << options.seed_tolerance << ")";
+    return finish(RegionStatus::kObstacleOnSeed, msg.str());
   }
 
   ws->planes.clear();

@@ -44,6 +44,12 @@ class KdTreeCloud {
   // (`axes`: orthonormal columns), by ascending index.
   void PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix3d& axes,
                    const Eigen::Vector3d& half_extents, std::vector<int>* indices) const;
+  // The same points in the tree's storage order (not sorted: a dense crop reads contiguous
+  // memory and skips the sort), each with its world coordinates and its box-frame coordinates
+  // axesᵀ(p − center).
+  void PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix3d& axes,
+                   const Eigen::Vector3d& half_extents, std::vector<int>* indices,
+                   std::vector<Eigen::Vector3d>* world, std::vector<Eigen::Vector3d>* local) const;
 
  private:
   struct Impl;
