@@ -226,7 +226,6 @@ void KdTreeCloud::PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix
   if (empty()) return;
   const Eigen::Vector3d reach = axes.cwiseAbs() * half_extents;
   const Eigen::Vector3d lo = center - reach, hi = center + reach;
-  const Eigen::Matrix3d axes_t = axes.transpose();
   const auto& vacc = SC_KD_VACC(*impl_->tree);
   const std::vector<Eigen::Vector3d>& ordered = impl_->ordered;
   // Leaves first, then one pass into outputs sized for all their points (no push_back).
@@ -245,12 +244,18 @@ void KdTreeCloud::PointsInBox(const Eigen::Vector3d& center, const Eigen::Matrix
     for (std::size_t i = leaf.first; i < leaf.second; ++i) {
       const Eigen::Vector3d& p = ordered[i];
       if (!((p.array() >= lo.array()).all() && (p.array() <= hi.array()).all())) continue;
-      // The same tests, in the same arithmetic, as the sorted PointsInBox above.
-      const Eigen::Vector3d in_box = axes_t * (p - center);
-      if (!(in_box.cwiseAbs().array() <= half_extents.array()).all()) continue;
+      // The same tests, in the same arithmetic, as the sorted PointsInBox above (and
+      // LocalBox::ToLocal), in scalars: Eigen's temporaries stall on store forwarding here.
+      const double d0 = p.x() - center.x(), d1 = p.y() - center.y(), d2 = p.z() - center.z();
+      double y[3];
+      for (int r = 0; r < 3; ++r) y[r] = axes(0, r) * d0 + axes(1, r) * d1 + axes(2, r) * d2;
+      if (!(std::abs(y[0]) <= half_extents.x() && std::abs(y[1]) <= half_extents.y() &&
+            std::abs(y[2]) <= half_extents.z())) {
+        continue;
+      }
       (*indices)[n] = static_cast<int>(vacc[i]);
       (*world)[n] = p;
-      (*local)[n] = axes.transpose() * (p - center);  // as LocalBox::ToLocal
+      (*local)[n] = Eigen::Vector3d(y[0], y[1], y[2]);
       ++n;
     }
   }

@@ -51,6 +51,13 @@ struct Metric {
   double Rho2(const Eigen::Vector3d& l) const {
     return ToEllipse(l).cwiseQuotient(s).squaredNorm();
   }
+  // Rho2 in the same arithmetic, in scalars (for the loops over every cropped point).
+  double Rho2Scalar(const Eigen::Vector3d& l) const {
+    const double q0 = l.x() / s.x();
+    const double q1 = (cos_t * l.y() + sin_t * l.z()) / s.y();
+    const double q2 = (-sin_t * l.y() + cos_t * l.z()) / s.z();
+    return q0 * q0 + q1 * q1 + q2 * q2;
+  }
   // Gradient direction of ρ² (segment frame).
   Eigen::Vector3d Gradient(const Eigen::Vector3d& l) const {
     const Eigen::Vector3d e = ToEllipse(l).cwiseQuotient(s.cwiseProduct(s));
@@ -263,7 +270,7 @@ bool EllipsoidPlanes(const LocalBox& box, const LinkSeed& seed, const RegionOpti
   std::size_t remaining = rest.size();
   std::size_t best = 0;
   for (int k = 0; k < n_points; ++k) {
-    rest[k] = Remaining{ws->world[k], metric.Rho2(ws->local[k]), ws->indices[k], k};
+    rest[k] = Remaining{ws->world[k], metric.Rho2Scalar(ws->local[k]), ws->indices[k], k};
     if (Before(rest[k], rest[best])) best = k;
   }
   while (remaining > 0) {
