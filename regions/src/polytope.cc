@@ -43,11 +43,139 @@ struct HullScratch {
   std::vector<int> incident_start, incident_size, incident;  // per hull vertex, flat
   std::vector<std::size_t> kept;
   std::vector<std::pair<double, int>> angle;
+  // Incremental hull.
+  struct Face {
+    int v[3];   // input indices, oriented alike (the hull on the non-negative side)
+    int nb[3];  // nb[i]: the face across the edge v[i] → v[i + 1]
+    bool alive;
+  };
+  std::vector<Face> faces;
+  std::vector<char> visible;
+  std::vector<int> visible_list, new_faces, starts_at, position;
 };
+
+// Convex hull of `pts` by incremental insertion with CGAL's exact orientation predicate: for
+// the few dozen points here a linear scan of the faces per point beats convex_hull_3 (whose
+// quickhull uses dynamically filtered plane predicates). Fills `rows` (the input index of each
+// hull vertex) and `faces` (triples of positions in `rows`, all oriented alike). False when
+// every point is coplanar (the caller falls back to convex_hull_3).
+bool IncrementalHull(const std::vector<Point3>& pts, HullScratch* ws, std::vector<int>* rows,
+                     std::vector<std::array<std::size_t, 3>>* out_faces) {
+  using Face = HullScratch::Face;
+  const int n = static_cast<int>(pts.size());
+  // A first tetrahedron: two distinct points, a third off their line, a fourth off their plane.
+  int i1 = 1;
+  while (i1 < n && pts[i1] == pts[0]) ++i1;
+  int i2 = i1 + 1;
+  while (i2 < n && CGAL::collinear(pts[0], pts[i1], pts[i2])) ++i2;
+  int i3 = i2 + 1;
+  while (i3 < n && CGAL::orientation(pts[0], pts[i1], pts[i2], pts[i3]) == CGAL::COPLANAR) ++i3;
+  if (i3 >= n) return false;
+  int a = 0, b = i1;
+  if (CGAL::orientation(pts[a], pts[b], pts[i2], pts[i3]) == CGAL::NEGATIVE) std::swap(a, b);
+  const int c = i2, d = i3;
+  // orientation(a, b, c, d) > 0: faces with the tetrahedron on their positive side.
+  std::vector<Face>& faces = ws->faces;
+  faces.clear();
+  faces.push_back(Face{{a, b, c}, {1, 2, 3}, true});
+  faces.push_back(Face{{a, d, b}, {3, 2, 0}, true});
+  faces.push_back(Face{{b, d, c}, {1, 3, 0}, true});
+  faces.push_back(Face{{a, c, d}, {0, 2, 1}, true});
+  std::vector<int>& starts_at = ws->starts_at;  // new face whose horizon edge starts at a vertex
+  starts_at.assign(n, -1);
+  for (int p = 1; p < n; ++p) {
+    if (p == i1 || p == i2 || p == i3) continue;
+    // Faces that see p strictly (a point on a face's plane does not see it).
+    ws->visible.assign(faces.size(), 0);
+    ws->visible_list.clear();
+    for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
+      const Face& face = faces[f];
+      if (face.alive && CGAL::orientation(pts[face.v[0]], pts[face.v[1]], pts[face.v[2]],
+                                          pts[p]) == CGAL::NEGATIVE) {
+        ws->visible[f] = 1;
+        ws->visible_list.push_back(f);
+      }
+    }
+    if (ws->visible_list.empty()) continue;  // inside or on the hull
+    // One new face (u, v, p) per horizon edge u → v, oriented as the visible face it replaces.
+    ws->new_faces.clear();
+    for (int f : ws->visible_list) {
+      for (int i = 0; i < 3; ++i) {
+        const int g = faces[f].nb[i];
+        if (ws->visible[g]) continue;
+        const int u = faces[f].v[i], v = faces[f].v[(i + 1) % 3];
+        const int id = static_cast<int>(faces.size());
+        faces.push_back(Face{{u, v, p}, {g, -1, -1}, true});
+        for (int j = 0; j < 3; ++j) {
+          if (faces[g].v[j] == v && faces[g].v[(j + 1) % 3] == u) faces[g].nb[j] = id;
+        }
+        starts_at[u] = id;
+        ws->new_faces.push_back(id);
+      }
+    }
+    for (int f : ws->visible_list) faces[f].alive = false;
+    // Around p: the edge v → p of (u, v, p) is the edge p → v of the face starting at v.
+    for (int id : ws->new_faces) {
+      const int next = starts_at[faces[id].v[1]];
+      faces[id].nb[1] = next;
+      faces[next].nb[2] = id;
+    }
+  }
+  // Hull vertices in input order, faces as positions among them.
+  std::vector<int>& position = ws->position;
+  position.assign(n, -1);
+  for (const Face& face : faces) {
+    if (!face.alive) continue;
+    for (int v : face.v) position[v] = 0;
+  }
+  rows->clear();
+  for (int i = 0; i < n; ++i) {
+    if (position[i] < 0) continue;
+    position[i] = static_cast<int>(rows->size());
+    rows->push_back(i);
+  }
+  out_faces->clear();
+  for (const Face& face : faces) {
+    if (!face.alive) continue;
+    out_faces->push_back({static_cast<std::size_t>(position[face.v[0]]),
+                          static_cast<std::size_t>(position[face.v[1]]),
+                          static_cast<std::size_t>(position[face.v[2]])});
+  }
+  return true;
+}
 
 bool Fail(std::string* why, const std::string& message) {
   if (why) *why = message;
   return false;
+}
+
+// Every dual point coplanar (the intersection is unbounded): convex_hull_3's flat hull, its
+// points mapped back to their rows by exact coordinates, for the checks that follow.
+bool FlatHull(const std::vector<Point3>& dual, HullScratch* ws, std::vector<int>* hull_row,
+              std::vector<std::array<std::size_t, 3>>* hull_faces, std::string* why) {
+  std::vector<Point3>& hull_points = ws->hull_points;
+  hull_points.clear();
+  hull_faces->clear();
+  CGAL::convex_hull_3(dual.begin(), dual.end(), hull_points, *hull_faces);
+  std::vector<int>& by_coords = ws->by_coords;
+  by_coords.resize(dual.size());
+  std::iota(by_coords.begin(), by_coords.end(), 0);
+  auto less = [&](int i, int j) {
+    if (dual[i] != dual[j]) return CGAL::lexicographically_xyz_smaller(dual[i], dual[j]);
+    return i < j;
+  };
+  std::sort(by_coords.begin(), by_coords.end(), less);
+  hull_row->resize(hull_points.size());
+  for (std::size_t h = 0; h < hull_points.size(); ++h) {
+    auto it = std::lower_bound(
+        by_coords.begin(), by_coords.end(), hull_points[h],
+        [&](int i, const Point3& p) { return CGAL::lexicographically_xyz_smaller(dual[i], p); });
+    if (it == by_coords.end() || dual[*it] != hull_points[h]) {
+      return Fail(why, "internal error: a hull vertex is not an input point");
+    }
+    (*hull_row)[h] = *it;
+  }
+  return true;
 }
 
 }  // namespace
@@ -118,34 +246,14 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
     const Eigen::Vector3d y = normal[i] / (offset[i] - normal[i].dot(interior));
     dual[i] = Point3(y.x(), y.y(), y.z());
   }
-  std::vector<Point3>& hull_points = ws.hull_points;
   std::vector<std::array<std::size_t, 3>>& hull_faces = ws.hull_faces;
-  hull_points.clear();
-  hull_faces.clear();
-  CGAL::convex_hull_3(dual.begin(), dual.end(), hull_points, hull_faces);
-  if (hull_faces.size() < 4) return Fail(why, "the intersection is unbounded (flat dual hull)");
-
-  // Hull points are copies of input points: find their rows by exact coordinates (duplicated
-  // rows map to the first one).
-  std::vector<int>& by_coords = ws.by_coords;
-  by_coords.resize(k);
-  std::iota(by_coords.begin(), by_coords.end(), 0);
-  auto less = [&](int i, int j) {
-    if (dual[i] != dual[j]) return CGAL::lexicographically_xyz_smaller(dual[i], dual[j]);
-    return i < j;
-  };
-  std::sort(by_coords.begin(), by_coords.end(), less);
-  std::vector<int>& hull_row = ws.hull_row;
-  hull_row.resize(hull_points.size());
-  for (std::size_t h = 0; h < hull_points.size(); ++h) {
-    auto it = std::lower_bound(
-        by_coords.begin(), by_coords.end(), hull_points[h],
-        [&](int i, const Point3& p) { return CGAL::lexicographically_xyz_smaller(dual[i], p); });
-    if (it == by_coords.end() || dual[*it] != hull_points[h]) {
-      return Fail(why, "internal error: a hull vertex is not an input point");
-    }
-    hull_row[h] = *it;
+  std::vector<int>& hull_row = ws.hull_row;  // the input row of each hull vertex
+  if (!IncrementalHull(dual, &ws, &hull_row, &hull_faces) &&
+      !FlatHull(dual, &ws, &hull_row, &hull_faces, why)) {
+    return false;
   }
+  if (hull_faces.size() < 4) return Fail(why, "the intersection is unbounded (flat dual hull)");
+  const std::size_t n_hull = hull_row.size();
 
   // One polytope vertex per hull facet; facets of one dual plane give the same vertex (merged).
   std::vector<Eigen::Vector3d>& verts = ws.verts;
@@ -201,7 +309,6 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
   // the polytope (weakly redundant) and is dropped.
   // (Flat lists: hull vertex h owns incident[start[h], start[h] + size[h]), in order of first
   // appearance over the hull facets.)
-  const std::size_t n_hull = hull_points.size();
   std::vector<int>& start = ws.incident_start;
   std::vector<int>& count = ws.incident_size;
   std::vector<int>& incident = ws.incident;
