@@ -272,3 +272,116 @@ TEST(Polytope, ParallelDuplicateRowsAreMergedKeepingTheTighterOne) {
 
 }  // namespace
 }  // namespace spatialchain
+
+namespace spatialchain {
+namespace {
+
+// Vertices by brute force: every feasible intersection of three rows (merged within 1e-9).
+std::vector<Eigen::Vector3d> BruteVertices(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b) {
+  std::vector<Eigen::Vector3d> out;
+  const int m = static_cast<int>(A.rows());
+  for (int i = 0; i < m; ++i) {
+    for (int j = i + 1; j < m; ++j) {
+      for (int k = j + 1; k < m; ++k) {
+        Eigen::Matrix3d N;
+        N << A.row(i), A.row(j), A.row(k);
+        if (std::abs(N.determinant()) < 1e-9) continue;
+        const Eigen::Vector3d v = N.partialPivLu().solve(Eigen::Vector3d(b[i], b[j], b[k]));
+        if ((A * v - b).maxCoeff() > 1e-9) continue;
+        bool seen = false;
+        for (const auto& w : out) seen = seen || (w - v).norm() < 1e-9;
+        if (!seen) out.push_back(v);
+      }
+    }
+  }
+  return out;
+}
+
+// The dual hull (incremental, exact orientation) on inputs with vertices of degree > 3 and rows
+// that only touch the polytope: the vertices and the irredundant rows equal the brute force.
+TEST(Polytope, DegenerateInputsAgainstBruteForce) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  int degenerate_vertices = 0;
+  for (int trial = 0; trial < 24; ++trial) {
+    // Cube |x_i| ≤ 1, the corner cuts ±x ± y ± z ≤ s (s = 2: through the cube's edge midpoints,
+    // vertices of degree 4; s = 3: through the corners, rows only touching), an octahedron
+    // alone (s = 1 without the cube, degree 4), and random extra rows in half of the trials.
+    const int kind = trial % 3;
+    std::vector<Eigen::Vector3d> rows;
+    std::vector<double> offsets;
+    if (kind != 2) {
+      for (int i = 0; i < 3; ++i) {
+        for (double sign : {1.0, -1.0}) {
+          rows.push_back(sign * Eigen::Vector3d::Unit(i));
+          offsets.push_back(1.0);
+        }
+      }
+    }
+    for (int s = 0; s < 8; ++s) {
+      rows.emplace_back(s & 1 ? -1.0 : 1.0, s & 2 ? -1.0 : 1.0, s & 4 ? -1.0 : 1.0);
+      offsets.push_back(kind == 0 ? 2.0 : kind == 1 ? 3.0 : 1.0);
+    }
+    if (trial % 2 == 1) {
+      for (int e = 0; e < 6; ++e) {
+        rows.push_back(Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized());
+        offsets.push_back(0.5 + 0.5 * std::abs(u(rng)));
+      }
+    }
+    const Eigen::Matrix3d R = trial < 12 ? Eigen::Matrix3d::Identity()
+                                         : Eigen::Matrix3d(Eigen::AngleAxisd(
+                                               u(rng) * 3.0, Eigen::Vector3d(u(rng), u(rng), 1.0)
+                                                                  .normalized()));
+    const int m = static_cast<int>(rows.size());
+    Eigen::MatrixX3d A(m, 3);
+    Eigen::VectorXd b(m);
+    for (int j = 0; j < m; ++j) {
+      A.row(j) = (R * rows[j]).transpose();
+      b[j] = offsets[j];
+    }
+    const Eigen::Vector3d interior = trial % 4 < 2 ? Eigen::Vector3d::Zero()
+                                                   : Eigen::Vector3d(0.05, -0.1, 0.08);
+    Polytope p;
+    std::string why;
+    ASSERT_TRUE(IntersectHalfspaces(A, b, interior, &p, &why)) << why << ", trial " << trial;
+    ExpectWellFormed(p, 1e-9);
+    // Unit rows for the brute force (IntersectHalfspaces normalises too).
+    Eigen::MatrixX3d U = A;
+    Eigen::VectorXd c = b;
+    for (int j = 0; j < m; ++j) {
+      c[j] /= A.row(j).norm();
+      U.row(j) /= A.row(j).norm();
+    }
+    const std::vector<Eigen::Vector3d> brute = BruteVertices(U, c);
+    ASSERT_EQ(static_cast<std::size_t>(p.vertices.cols()), brute.size()) << "trial " << trial;
+    for (const auto& v : brute) {
+      double best = 1e9;
+      for (Eigen::Index k = 0; k < p.vertices.cols(); ++k)
+        best = std::min(best, (p.vertices.col(k) - v).norm());
+      EXPECT_LT(best, 1e-9) << "trial " << trial;
+      int on = 0;
+      for (int j = 0; j < m; ++j) on += std::abs(U.row(j).dot(v) - c[j]) < 1e-9;
+      degenerate_vertices += on > 3;
+    }
+    // A row is kept iff the brute-force vertices on it span a facet (≥ 3, not collinear).
+    std::vector<int> expected;
+    for (int j = 0; j < m; ++j) {
+      std::vector<Eigen::Vector3d> on;
+      for (const auto& v : brute) {
+        if (std::abs(U.row(j).dot(v) - c[j]) < 1e-9) on.push_back(v);
+      }
+      bool facet = false;
+      for (std::size_t q = 2; q < on.size() && !facet; ++q) {
+        facet = (on[1] - on[0]).cross(on[q] - on[0]).norm() > 1e-9;
+      }
+      if (facet) expected.push_back(j);
+    }
+    std::vector<int> kept = p.rows;
+    std::sort(kept.begin(), kept.end());
+    EXPECT_EQ(kept, expected) << "trial " << trial;
+  }
+  EXPECT_GT(degenerate_vertices, 100);
+}
+
+}  // namespace
+}  // namespace spatialchain
