@@ -90,8 +90,8 @@ bool IncrementalHull(const std::vector<Point3>& pts, HullScratch* ws, std::vecto
     ws->visible_list.clear();
     for (int f = 0; f < static_cast<int>(faces.size()); ++f) {
       const Face& face = faces[f];
-      if (face.alive && CGAL::orientation(pts[face.v[0]], pts[face.v[1]], pts[face.v[2]],
-                                          pts[p]) == CGAL::NEGATIVE) {
+      if (face.alive && CGAL::orientation(pts[face.v[0]], pts[face.v[1]], pts[face.v[2]], pts[p]) ==
+                            CGAL::NEGATIVE) {
         ws->visible[f] = 1;
         ws->visible_list.push_back(f);
       }

@@ -414,8 +414,8 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
     const double dist = std::sqrt(SeedDist2(l, half));
     std::ostringstream msg;
     msg << "cloud point " << ws->indices[on_seed] << " (" << ws->world[on_seed].transpose()
-        << ") is on the seed (distance " << dist << " <= seed_tolerance "
-        << options.seed_tolerance << ")";
+        << ") is on the seed (distance " << dist << " <= seed_tolerance " << options.seed_tolerance
+        << ")";
     return finish(RegionStatus::kObstacleOnSeed, msg.str());
   }
 

@@ -33,7 +33,8 @@ TEST(DenseCrop, TreeOrderCropEqualsTheSortedCrop) {
     }
     const KdTreeCloud tree(cloud);
     const Eigen::Vector3d center(0.5 * u(rng), 0.5 * u(rng), 0.5 * u(rng));
-    const Eigen::Matrix3d axes = trial % 3 == 0 ? Eigen::Matrix3d::Identity() : RandomRotation(&rng);
+    const Eigen::Matrix3d axes =
+        trial % 3 == 0 ? Eigen::Matrix3d::Identity() : RandomRotation(&rng);
     const Eigen::Vector3d half(h(rng), h(rng), h(rng));
     std::vector<int> sorted, unsorted;
     std::vector<Eigen::Vector3d> world, local;
@@ -82,8 +83,8 @@ TEST(DenseRegions, GuaranteesHoldOnRandomDenseClouds) {
     PointCloud cloud(3, 3000 + 15 * trial);
     for (Eigen::Index k = 0; k < cloud.cols();) {
       const Eigen::Vector3d p = mid + 1.2 * Eigen::Vector3d(u(rng), u(rng), u(rng));
-      const double t = std::clamp((p - seed.p1).dot(seed.p2 - seed.p1) / (4.0 * d.squaredNorm()),
-                                  0.0, 1.0);
+      const double t =
+          std::clamp((p - seed.p1).dot(seed.p2 - seed.p1) / (4.0 * d.squaredNorm()), 0.0, 1.0);
       if ((p - seed.p1 - t * (seed.p2 - seed.p1)).norm() > gap) cloud.col(k++) = p;
     }
     const KdTreeCloud tree(cloud);

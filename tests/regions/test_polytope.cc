@@ -1,8 +1,8 @@
 // Half-space intersection (CGAL): vertices, facets, redundancy, volume and centroid.
 #include <gtest/gtest.h>
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <random>
 #include <string>
 #include <vector>
@@ -328,10 +328,10 @@ TEST(Polytope, DegenerateInputsAgainstBruteForce) {
         offsets.push_back(0.5 + 0.5 * std::abs(u(rng)));
       }
     }
-    const Eigen::Matrix3d R = trial < 12 ? Eigen::Matrix3d::Identity()
-                                         : Eigen::Matrix3d(Eigen::AngleAxisd(
-                                               u(rng) * 3.0, Eigen::Vector3d(u(rng), u(rng), 1.0)
-                                                                  .normalized()));
+    const Eigen::Matrix3d R =
+        trial < 12 ? Eigen::Matrix3d::Identity()
+                   : Eigen::Matrix3d(Eigen::AngleAxisd(
+                         u(rng) * 3.0, Eigen::Vector3d(u(rng), u(rng), 1.0).normalized()));
     const int m = static_cast<int>(rows.size());
     Eigen::MatrixX3d A(m, 3);
     Eigen::VectorXd b(m);
@@ -339,8 +339,8 @@ TEST(Polytope, DegenerateInputsAgainstBruteForce) {
       A.row(j) = (R * rows[j]).transpose();
       b[j] = offsets[j];
     }
-    const Eigen::Vector3d interior = trial % 4 < 2 ? Eigen::Vector3d::Zero()
-                                                   : Eigen::Vector3d(0.05, -0.1, 0.08);
+    const Eigen::Vector3d interior =
+        trial % 4 < 2 ? Eigen::Vector3d::Zero() : Eigen::Vector3d(0.05, -0.1, 0.08);
     Polytope p;
     std::string why;
     ASSERT_TRUE(IntersectHalfspaces(A, b, interior, &p, &why)) << why << ", trial " << trial;
