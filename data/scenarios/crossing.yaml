@@ -25,5 +25,6 @@ perception:
 controller:
   dt: 0.05
   backend: alddp
+  base_clearance: 0.02       # arm links kept off the robot's own base (README)
 simulation:
   seed: 1

@@ -28,6 +28,7 @@ perception:
 controller:
   dt: 0.05
   backend: alddp
+  base_clearance: 0.02       # arm links kept off the robot's own base (README)
 simulation:
   substeps: 5
   seed: 1

@@ -30,6 +30,7 @@ perception:
 controller:
   dt: 0.05
   backend: alddp
+  base_clearance: 0.02       # arm links kept off the robot's own base (README)
   collision_form: vertices   # exact smooth split of the paper's alpha constraint (README)
   alpha_method: closed
   region_method: ellipsoid

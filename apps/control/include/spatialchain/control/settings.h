@@ -44,7 +44,9 @@ struct ControllerSettings {
   double floor_margin = 0.02;
   // Arm links clear of the base at home keep this from the base's box (base_clearance.h: one
   // face plane per link and tick, grown by what the base moves in a command); negative: none.
-  double base_clearance = 0.02;
+  // Off by default: one face plane is too tight for an arm working beside its base (the Panda
+  // never reaches the multifaceted under-bar stage with it); the base-goal scenarios set 0.02.
+  double base_clearance = -1.0;
   // Regions keep the link's whole present shape inside (LinkSeed keep balls), not only its
   // skeleton segment: standing still then stays feasible whenever the link clears the cloud.
   bool keep_link_inside = true;
