@@ -71,7 +71,8 @@ TEST(BaseClearance, LinkAboveTheBaseGetsTheTopFaceAtTheMargin) {
 // Forest 0.7, pair 0, seed 610001 (fresh family 600000): the shoulder ducks under a cube and the
 // wrist came down on the base (a self-contact; the regions are the world's free space only).
 TEST(BaseClearance, DuckingArmKeepsOffItsBase) {
-  Scenario sc = LoadScenario(std::string(SC_SOURCE_DIR) + "/data/scenarios/forest_d07.yaml", 610001u);
+  Scenario sc =
+      LoadScenario(std::string(SC_SOURCE_DIR) + "/data/scenarios/forest_d07.yaml", 610001u);
   SetForestEpisode(&sc, 0.0, 0);
   const EpisodeResult r = RunEpisode(sc);
   EXPECT_FALSE(r.contact) << r.contact_kind << " " << r.contact_body << " " << r.contact_obstacle;

@@ -18,7 +18,8 @@ BasePlane ClosestBasePlane(const Eigen::AlignedBox3d& base_box, const Eigen::Iso
     const int a = kAxis[f];
     const double face = kSign[f] > 0 ? base_box.max()[a] : -base_box.min()[a];
     double s = std::numeric_limits<double>::infinity();
-    for (int i = 0; i < local.cols(); ++i) s = std::min(s, kSign[f] * local(a, i) - radii[i] - face);
+    for (int i = 0; i < local.cols(); ++i)
+      s = std::min(s, kSign[f] * local(a, i) - radii[i] - face);
     if (s <= best.separation) continue;
     best.separation = s;
     Eigen::Vector3d n = Eigen::Vector3d::Zero();
