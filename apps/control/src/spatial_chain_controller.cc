@@ -226,10 +226,6 @@ SpatialChainController::SpatialChainController(const RobotModel& robot, const Co
       for (int i = 0; i < kp.cols(); ++i) {
         impl_->base_radius = std::max(impl_->base_radius, kp.col(i).head<2>().norm() + kr[i]);
         impl_->base_top = std::max(impl_->base_top, kp(2, i) + kr[i]);
-      }
-    }
-    if (&body == &robot.bodies.front()) {
-      for (int i = 0; i < kp.cols(); ++i) {
         impl_->base_box.extend(kp.col(i) + Eigen::Vector3d::Constant(kr[i]));
         impl_->base_box.extend(kp.col(i) - Eigen::Vector3d::Constant(kr[i]));
       }
@@ -580,7 +576,7 @@ ConvexRegion SpatialChainController::Impl::LinkRegion(const Region& r, int b) co
         base_box, bodies[0], points, keep_radii[b], settings.base_clearance + sweep);
     A.row(row) = -p.normal.transpose();
     rhs[row] = -p.offset;
-    if (-p.normal.dot(center) >= -p.offset - 1e-3) {
+    if (p.normal.dot(center) <= p.offset + 1e-3) {
       return ConvexRegion::FromHalfspaces(A, rhs);  // the centre is cut off: the centroid
     }
   }
