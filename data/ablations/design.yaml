@@ -1,7 +1,7 @@
 # The ablations behind the README's design claims ("How the controller keeps going where a
 # plain reactive controller stalls"): one factor at a time from the shipped controller, every
 # cell on the same episodes (forest 0.4 / 0.7 × 3 pairs × reps, multifaceted × reps; the
-# experiment's seeds). Full run: 9 cells × 140 episodes at reps 20 —
+# experiment's seeds). Full run: 10 cells × 140 episodes at reps 20 —
 #   spatialchain ablate --grid data/ablations/design.yaml --jobs J --out out/design
 #   spatialchain merge out/design --out out/design-table
 # (or scripts/cluster/ablate-slurm.sh; README "Ablations").
@@ -31,3 +31,7 @@ cells:
   # Cut-short solves: the next tick starts over instead of resuming the unfinished solve
   # (alddp still answers with its best feasible iterate).
   - {name: cut_short=restart, set: {controller.cut_short_resume: false}}
+  # Base clearance off: arm links clear of the base at home get no plane off the base's box
+  # (a shoulder ducking under a cube brought the wrist down on the base; the forest protocol's
+  # scenario files ship it at 0.02 m, the multifaceted one without it).
+  - {name: base_clearance=off, set: {controller.base_clearance: -1}}

@@ -157,6 +157,14 @@ endif()
 
 # `ablate` / `merge` on the command line and the Slurm script with a stand-in sbatch.
 if(TARGET spatialchain)
+  # Every shipped ablation grid runs: each cell of data/ablations/design.yaml starts its
+  # episodes (3 ticks each; no cell's override is refused by the scenario validation).
+  add_test(NAME cli_ablate_shipped_design_runs
+           COMMAND bash -c "rm -rf \"$1\" && \"$0\" ablate --grid data/ablations/design.yaml --reps 1 --max-steps 3 --no-timing --out \"$1\""
+                   $<TARGET_FILE:spatialchain> ${CMAKE_CURRENT_BINARY_DIR}/ablate_design
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_ablate_shipped_design_runs PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "70 runs, 0 already in .* 70 ran \\(0 refused episodes\\)")
   add_test(NAME cli_ablate_shards_merge_slurm
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:spatialchain>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ablate_cli)
