@@ -6,6 +6,7 @@ sc_add_test(test_closed_loop_regression SOURCES test_closed_loop_regression.cc L
 sc_add_test(test_tool_guide SOURCES test_tool_guide.cc LIBS sc_apps)
 sc_add_test(test_local_guide SOURCES test_local_guide.cc LIBS sc_apps)
 sc_add_test(test_base_clearance SOURCES test_base_clearance.cc LIBS sc_apps)
+sc_add_test(test_cloud_memory SOURCES test_cloud_memory.cc LIBS sc_control)
 sc_add_test(test_statistics SOURCES test_statistics.cc LIBS sc_apps)
 sc_add_test(test_ablation SOURCES test_ablation.cc LIBS sc_apps)
 # Not under ASan (label "rrt"): OMPL pulls in ODE, whose dFree clashes with DSDP's under the

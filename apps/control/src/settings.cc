@@ -23,6 +23,8 @@ bool PerceptionSettings::IsValid(std::string* why) const {
                          std::to_string(max_obstacle_speed));
   if (!(track_horizon >= 0.0) || !std::isfinite(track_horizon))
     return Fail(why, "track_horizon must be finite and >= 0, got " + std::to_string(track_horizon));
+  if (!(memory >= 0.0) || !std::isfinite(memory))
+    return Fail(why, "memory must be finite and >= 0, got " + std::to_string(memory));
   return true;
 }
 

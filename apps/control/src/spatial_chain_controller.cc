@@ -4,12 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "spatialchain/control/base_clearance.h"
+#include "spatialchain/control/cloud_memory.h"
 #include "spatialchain/control/local_guide.h"
 #include "spatialchain/control/obstacle_tracker.h"
 #include "spatialchain/control/stuck_monitor.h"
@@ -117,6 +119,11 @@ struct SpatialChainController::Impl {
   ReferenceTracker tracker;
   Eigen::VectorXd posture;
   KdTreeCloud tree;
+  // perception.memory: this tick's cloud with the points remembered from earlier ticks; `cloud`
+  // points at what the regions and the tool guide use this tick (obs.cloud without memory).
+  CloudMemory memory;
+  PointCloud remembered_cloud;
+  const PointCloud* cloud = nullptr;
   std::vector<LinkSeed> seeds;
   std::vector<int> seed_body;
   std::vector<Region> regions;
@@ -161,7 +168,16 @@ struct SpatialChainController::Impl {
         settings(c),
         perception(p),
         builder(MakeRegionOptions(c, p)),
+        memory(MemoryOptions(p)),
         monitor(MonitorOptions(c)) {}
+  // Invalid settings give no memory here; the constructor then reports them by name.
+  static CloudMemoryOptions MemoryOptions(const PerceptionSettings& p) {
+    CloudMemoryOptions o;
+    if (p.memory > 0.0 && std::isfinite(p.memory)) o.duration = p.memory;
+    if (p.resolution > 0.0 && std::isfinite(p.resolution)) o.resolution = p.resolution;
+    return o;
+  }
+  const PointCloud& Perceive(const Observation& obs);
   static StuckMonitorOptions MonitorOptions(const ControllerSettings& c) {
     StuckMonitorOptions o;
     o.window = c.stuck_time;
@@ -249,8 +265,8 @@ void SpatialChainController::Impl::ChooseClearOfBase() {
   ForwardKinematics(robot, ChainConfiguration::Neutral(robot), &home, &home_tool);
   for (std::size_t b = 1; b < robot.bodies.size(); ++b) {
     if (keep_points[b].cols() == 0) continue;
-    const internal::BasePlane p = internal::ClosestBasePlane(
-        base_box, home[0], home[b] * keep_points[b], keep_radii[b], 0.0);
+    const internal::BasePlane p =
+        internal::ClosestBasePlane(base_box, home[0], home[b] * keep_points[b], keep_radii[b], 0.0);
     clear_of_base[b] = p.separation > kAttachedGap;
   }
 }
@@ -279,6 +295,7 @@ void SpatialChainController::DoReset(const Task& task, const ChainConfiguration&
   m.problem.reset();
   m.guess.resize(0);
   m.seen.clear();
+  m.memory.Clear();
   m.guide = LocalGuideWorkspace{};
   m.tool_guide = ToolGuideWorkspace{};
   m.monitor.Reset();
@@ -373,6 +390,18 @@ void SpatialChainController::Impl::AddMovingObstacles(double res, double low_top
       }
     }
   }
+}
+
+const PointCloud& SpatialChainController::Impl::Perceive(const Observation& obs) {
+  cloud = &obs.cloud;
+  if (perception.memory <= 0.0) return *cloud;
+  std::function<bool(const Eigen::Vector3d&)> moving;
+  if (perception.track_obstacles)
+    moving = [this](const Eigen::Vector3d& p) { return OnMovingObstacle(p); };
+  memory.Update(obs.time, obs.cloud, Eigen::Vector2d(obs.measured.x, obs.measured.y),
+                perception.radius, moving, &remembered_cloud);
+  cloud = &remembered_cloud;
+  return *cloud;
 }
 
 // Regions around every shaped link's skeleton at the measured pose.
@@ -471,7 +500,7 @@ void SpatialChainController::Impl::GuideTool(const Observation& obs, Eigen::Isom
                                              const Eigen::Vector3d& guide_goal) {
   const Eigen::Vector3d plain = pose->translation();
   const double lookahead = (plain - tool.translation()).norm();
-  const ToolGuideResult plan = PlanToolGuide(obs.cloud, tool.translation(), guide_goal, lookahead,
+  const ToolGuideResult plan = PlanToolGuide(*cloud, tool.translation(), guide_goal, lookahead,
                                              MakeToolGuideOptions(settings), &tool_guide);
   if (plan.ok && lookahead > 1e-6) {
     const Eigen::Vector3d a = plain - tool.translation(), b = plan.carrot - tool.translation();
@@ -570,8 +599,8 @@ ConvexRegion SpatialChainController::Impl::LinkRegion(const Region& r, int b) co
       reach = std::max(reach, (points.col(i) - bodies[0].translation()).head<2>().norm());
     }
     const BaseLimits& l = robot.base_limits;
-    const double sweep = settings.dt * (1 + settings.command_delay_steps) *
-                         (std::hypot(l.vx, l.vy) + l.wz * reach);
+    const double sweep =
+        settings.dt * (1 + settings.command_delay_steps) * (std::hypot(l.vx, l.vy) + l.wz * reach);
     const internal::BasePlane p = internal::ClosestBasePlane(
         base_box, bodies[0], points, keep_radii[b], settings.base_clearance + sweep);
     A.row(row) = -p.normal.transpose();
@@ -728,15 +757,16 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   m.problem.reset();
   m.guess.resize(0);
 
-  // --- perception: this tick's cloud into the k-d tree.
+  // --- perception: this tick's cloud (with perception.memory, and what was seen before) into
+  // the k-d tree.
   cmd.cloud_points = static_cast<int>(obs.cloud.cols());
-  m.tree.Rebuild(obs.cloud);
   if (m.perception.track_obstacles) {
     const Eigen::Vector3d origin = obs.sensor_origins.empty()
                                        ? Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0)
                                        : obs.sensor_origins.front();
     m.obstacles.Update(obs.time, obs.cloud, origin, m.perception.radius);
   }
+  m.tree.Rebuild(m.Perceive(obs));
   const auto t1 = Clock::now();
   cmd.timing.perception_us = Us(t0, t1);
 

@@ -57,6 +57,7 @@
 //   perception:
 //     radius: R, resolution: D          # both > 0 (what the controller assumes)
 //     max_obstacle_speed: V             # bound on obstacle speed [m/s], >= 0
+//     memory: T                         # regions also use points seen within T s, >= 0 (0: off)
 //     sensor: ideal | lidar | depth_camera | {kind, link, origin: {xyz, rpy}, range,
 //              horizontal_fov, horizontal_resolution, vertical_fov, vertical_resolution,
 //              width, height, camera_fov, range_noise, dropout, seed}   # README "Sensors"
@@ -690,7 +691,8 @@ void ParsePerception(const Reader& r, const YAML::Node& n, PerceptionSettings* s
   if (!n) return;
   r.Keys(
       n, "perception",
-      {"radius", "resolution", "sensor", "max_obstacle_speed", "track_obstacles", "track_horizon"});
+      {"radius", "resolution", "sensor", "max_obstacle_speed", "track_obstacles", "track_horizon",
+       "memory"});
   if (n["track_obstacles"]) {
     s->track_obstacles = r.Bool(n["track_obstacles"], "perception.track_obstacles");
   }
@@ -700,6 +702,7 @@ void ParsePerception(const Reader& r, const YAML::Node& n, PerceptionSettings* s
   if (n["max_obstacle_speed"]) {
     s->max_obstacle_speed = r.NonNegative(n["max_obstacle_speed"], "perception.max_obstacle_speed");
   }
+  if (n["memory"]) s->memory = r.NonNegative(n["memory"], "perception.memory");
   if (n["radius"]) s->radius = r.Positive(n["radius"], "perception.radius");
   if (n["resolution"]) s->resolution = r.Positive(n["resolution"], "perception.resolution");
   sensor->range = s->radius;

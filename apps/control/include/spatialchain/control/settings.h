@@ -24,6 +24,12 @@ struct PerceptionSettings {
   // (its footprint swept along its estimated velocity), and does not remember its trail.
   bool track_obstacles = false;
   double track_horizon = 1.5;
+  // The regions (and the tool guide) also use the points seen within the last `memory` seconds
+  // (cloud_memory.h: one per voxel of `resolution`, within `radius`) — for a sensor that does
+  // not see everything around the robot every tick (a lidar's blind cone, occlusion). 0: this
+  // tick's cloud only (the paper's ideal sensor needs none). Static worlds: a moved obstacle's
+  // points stay remembered until they age out (tracked moving obstacles are never remembered).
+  double memory = 0.0;
   bool IsValid(std::string* why) const;
 };
 
