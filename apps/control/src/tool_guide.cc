@@ -87,12 +87,17 @@ struct Grid3 {
 };
 
 // ws->blocked: depth 1 − d/w at distance d < w from a perceived point (the deepest one wins).
+// d is computed exactly as |(origin + res·cell) − p| (the same rounding, so the same depths);
+// the squared distance only skips the cells and rows that are certainly beyond w, the bulk of
+// the (2r+1)³ box of a point, before the square root.
 void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspace* ws) {
   ws->blocked.assign(static_cast<std::size_t>(g.cells()), 0.0f);
   if (w <= 0.0) return;
   const double res = g.res;
   const auto& n = g.n;
   const int r = static_cast<int>(std::ceil(w / res));
+  const double beyond2 = w * w * (1.0 + 1e-9);  // sq > beyond2 ⇒ sqrt(sq) > w, whatever rounding
+  float* blocked = ws->blocked.data();
   for (int i = 0; i < cloud.cols(); ++i) {
     const Eigen::Vector3d p = cloud.col(i);
     if (!p.allFinite() || (p.array() < (g.origin.array() - w)).any() ||
@@ -102,13 +107,21 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
     }
     std::array<int, 3> c{};
     for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(std::lround((p[a] - g.origin[a]) / res));
+    const int x0 = std::max(0, c[0] - r), x1 = std::min(n[0] - 1, c[0] + r);
     for (int z = std::max(0, c[2] - r); z <= std::min(n[2] - 1, c[2] + r); ++z) {
+      const double dz = (g.origin.z() + res * z) - p.z();
+      if (dz * dz > beyond2) continue;
       for (int y = std::max(0, c[1] - r); y <= std::min(n[1] - 1, c[1] + r); ++y) {
-        for (int x = std::max(0, c[0] - r); x <= std::min(n[0] - 1, c[0] + r); ++x) {
-          const double d = (g.origin + res * Eigen::Vector3d(x, y, z) - p).norm();
+        const double dy = (g.origin.y() + res * y) - p.y();
+        if (dy * dy + dz * dz > beyond2) continue;
+        float* row = blocked + g.Index(0, y, z);
+        for (int x = x0; x <= x1; ++x) {
+          const double dx = (g.origin.x() + res * x) - p.x();
+          const double sq = (dx * dx + dy * dy) + dz * dz;  // Eigen's squaredNorm order
+          if (sq > beyond2) continue;
+          const double d = std::sqrt(sq);
           if (d >= w) continue;
-          float& depth = ws->blocked[static_cast<std::size_t>(g.Index(x, y, z))];
-          depth = std::max(depth, static_cast<float>(1.0 - d / w));
+          row[x] = std::max(row[x], static_cast<float>(1.0 - d / w));
         }
       }
     }
@@ -118,10 +131,31 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
 // ws->cost: Dijkstra from the goal cell (26-connected) until the tool cell is settled: every
 // cell on its optimal path is settled by then, and every unsettled one is dearer than the
 // tool's. A move costs its length × (1 + blocked_cost · depth²) of the cell it leaves.
+// Interior cells take their moves from a table (index offset, length √k·res: the same values
+// as computed per move); the order of the moves of one cell does not change the search, whose
+// pops follow (cost, index) whatever order the heap received them in.
 void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuideWorkspace* ws) {
+  std::array<int, 26> offset{};
+  std::array<double, 26> length{};
+  int k = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx | dy | dz) == 0) continue;
+        offset[k] = (dz * g.n[1] + dy) * g.n[0] + dx;
+        length[k++] = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) * g.res;
+      }
+    }
+  }
+  const float* blocked = ws->blocked.data();
   auto neighbours = [&](int idx, auto&& relax) {
-    const double t = ws->blocked[static_cast<std::size_t>(idx)];
+    const double t = blocked[idx];
     const double f = 1.0 + blocked_cost * t * t;
+    const auto [x, y, z] = g.Cell(idx);
+    if (x > 0 && y > 0 && z > 0 && x + 1 < g.n[0] && y + 1 < g.n[1] && z + 1 < g.n[2]) {
+      for (int m = 0; m < 26; ++m) relax(idx + offset[m], length[m] * f);
+      return;
+    }
     g.ForNeighbours(idx, [&](int next, int length2) {
       relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
     });

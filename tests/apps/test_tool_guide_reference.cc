@@ -1,0 +1,223 @@
+// The tool guide against a plain re-statement of what it plans (issue 16: the fast planner must
+// plan exactly the same): the same world-aligned grid, the inflation by distance to every point,
+// a full Dijkstra with std::priority_queue (no early stop, no move table), steepest descent and
+// string pulling written simply. On seeded random boards and points, tool and goal positions and
+// options: the same cost_to_go, the same path vertices and the same carrot.
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <queue>
+#include <random>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "spatialchain/control/tool_guide.h"
+
+namespace spatialchain {
+namespace {
+
+struct RefGrid {
+  double res = 0.0;
+  Eigen::Vector3d origin;
+  std::array<int, 3> n{};
+  int cells() const { return n[0] * n[1] * n[2]; }
+  int Index(int x, int y, int z) const { return (z * n[1] + y) * n[0] + x; }
+  std::array<int, 3> Cell(int i) const { return {i % n[0], (i / n[0]) % n[1], i / (n[0] * n[1])}; }
+  Eigen::Vector3d Centre(int i) const {
+    const auto c = Cell(i);
+    return Eigen::Vector3d(origin.x() + c[0] * res, origin.y() + c[1] * res,
+                           origin.z() + c[2] * res);
+  }
+  int IndexOf(const Eigen::Vector3d& p) const {
+    std::array<int, 3> c{};
+    for (int a = 0; a < 3; ++a) {
+      c[a] = std::clamp(static_cast<int>(std::lround((p[a] - origin[a]) / res)), 0, n[a] - 1);
+    }
+    return Index(c[0], c[1], c[2]);
+  }
+  // The 26 neighbours in the planner's order (z, y, x from −1 to 1).
+  std::vector<std::pair<int, int>> Neighbours(int i) const {
+    std::vector<std::pair<int, int>> out;
+    const auto c = Cell(i);
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          const int x = c[0] + dx, y = c[1] + dy, z = c[2] + dz;
+          if ((dx | dy | dz) == 0 || x < 0 || y < 0 || z < 0 || x >= n[0] || y >= n[1] || z >= n[2])
+            continue;
+          out.emplace_back(Index(x, y, z), dx * dx + dy * dy + dz * dz);
+        }
+    return out;
+  }
+};
+
+struct RefPlan {
+  bool ok = false;
+  double cost_to_go = 0.0;
+  std::vector<Eigen::Vector3d> path;
+  Eigen::Vector3d carrot;
+  double res = 0.0;  // cell size used
+};
+
+RefPlan ReferencePlan(const PointCloud& cloud, const Eigen::Vector3d& tool,
+                      const Eigen::Vector3d& goal, double lookahead, const ToolGuideOptions& o) {
+  RefPlan out;
+  out.carrot = goal;
+  Eigen::Vector3d lo = tool.cwiseMin(goal).array() - o.margin;
+  Eigen::Vector3d hi = tool.cwiseMax(goal).array() + o.margin;
+  lo.z() = std::max(lo.z(), std::min(o.floor, std::min(tool.z(), goal.z())));
+  RefGrid g;
+  double res = o.resolution;
+  for (;;) {
+    g.res = res;
+    g.origin = (lo / res).array().floor() * res;
+    double total = 1;
+    for (int a = 0; a < 3; ++a) {
+      g.n[a] = static_cast<int>(std::ceil((hi[a] - g.origin[a]) / res)) + 1;
+      total *= g.n[a];
+    }
+    out.res = res;
+    if (total <= o.max_cells) break;
+    res *= std::max(1.05, std::cbrt(total / o.max_cells));
+  }
+  // Depth into the inflation: every cell against every point.
+  std::vector<float> depth(g.cells(), 0.0f);
+  for (int c = 0; c < g.cells() && o.inflation > 0.0; ++c) {
+    for (int i = 0; i < cloud.cols(); ++i) {
+      if (!cloud.col(i).allFinite()) continue;
+      const double d = (g.Centre(c) - cloud.col(i)).norm();
+      if (d < o.inflation) depth[c] = std::max(depth[c], static_cast<float>(1.0 - d / o.inflation));
+    }
+  }
+  // Full Dijkstra from the goal cell.
+  const int goal_idx = g.IndexOf(goal), tool_idx = g.IndexOf(tool);
+  std::vector<double> cost(g.cells(), std::numeric_limits<double>::infinity());
+  using Entry = std::pair<double, int>;
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  cost[goal_idx] = 0.0;
+  open.emplace(0.0, goal_idx);
+  while (!open.empty()) {
+    const auto [c, i] = open.top();
+    open.pop();
+    if (c > cost[i]) continue;
+    const double t = depth[i];
+    for (const auto& [j, l2] : g.Neighbours(i)) {
+      const double nc =
+          c + std::sqrt(static_cast<double>(l2)) * g.res * (1.0 + o.blocked_cost * t * t);
+      if (nc < cost[j]) open.emplace(cost[j] = nc, j);
+    }
+  }
+  if (!std::isfinite(cost[tool_idx])) return out;
+  out.ok = true;
+  out.cost_to_go = cost[tool_idx];
+  // Steepest descent (the first strictly cheapest neighbour), then string pulling.
+  std::vector<Eigen::Vector3d> path{tool};
+  for (int at = tool_idx; at != goal_idx;) {
+    int best = -1;
+    for (const auto& [j, l2] : g.Neighbours(at)) {
+      if (cost[j] < (best < 0 ? cost[at] : cost[best])) best = j;
+    }
+    if (best < 0) break;
+    at = best;
+    path.push_back(at == goal_idx ? goal : g.Centre(at));
+  }
+  if (path.size() == 1) path.push_back(goal);
+  auto depth_at = [&](const Eigen::Vector3d& p) { return depth[g.IndexOf(p)]; };
+  auto clear = [&](const Eigen::Vector3d& a, const Eigen::Vector3d& b, float allowed) {
+    const int steps = static_cast<int>(std::ceil((b - a).norm() / (0.5 * g.res)));
+    for (int i = 1; i < steps; ++i) {
+      const Eigen::Vector3d p = a + (b - a) * (static_cast<double>(i) / steps);
+      if ((p - a).norm() >= g.res && depth_at(p) > allowed) return false;
+    }
+    return true;
+  };
+  out.path.push_back(path[0]);
+  for (std::size_t from = 0; from + 1 < path.size();) {
+    std::size_t to = from + 1;
+    float deepest = depth_at(path[to]);
+    for (std::size_t j = from + 2; j < path.size(); ++j) {
+      deepest = std::max(deepest, depth_at(path[j]));
+      if (!clear(path[from], path[j], deepest + 1e-6f)) break;
+      to = j;
+    }
+    out.path.push_back(path[to]);
+    from = to;
+  }
+  // `lookahead` metres along the pulled path.
+  double left = lookahead;
+  out.carrot = out.path.back();
+  for (std::size_t i = 1; i < out.path.size(); ++i) {
+    const double l = (out.path[i] - out.path[i - 1]).norm();
+    if (left <= l) {
+      out.carrot = out.path[i - 1] + (out.path[i] - out.path[i - 1]) * (left / l);
+      break;
+    }
+    left -= l;
+  }
+  return out;
+}
+
+// Boards (a sampled rectangle at a random height) and scattered points near tool and goal.
+PointCloud RandomCloud(std::mt19937* rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  std::vector<Eigen::Vector3d> pts;
+  const int boards = static_cast<int>(u(*rng) * 3);
+  for (int b = 0; b < boards; ++b) {
+    const double x0 = -0.3 + 0.6 * u(*rng), y0 = -0.3 + 0.6 * u(*rng), z = 0.2 + 0.8 * u(*rng);
+    const double step = 0.03 + 0.04 * u(*rng);
+    for (double x = x0; x < x0 + 0.6; x += step)
+      for (double y = y0; y < y0 + 0.5; y += step) pts.emplace_back(x, y, z);
+  }
+  const int scattered = static_cast<int>(u(*rng) * 60);
+  for (int k = 0; k < scattered; ++k) pts.emplace_back(u(*rng), u(*rng) - 0.5, 1.2 * u(*rng));
+  PointCloud c(3, static_cast<Eigen::Index>(pts.size()));
+  for (std::size_t k = 0; k < pts.size(); ++k) c.col(static_cast<Eigen::Index>(k)) = pts[k];
+  if (c.cols() > 3 && u(*rng) < 0.2) c(1, 2) = std::nan("");  // a non-finite point is skipped
+  return c;
+}
+
+TEST(ToolGuideReference, PlansExactlyWhatThePlainStatementPlans) {
+  std::mt19937 rng(16);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int detours = 0, blocked_starts = 0, coarsened = 0;
+  for (int trial = 0; trial < 120; ++trial) {
+    const PointCloud cloud = RandomCloud(&rng);
+    const Eigen::Vector3d tool(0.1 + 0.8 * u(rng), -0.4 + 0.8 * u(rng), 0.05 + 1.1 * u(rng));
+    const Eigen::Vector3d goal =
+        trial % 7 == 0 ? tool
+                       : Eigen::Vector3d(0.1 + 0.8 * u(rng), -0.4 + 0.8 * u(rng), 1.1 * u(rng));
+    ToolGuideOptions o;
+    o.margin = 0.15 + 0.25 * u(rng);
+    o.resolution = 0.04 + 0.04 * u(rng);
+    o.inflation = trial % 11 == 0 ? 0.0 : 0.05 + 0.15 * u(rng);
+    o.blocked_cost = trial % 13 == 0 ? 0.0 : 80.0 * u(rng);
+    o.floor = 0.1 * u(rng);
+    if (trial % 5 == 0) o.max_cells = 2000 + static_cast<int>(6000 * u(rng));
+    const double lookahead = 0.1 + 0.5 * u(rng);
+    ToolGuideWorkspace ws;  // reused for two plans: the second must not see the first
+    PlanToolGuide(RandomCloud(&rng), goal, tool, lookahead, o, &ws);
+    const ToolGuideResult r = PlanToolGuide(cloud, tool, goal, lookahead, o, &ws);
+    const RefPlan ref = ReferencePlan(cloud, tool, goal, lookahead, o);
+    ASSERT_EQ(r.ok, ref.ok) << "trial " << trial;
+    if (!ref.ok) continue;
+    EXPECT_NEAR(r.cost_to_go, ref.cost_to_go, 1e-9) << "trial " << trial;
+    ASSERT_EQ(ws.path.size(), ref.path.size()) << "trial " << trial;
+    for (std::size_t i = 0; i < ref.path.size(); ++i) {
+      EXPECT_EQ(ws.path[i], ref.path[i]) << "trial " << trial << " vertex " << i;
+    }
+    EXPECT_LT((r.carrot - ref.carrot).norm(), 1e-12) << "trial " << trial;
+    detours += ref.cost_to_go > 1.3 * r.straight + 0.1;
+    blocked_starts += r.start_blocked;
+    coarsened += ref.res > o.resolution;
+  }
+  // The draws cover detours, tools inside the inflation and coarsened grids.
+  EXPECT_GT(detours, 5);
+  EXPECT_GT(blocked_starts, 3);
+  EXPECT_GT(coarsened, 5);
+}
+
+}  // namespace
+}  // namespace spatialchain
