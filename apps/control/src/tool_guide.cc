@@ -7,7 +7,6 @@
 #include <functional>
 #include <limits>
 
-#include "grid_dijkstra.h"
 #include "polyline.h"
 
 namespace spatialchain {
@@ -128,12 +127,75 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
   }
 }
 
+// The open cells of the search: a 4-ary min-heap of cells by (cost, index) that knows each
+// cell's slot, so that a cheaper path moves the cell up instead of adding a stale entry. It
+// pops in the order of a heap of (cost, index) pairs with lazy deletion (internal::GridDijkstra,
+// shared with the local guide): the order of a total order, not of the heap's shape.
+class OpenCells {
+ public:
+  OpenCells(const double* cost, std::vector<int>* heap, std::vector<int>* slot)
+      : cost_(cost), heap_(*heap), slot_(slot->data()) {
+    heap_.clear();
+  }
+  bool empty() const { return heap_.empty(); }
+  // Adds `cell` or moves it up after its cost decreased.
+  void Push(int cell) {
+    if (slot_[cell] < 0) {
+      slot_[cell] = static_cast<int>(heap_.size());
+      heap_.push_back(cell);
+    }
+    Up(slot_[cell]);
+  }
+  int Pop() {
+    const int top = heap_.front();
+    const int last = heap_.back();
+    heap_.pop_back();
+    if (!heap_.empty()) {
+      Place(0, last);
+      Down(0);
+    }
+    return top;
+  }
+
+ private:
+  bool Before(int a, int b) const { return cost_[a] < cost_[b] || (cost_[a] == cost_[b] && a < b); }
+  void Place(int at, int cell) {
+    heap_[at] = cell;
+    slot_[cell] = at;
+  }
+  void Up(int at) {
+    const int cell = heap_[at];
+    while (at > 0 && Before(cell, heap_[(at - 1) / 4])) {
+      Place(at, heap_[(at - 1) / 4]);
+      at = (at - 1) / 4;
+    }
+    Place(at, cell);
+  }
+  void Down(int at) {
+    const int cell = heap_[at];
+    const int size = static_cast<int>(heap_.size());
+    for (int first = 4 * at + 1; first < size; first = 4 * at + 1) {
+      int best = first;
+      for (int c = first + 1; c < std::min(first + 4, size); ++c) {
+        if (Before(heap_[c], heap_[best])) best = c;
+      }
+      if (!Before(heap_[best], cell)) break;
+      Place(at, heap_[best]);
+      at = best;
+    }
+    Place(at, cell);
+  }
+
+  const double* cost_;
+  std::vector<int>& heap_;
+  int* slot_;
+};
+
 // ws->cost: Dijkstra from the goal cell (26-connected) until the tool cell is settled: every
 // cell on its optimal path is settled by then, and every unsettled one is dearer than the
 // tool's. A move costs its length × (1 + blocked_cost · depth²) of the cell it leaves.
 // Interior cells take their moves from a table (index offset, length √k·res: the same values
-// as computed per move); the order of the moves of one cell does not change the search, whose
-// pops follow (cost, index) whatever order the heap received them in.
+// as computed per move); the order of the moves of one cell does not change the search.
 void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuideWorkspace* ws) {
   std::array<int, 26> offset{};
   std::array<double, 26> length{};
@@ -147,21 +209,37 @@ void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuide
       }
     }
   }
+  const auto cells = static_cast<std::size_t>(g.cells());
+  ws->cost.assign(cells, std::numeric_limits<double>::infinity());
+  ws->slot.assign(cells, -1);
+  double* cost = ws->cost.data();
   const float* blocked = ws->blocked.data();
-  auto neighbours = [&](int idx, auto&& relax) {
+  OpenCells open(cost, &ws->open, &ws->slot);
+  cost[goal] = 0.0;
+  open.Push(goal);
+  while (!open.empty()) {
+    const int idx = open.Pop();
+    if (idx == tool) break;
+    const double c = cost[idx];
     const double t = blocked[idx];
     const double f = 1.0 + blocked_cost * t * t;
+    // A settled cell is never relaxed again: c + step >= c >= its cost.
+    auto relax = [&](int next, double step) {
+      const double nc = c + step;
+      if (nc < cost[next]) {
+        cost[next] = nc;
+        open.Push(next);
+      }
+    };
     const auto [x, y, z] = g.Cell(idx);
     if (x > 0 && y > 0 && z > 0 && x + 1 < g.n[0] && y + 1 < g.n[1] && z + 1 < g.n[2]) {
       for (int m = 0; m < 26; ++m) relax(idx + offset[m], length[m] * f);
-      return;
+    } else {
+      g.ForNeighbours(idx, [&](int next, int length2) {
+        relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
+      });
     }
-    g.ForNeighbours(idx, [&](int next, int length2) {
-      relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
-    });
-  };
-  internal::GridDijkstra(goal, static_cast<std::size_t>(g.cells()), &ws->cost, &ws->heap,
-                         neighbours, [&](int idx) { return idx == tool; });
+  }
 }
 
 // ws->path: the tool, then down the cost-to-go to the goal cell (which is the goal itself).

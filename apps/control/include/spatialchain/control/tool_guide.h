@@ -44,7 +44,8 @@ struct ToolGuideResult {
 struct ToolGuideWorkspace {
   std::vector<float> blocked;  // depth into the inflation per cell, 0 outside
   std::vector<double> cost;
-  std::vector<std::pair<double, int>> heap;
+  std::vector<int> open;              // the search's open cells (a heap)
+  std::vector<int> slot;              // each cell's place in `open`, −1 when not in it
   std::vector<Eigen::Vector3d> path;  // tool → goal (world frame)
 };
 
