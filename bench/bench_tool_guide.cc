@@ -1,8 +1,9 @@
 // The tool guide on the multifaceted task (issue 16): PlanToolGuide on the bookcase and bar of
 // data/scenarios/multifaceted.yaml (seed 1), the cloud as the ideal sensor sees it from a base
 // 0.86 m behind the tool (3 m radius, 0.05 m samples), the tool at 24 points along the task's
-// rough reference and the guide goal 0.4 m further along it (as the reference tracker places
-// it). One benchmark iteration plans all 24 cases; the counter is the time per call.
+// rough reference, the guide goal guide_distance (2.5 m) further along it as the reference
+// tracker places it, the carrot 0.4 m along the plan. One benchmark iteration plans all 24
+// cases; the counter is the time per call.
 // BM_MultifacetedControlStep is BM_ForestControlStep on the whole multifaceted episode.
 #include <benchmark/benchmark.h>
 
@@ -59,7 +60,7 @@ std::vector<GuideCase> MultifacetedCases() {
     GuideCase c;
     const double s = length * (k + 0.5) / n;
     c.tool = PointAt(ref, s);
-    c.goal = PointAt(ref, s + 0.4);
+    c.goal = PointAt(ref, s + sc.controller.guide_distance);
     const Eigen::Vector3d sensor(c.tool.x() - 0.86, c.tool.y(), 0.3);
     c.cloud.resize(3, all.cols());
     int m = 0;
