@@ -83,14 +83,23 @@ RefPlan ReferencePlan(const PointCloud& cloud, const Eigen::Vector3d& tool,
     if (total <= o.max_cells) break;
     res *= std::max(1.05, std::cbrt(total / o.max_cells));
   }
-  // Depth into the inflation: every cell against every point.
+  // Depth into the inflation: every point against every cell of its box of half-width w + res.
   std::vector<float> depth(g.cells(), 0.0f);
-  for (int c = 0; c < g.cells() && o.inflation > 0.0; ++c) {
-    for (int i = 0; i < cloud.cols(); ++i) {
-      if (!cloud.col(i).allFinite()) continue;
-      const double d = (g.Centre(c) - cloud.col(i)).norm();
-      if (d < o.inflation) depth[c] = std::max(depth[c], static_cast<float>(1.0 - d / o.inflation));
-    }
+  for (int i = 0; i < cloud.cols() && o.inflation > 0.0; ++i) {
+    if (!cloud.col(i).allFinite()) continue;
+    const Eigen::Vector3d lo_cell = (cloud.col(i) - g.origin).array() / g.res - o.inflation / g.res;
+    const int r = static_cast<int>(std::ceil(o.inflation / g.res)) + 2;
+    for (int z = std::max(0, static_cast<int>(lo_cell.z()) - 1);
+         z < std::min(g.n[2], static_cast<int>(lo_cell.z()) + 2 * r); ++z)
+      for (int y = std::max(0, static_cast<int>(lo_cell.y()) - 1);
+           y < std::min(g.n[1], static_cast<int>(lo_cell.y()) + 2 * r); ++y)
+        for (int x = std::max(0, static_cast<int>(lo_cell.x()) - 1);
+             x < std::min(g.n[0], static_cast<int>(lo_cell.x()) + 2 * r); ++x) {
+          const int c = g.Index(x, y, z);
+          const double d = (g.Centre(c) - cloud.col(i)).norm();
+          if (d < o.inflation)
+            depth[c] = std::max(depth[c], static_cast<float>(1.0 - d / o.inflation));
+        }
   }
   // Full Dijkstra from the goal cell.
   const int goal_idx = g.IndexOf(goal), tool_idx = g.IndexOf(tool);
@@ -184,7 +193,7 @@ TEST(ToolGuideReference, PlansExactlyWhatThePlainStatementPlans) {
   std::uniform_real_distribution<double> u(0.0, 1.0);
   int detours = 0, blocked_starts = 0, coarsened = 0;
   for (int trial = 0; trial < 120; ++trial) {
-    const PointCloud cloud = RandomCloud(&rng);
+    PointCloud cloud = RandomCloud(&rng);
     const Eigen::Vector3d tool(0.1 + 0.8 * u(rng), -0.4 + 0.8 * u(rng), 0.05 + 1.1 * u(rng));
     const Eigen::Vector3d goal =
         trial % 7 == 0 ? tool
@@ -194,24 +203,38 @@ TEST(ToolGuideReference, PlansExactlyWhatThePlainStatementPlans) {
     o.resolution = 0.04 + 0.04 * u(rng);
     o.inflation = trial % 11 == 0 ? 0.0 : 0.05 + 0.15 * u(rng);
     o.blocked_cost = trial % 13 == 0 ? 0.0 : 80.0 * u(rng);
+    if (trial % 9 == 4) {  // all in a dense blob at a huge cost: moves span many cost bands
+      o.blocked_cost = 3000.0 + 20000.0 * u(rng);
+      cloud.conservativeResize(3, cloud.cols() + 150);
+      for (int i = 0; i < 150; ++i) {
+        cloud.col(cloud.cols() - 1 - i) =
+            0.5 * (tool + goal) +
+            0.3 * (Eigen::Vector3d(u(rng), u(rng), u(rng)).array() - 0.5).matrix();
+      }
+    }
     o.floor = 0.1 * u(rng);
     if (trial % 5 == 0) o.max_cells = 2000 + static_cast<int>(6000 * u(rng));
     const double lookahead = 0.1 + 0.5 * u(rng);
-    ToolGuideWorkspace ws;  // reused for two plans: the second must not see the first
+    ToolGuideWorkspace ws;  // reused: a plan must not see the previous one
     PlanToolGuide(RandomCloud(&rng), goal, tool, lookahead, o, &ws);
-    const ToolGuideResult r = PlanToolGuide(cloud, tool, goal, lookahead, o, &ws);
-    const RefPlan ref = ReferencePlan(cloud, tool, goal, lookahead, o);
-    ASSERT_EQ(r.ok, ref.ok) << "trial " << trial;
-    if (!ref.ok) continue;
-    EXPECT_NEAR(r.cost_to_go, ref.cost_to_go, 1e-9) << "trial " << trial;
-    ASSERT_EQ(ws.path.size(), ref.path.size()) << "trial " << trial;
-    for (std::size_t i = 0; i < ref.path.size(); ++i) {
-      EXPECT_EQ(ws.path[i], ref.path[i]) << "trial " << trial << " vertex " << i;
+    // The drawn tool, then two more around the same goal.
+    for (int k = 0; k < 3; ++k) {
+      const Eigen::Vector3d at =
+          k == 0 ? tool : Eigen::Vector3d(u(rng), -0.5 + u(rng), 0.05 + 1.1 * u(rng));
+      const ToolGuideResult r = PlanToolGuide(cloud, at, goal, lookahead, o, &ws);
+      const RefPlan ref = ReferencePlan(cloud, at, goal, lookahead, o);
+      ASSERT_EQ(r.ok, ref.ok) << "trial " << trial;
+      if (!ref.ok) continue;
+      EXPECT_NEAR(r.cost_to_go, ref.cost_to_go, 1e-9) << "trial " << trial << " tool " << k;
+      ASSERT_EQ(ws.path.size(), ref.path.size()) << "trial " << trial << " tool " << k;
+      for (std::size_t i = 0; i < ref.path.size(); ++i) {
+        EXPECT_EQ(ws.path[i], ref.path[i]) << "trial " << trial << " tool " << k << " vertex " << i;
+      }
+      EXPECT_LT((r.carrot - ref.carrot).norm(), 1e-12) << "trial " << trial << " tool " << k;
+      detours += ref.cost_to_go > 1.3 * r.straight + 0.1;
+      blocked_starts += r.start_blocked;
+      coarsened += ref.res > o.resolution;
     }
-    EXPECT_LT((r.carrot - ref.carrot).norm(), 1e-12) << "trial " << trial;
-    detours += ref.cost_to_go > 1.3 * r.straight + 0.1;
-    blocked_starts += r.start_blocked;
-    coarsened += ref.res > o.resolution;
   }
   // The draws cover detours, tools inside the inflation and coarsened grids.
   EXPECT_GT(detours, 5);

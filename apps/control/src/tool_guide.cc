@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "polyline.h"
 
@@ -32,11 +33,14 @@ namespace {
 
 // The box grid of one call: world-aligned (corners on multiples of the cell size), since a grid
 // that moved with the tool would rasterise the boards differently at every sub-cell position
-// and the plan would flip.
+// and the plan would flip. The buffers hold it padded by one cell on every side (m = n + 2),
+// so that the search needs no bounds checks: the padding's cost is −∞, which no move improves.
+// The padded index grows with (z, y, x) as the plain one does, so ties break alike.
 struct Grid3 {
   double res = 0.0;
-  Eigen::Vector3d origin;  // centre of cell 0
-  std::array<int, 3> n{};
+  Eigen::Vector3d origin;  // centre of cell (0, 0, 0)
+  std::array<int, 3> n{};  // cells per axis
+  std::array<int, 3> m{};  // padded
 
   // Cells per axis for cell size `r` (the box [lo, hi] rounded out to whole cells).
   std::int64_t Size(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double r) {
@@ -46,13 +50,15 @@ struct Grid3 {
     for (int a = 0; a < 3; ++a) {
       n[a] = static_cast<int>(std::ceil((hi[a] - origin[a]) / res)) + 1;
       total *= n[a];
+      m[a] = n[a] + 2;
     }
     return total;
   }
   int cells() const { return n[0] * n[1] * n[2]; }
-  int Index(int x, int y, int z) const { return (z * n[1] + y) * n[0] + x; }
+  int padded() const { return m[0] * m[1] * m[2]; }
+  int Index(int x, int y, int z) const { return ((z + 1) * m[1] + y + 1) * m[0] + x + 1; }
   std::array<int, 3> Cell(int idx) const {
-    return {idx % n[0], (idx / n[0]) % n[1], idx / (n[0] * n[1])};
+    return {idx % m[0] - 1, (idx / m[0]) % m[1] - 1, idx / (m[0] * m[1]) - 1};
   }
   int IndexOf(const Eigen::Vector3d& p) const {  // clamped into the grid
     std::array<int, 3> c{};
@@ -90,7 +96,7 @@ struct Grid3 {
 // the squared distance only skips the cells and rows that are certainly beyond w, the bulk of
 // the (2r+1)³ box of a point, before the square root.
 void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspace* ws) {
-  ws->blocked.assign(static_cast<std::size_t>(g.cells()), 0.0f);
+  ws->blocked.assign(static_cast<std::size_t>(g.padded()), 0.0f);
   if (w <= 0.0) return;
   const double res = g.res;
   const auto& n = g.n;
@@ -127,75 +133,109 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
   }
 }
 
-// The open cells of the search: a 4-ary min-heap of cells by (cost, index) that knows each
-// cell's slot, so that a cheaper path moves the cell up instead of adding a stale entry. It
-// pops in the order of a heap of (cost, index) pairs with lazy deletion (internal::GridDijkstra,
-// shared with the local guide): the order of a total order, not of the heap's shape.
-class OpenCells {
+// The open cells of the search, by cost bands of width `res`/2 (a Dial queue): a move costs at
+// least res (length >= res, factor >= 1), so a move out of a band lands in a later band and a
+// band is complete when the search reaches it. Its cells are then sorted by (cost, index) and
+// settled in that order, which is the order of a heap of (cost, index) pairs with lazy
+// deletion (internal::GridDijkstra, shared with the local guide). Bands further ahead than the
+// ring holds wait in an overflow list, moved into the ring once per turn.
+class Bands {
  public:
-  OpenCells(const double* cost, std::vector<int>* heap, std::vector<int>* slot)
-      : cost_(cost), heap_(*heap), slot_(slot->data()) {
-    heap_.clear();
+  Bands(double res, double max_step, const double* cost, ToolGuideWorkspace* ws)
+      : inv_width_(2.0 / res), cost_(cost), ring_(ws->bands), overflow_(ws->overflow) {
+    const double span = std::ceil(max_step * inv_width_) + 2.0;
+    ring_size_ = static_cast<int>(std::clamp(span, 4.0, 4096.0));
+    if (static_cast<int>(ring_.size()) < ring_size_) ring_.resize(ring_size_);
+    for (int i = 0; i < ring_size_; ++i) ring_[i].clear();
+    overflow_.clear();
   }
-  bool empty() const { return heap_.empty(); }
-  // Adds `cell` or moves it up after its cost decreased.
+  std::int64_t Band(double c) const {
+    return static_cast<std::int64_t>(std::floor(c * inv_width_));
+  }
+  // Files `cell` under its current cost (stale entries are left behind and skipped).
   void Push(int cell) {
-    if (slot_[cell] < 0) {
-      slot_[cell] = static_cast<int>(heap_.size());
-      heap_.push_back(cell);
+    const std::int64_t b = Band(cost_[cell]);
+    if (b <= band_) throw std::logic_error("tool guide: a move into the current cost band");
+    if (b - base_ < ring_size_) {
+      ring_[static_cast<std::size_t>(b % ring_size_)].push_back(cell);
+      ++in_ring_;
+    } else {
+      overflow_.push_back(cell);
     }
-    Up(slot_[cell]);
   }
-  int Pop() {
-    const int top = heap_.front();
-    const int last = heap_.back();
-    heap_.pop_back();
-    if (!heap_.empty()) {
-      Place(0, last);
-      Down(0);
+  // The cells of the next non-empty band (may hold stale and repeated entries); false when
+  // nothing is left.
+  bool Next(std::vector<int>* cells) {
+    for (;;) {
+      if (in_ring_ == 0) {
+        if (overflow_.empty()) return false;
+        std::int64_t lowest = std::numeric_limits<std::int64_t>::max();
+        for (const int c : overflow_) lowest = std::min(lowest, Band(cost_[c]));
+        band_ = std::max(band_, lowest - 1);
+        base_ = band_ + 1;
+        Refill();
+      }
+      ++band_;
+      if (band_ - base_ >= ring_size_) {
+        base_ = band_;
+        Refill();
+      }
+      std::vector<int>& slot = ring_[static_cast<std::size_t>(band_ % ring_size_)];
+      if (slot.empty()) continue;
+      in_ring_ -= static_cast<std::int64_t>(slot.size());
+      cells->swap(slot);
+      slot.clear();
+      return true;
     }
-    return top;
   }
 
  private:
-  bool Before(int a, int b) const { return cost_[a] < cost_[b] || (cost_[a] == cost_[b] && a < b); }
-  void Place(int at, int cell) {
-    heap_[at] = cell;
-    slot_[cell] = at;
-  }
-  void Up(int at) {
-    const int cell = heap_[at];
-    while (at > 0 && Before(cell, heap_[(at - 1) / 4])) {
-      Place(at, heap_[(at - 1) / 4]);
-      at = (at - 1) / 4;
-    }
-    Place(at, cell);
-  }
-  void Down(int at) {
-    const int cell = heap_[at];
-    const int size = static_cast<int>(heap_.size());
-    for (int first = 4 * at + 1; first < size; first = 4 * at + 1) {
-      int best = first;
-      for (int c = first + 1; c < std::min(first + 4, size); ++c) {
-        if (Before(heap_[c], heap_[best])) best = c;
+  // Moves the overflow entries of the bands [base_, base_ + ring) into the ring.
+  void Refill() {
+    std::size_t kept = 0;
+    for (const int c : overflow_) {
+      const std::int64_t b = Band(cost_[c]);
+      if (b - base_ < ring_size_) {
+        ring_[static_cast<std::size_t>(b % ring_size_)].push_back(c);
+        ++in_ring_;
+      } else {
+        overflow_[kept++] = c;
       }
-      if (!Before(heap_[best], cell)) break;
-      Place(at, heap_[best]);
-      at = best;
     }
-    Place(at, cell);
+    overflow_.resize(kept);
   }
 
+  double inv_width_;
   const double* cost_;
-  std::vector<int>& heap_;
-  int* slot_;
+  std::vector<std::vector<int>>& ring_;
+  std::vector<int>& overflow_;
+  int ring_size_ = 0;
+  std::int64_t band_ = -1;  // the band being settled
+  std::int64_t base_ = 0;   // the ring holds the bands [base_, base_ + ring_size_)
+  std::int64_t in_ring_ = 0;
 };
+
+// −∞ on the padding of the grid, +∞ inside.
+void FillCost(const Grid3& g, std::vector<double>* cost) {
+  cost->assign(static_cast<std::size_t>(g.padded()), std::numeric_limits<double>::infinity());
+  const auto& m = g.m;
+  for (int z = 0; z < m[2]; ++z) {
+    for (int y = 0; y < m[1]; ++y) {
+      double* row = cost->data() + static_cast<std::size_t>(z * m[1] + y) * m[0];
+      if (z == 0 || y == 0 || z + 1 == m[2] || y + 1 == m[1]) {
+        std::fill(row, row + m[0], -std::numeric_limits<double>::infinity());
+      } else {
+        row[0] = row[m[0] - 1] = -std::numeric_limits<double>::infinity();
+      }
+    }
+  }
+}
 
 // ws->cost: Dijkstra from the goal cell (26-connected) until the tool cell is settled: every
 // cell on its optimal path is settled by then, and every unsettled one is dearer than the
 // tool's. A move costs its length × (1 + blocked_cost · depth²) of the cell it leaves.
-// Interior cells take their moves from a table (index offset, length √k·res: the same values
-// as computed per move); the order of the moves of one cell does not change the search.
+// The moves come from a table (padded index offset, length √k·res: the same values as computed
+// per move); the order of the moves of one cell does not change the search.
 void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuideWorkspace* ws) {
   std::array<int, 26> offset{};
   std::array<double, 26> length{};
@@ -204,42 +244,46 @@ void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuide
     for (int dy = -1; dy <= 1; ++dy) {
       for (int dx = -1; dx <= 1; ++dx) {
         if ((dx | dy | dz) == 0) continue;
-        offset[k] = (dz * g.n[1] + dy) * g.n[0] + dx;
+        offset[k] = (dz * g.m[1] + dy) * g.m[0] + dx;
         length[k++] = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) * g.res;
       }
     }
   }
-  const auto cells = static_cast<std::size_t>(g.cells());
-  ws->cost.assign(cells, std::numeric_limits<double>::infinity());
-  ws->slot.assign(cells, -1);
+  FillCost(g, &ws->cost);
+  ws->settled.assign(static_cast<std::size_t>(g.padded()), 0);
   double* cost = ws->cost.data();
+  std::uint8_t* settled = ws->settled.data();
   const float* blocked = ws->blocked.data();
-  OpenCells open(cost, &ws->open, &ws->slot);
+  Bands bands(g.res, length[0] * (1.0 + blocked_cost), cost, ws);  // length[0]: the diagonal
   cost[goal] = 0.0;
-  open.Push(goal);
-  while (!open.empty()) {
-    const int idx = open.Pop();
-    if (idx == tool) break;
-    const double c = cost[idx];
-    const double t = blocked[idx];
-    const double f = 1.0 + blocked_cost * t * t;
-    // A settled cell is never relaxed again: c + step >= c >= its cost.
-    auto relax = [&](int next, double step) {
-      const double nc = c + step;
-      if (nc < cost[next]) {
-        cost[next] = nc;
-        open.Push(next);
+  std::vector<int>& band = ws->band;
+  band.assign(1, goal);
+  const auto before = [cost](int a, int b) {
+    return cost[a] < cost[b] || (cost[a] == cost[b] && a < b);
+  };
+  do {
+    // Drop the entries of cells settled in an earlier band (their cost moved there).
+    band.erase(std::remove_if(band.begin(), band.end(), [&](int c) { return settled[c] != 0; }),
+               band.end());
+    std::sort(band.begin(), band.end(), before);
+    for (const int idx : band) {
+      if (settled[idx]) continue;  // a repeated entry
+      settled[idx] = 1;
+      if (idx == tool) return;
+      const double c = cost[idx];
+      const double t = blocked[idx];
+      const double f = 1.0 + blocked_cost * t * t;
+      // A settled cell is never improved again (c + step >= c >= its cost), nor the padding.
+      for (int j = 0; j < 26; ++j) {
+        const int next = idx + offset[j];
+        const double nc = c + length[j] * f;
+        if (nc < cost[next]) {
+          cost[next] = nc;
+          bands.Push(next);
+        }
       }
-    };
-    const auto [x, y, z] = g.Cell(idx);
-    if (x > 0 && y > 0 && z > 0 && x + 1 < g.n[0] && y + 1 < g.n[1] && z + 1 < g.n[2]) {
-      for (int m = 0; m < 26; ++m) relax(idx + offset[m], length[m] * f);
-    } else {
-      g.ForNeighbours(idx, [&](int next, int length2) {
-        relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
-      });
     }
-  }
+  } while (bands.Next(&band));
 }
 
 // ws->path: the tool, then down the cost-to-go to the goal cell (which is the goal itself).

@@ -6,8 +6,8 @@
 // It only shapes the reference; safety stays with the regions and the collision constraints.
 #pragma once
 
+#include <cstdint>
 #include <string>
-#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -40,13 +40,15 @@ struct ToolGuideResult {
   int cells = 0;                                     // grid size used
 };
 
-// Reused buffers (no allocation per tick once sized).
+// Reused buffers (no allocation per tick once sized); the per-cell ones over the grid padded by
+// one cell on every side.
 struct ToolGuideWorkspace {
   std::vector<float> blocked;  // depth into the inflation per cell, 0 outside
-  std::vector<double> cost;
-  std::vector<int> open;              // the search's open cells (a heap)
-  std::vector<int> slot;              // each cell's place in `open`, −1 when not in it
-  std::vector<Eigen::Vector3d> path;  // tool → goal (world frame)
+  std::vector<double> cost;    // cost-to-go per cell (−∞ on the padding)
+  std::vector<std::uint8_t> settled;
+  std::vector<std::vector<int>> bands;  // the search's open cells by cost band (a ring)
+  std::vector<int> overflow, band;      // bands beyond the ring; the band being settled
+  std::vector<Eigen::Vector3d> path;    // tool → goal (world frame)
 };
 
 // Plans from `tool` to `goal` and returns the carrot `lookahead` metres along the plan.
