@@ -135,10 +135,10 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
 
 // The open cells of the search, by cost bands of width `res`/2 (a Dial queue): a move costs at
 // least res (length >= res, factor >= 1), so a move out of a band lands in a later band and a
-// band is complete when the search reaches it. Its cells are then sorted by (cost, index) and
-// settled in that order, which is the order of a heap of (cost, index) pairs with lazy
-// deletion (internal::GridDijkstra, shared with the local guide). Bands further ahead than the
-// ring holds wait in an overflow list, moved into the ring once per turn.
+// band is complete when the search reaches it: settling band by band gives the costs of a heap
+// of (cost, index) pairs with lazy deletion (internal::GridDijkstra, shared with the local
+// guide). Bands further ahead than the ring holds wait in an overflow list, moved into the ring
+// once per turn.
 class Bands {
  public:
   Bands(double res, double max_step, const double* cost, ToolGuideWorkspace* ws)
@@ -149,6 +149,7 @@ class Bands {
     for (int i = 0; i < ring_size_; ++i) ring_[i].clear();
     overflow_.clear();
   }
+  std::int64_t current() const { return band_; }  // the band being settled
   std::int64_t Band(double c) const {
     return static_cast<std::int64_t>(std::floor(c * inv_width_));
   }
@@ -255,35 +256,37 @@ void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuide
   std::uint8_t* settled = ws->settled.data();
   const float* blocked = ws->blocked.data();
   Bands bands(g.res, length[0] * (1.0 + blocked_cost), cost, ws);  // length[0]: the diagonal
-  cost[goal] = 0.0;
-  std::vector<int>& band = ws->band;
-  band.assign(1, goal);
-  const auto before = [cost](int a, int b) {
-    return cost[a] < cost[b] || (cost[a] == cost[b] && a < b);
-  };
-  do {
-    // Drop the entries of cells settled in an earlier band (their cost moved there).
-    band.erase(std::remove_if(band.begin(), band.end(), [&](int c) { return settled[c] != 0; }),
-               band.end());
-    std::sort(band.begin(), band.end(), before);
-    for (const int idx : band) {
-      if (settled[idx]) continue;  // a repeated entry
-      settled[idx] = 1;
-      if (idx == tool) return;
-      const double c = cost[idx];
-      const double t = blocked[idx];
-      const double f = 1.0 + blocked_cost * t * t;
-      // A settled cell is never improved again (c + step >= c >= its cost), nor the padding.
-      for (int j = 0; j < 26; ++j) {
-        const int next = idx + offset[j];
-        const double nc = c + length[j] * f;
-        if (nc < cost[next]) {
-          cost[next] = nc;
-          bands.Push(next);
-        }
+  // Settles idx: relaxes its moves. A settled cell is never improved again (c + step >= c >=
+  // its cost), nor the padding.
+  auto settle = [&](int idx) {
+    settled[idx] = 1;
+    const double c = cost[idx];
+    const double t = blocked[idx];
+    const double f = 1.0 + blocked_cost * t * t;
+    for (int j = 0; j < 26; ++j) {
+      const int next = idx + offset[j];
+      const double nc = c + length[j] * f;
+      if (nc < cost[next]) {
+        cost[next] = nc;
+        bands.Push(next);
       }
     }
-  } while (bands.Next(&band));
+  };
+  cost[goal] = 0.0;
+  if (goal == tool) return;
+  settle(goal);
+  // The cells of a band do not reach each other, so their order does not matter, but for the
+  // band of the tool: the heap order settles only the cells before it in (cost, index).
+  std::vector<int>& band = ws->band;
+  while (bands.Next(&band)) {
+    const bool last = std::isfinite(cost[tool]) && bands.Band(cost[tool]) == bands.current();
+    for (const int idx : band) {
+      if (settled[idx]) continue;  // a repeated entry, or one its cost left for an earlier band
+      if (last && !(cost[idx] < cost[tool] || (cost[idx] == cost[tool] && idx < tool))) continue;
+      settle(idx);
+    }
+    if (last) return;
+  }
 }
 
 // ws->path: the tool, then down the cost-to-go to the goal cell (which is the goal itself).
