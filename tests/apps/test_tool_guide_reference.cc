@@ -213,6 +213,7 @@ TEST(ToolGuideReference, PlansExactlyWhatThePlainStatementPlans) {
       }
     }
     o.floor = 0.1 * u(rng);
+    if (trial % 23 == 5) o.blocked_cost = 1e15;  // beyond the cost bands: the heap search
     if (trial % 5 == 0) o.max_cells = 2000 + static_cast<int>(6000 * u(rng));
     const double lookahead = 0.1 + 0.5 * u(rng);
     ToolGuideWorkspace ws;  // reused: a plan must not see the previous one

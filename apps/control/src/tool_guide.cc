@@ -8,6 +8,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "grid_dijkstra.h"
 #include "polyline.h"
 
 namespace spatialchain {
@@ -249,6 +250,19 @@ void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuide
         length[k++] = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) * g.res;
       }
     }
+  }
+  // A blocked_cost so huge that the bands would leave the integers: the plain heap search.
+  if (!(static_cast<double>(g.padded()) * 4.0 * (1.0 + blocked_cost) < 1e18)) {
+    auto neighbours = [&](int idx, auto&& relax) {
+      const double t = ws->blocked[static_cast<std::size_t>(idx)];
+      const double f = 1.0 + blocked_cost * t * t;
+      g.ForNeighbours(idx, [&](int next, int length2) {
+        relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
+      });
+    };
+    internal::GridDijkstra(goal, static_cast<std::size_t>(g.padded()), &ws->cost, &ws->heap,
+                           neighbours, [&](int idx) { return idx == tool; });
+    return;
   }
   FillCost(g, &ws->cost);
   ws->settled.assign(static_cast<std::size_t>(g.padded()), 0);
