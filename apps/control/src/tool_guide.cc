@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <stdexcept>
 
 #include "grid_dijkstra.h"
 #include "polyline.h"
@@ -33,11 +34,14 @@ namespace {
 
 // The box grid of one call: world-aligned (corners on multiples of the cell size), since a grid
 // that moved with the tool would rasterise the boards differently at every sub-cell position
-// and the plan would flip.
+// and the plan would flip. The buffers hold it padded by one cell on every side (m = n + 2),
+// so that the search needs no bounds checks: the padding's cost is −∞, which no move improves.
+// The padded index grows with (z, y, x) as the plain one does, so ties break alike.
 struct Grid3 {
   double res = 0.0;
-  Eigen::Vector3d origin;  // centre of cell 0
-  std::array<int, 3> n{};
+  Eigen::Vector3d origin;  // centre of cell (0, 0, 0)
+  std::array<int, 3> n{};  // cells per axis
+  std::array<int, 3> m{};  // padded
 
   // Cells per axis for cell size `r` (the box [lo, hi] rounded out to whole cells).
   std::int64_t Size(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double r) {
@@ -47,13 +51,15 @@ struct Grid3 {
     for (int a = 0; a < 3; ++a) {
       n[a] = static_cast<int>(std::ceil((hi[a] - origin[a]) / res)) + 1;
       total *= n[a];
+      m[a] = n[a] + 2;
     }
     return total;
   }
   int cells() const { return n[0] * n[1] * n[2]; }
-  int Index(int x, int y, int z) const { return (z * n[1] + y) * n[0] + x; }
+  int padded() const { return m[0] * m[1] * m[2]; }
+  int Index(int x, int y, int z) const { return ((z + 1) * m[1] + y + 1) * m[0] + x + 1; }
   std::array<int, 3> Cell(int idx) const {
-    return {idx % n[0], (idx / n[0]) % n[1], idx / (n[0] * n[1])};
+    return {idx % m[0] - 1, (idx / m[0]) % m[1] - 1, idx / (m[0] * m[1]) - 1};
   }
   int IndexOf(const Eigen::Vector3d& p) const {  // clamped into the grid
     std::array<int, 3> c{};
@@ -87,12 +93,17 @@ struct Grid3 {
 };
 
 // ws->blocked: depth 1 − d/w at distance d < w from a perceived point (the deepest one wins).
+// d is computed exactly as |(origin + res·cell) − p| (the same rounding, so the same depths);
+// the squared distance only skips the cells and rows that are certainly beyond w, the bulk of
+// the (2r+1)³ box of a point, before the square root.
 void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspace* ws) {
-  ws->blocked.assign(static_cast<std::size_t>(g.cells()), 0.0f);
+  ws->blocked.assign(static_cast<std::size_t>(g.padded()), 0.0f);
   if (w <= 0.0) return;
   const double res = g.res;
   const auto& n = g.n;
   const int r = static_cast<int>(std::ceil(w / res));
+  const double beyond2 = w * w * (1.0 + 1e-9);  // sq > beyond2 ⇒ sqrt(sq) > w, whatever rounding
+  float* blocked = ws->blocked.data();
   for (int i = 0; i < cloud.cols(); ++i) {
     const Eigen::Vector3d p = cloud.col(i);
     if (!p.allFinite() || (p.array() < (g.origin.array() - w)).any() ||
@@ -102,14 +113,121 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
     }
     std::array<int, 3> c{};
     for (int a = 0; a < 3; ++a) c[a] = static_cast<int>(std::lround((p[a] - g.origin[a]) / res));
+    const int x0 = std::max(0, c[0] - r), x1 = std::min(n[0] - 1, c[0] + r);
     for (int z = std::max(0, c[2] - r); z <= std::min(n[2] - 1, c[2] + r); ++z) {
+      const double dz = (g.origin.z() + res * z) - p.z();
+      if (dz * dz > beyond2) continue;
       for (int y = std::max(0, c[1] - r); y <= std::min(n[1] - 1, c[1] + r); ++y) {
-        for (int x = std::max(0, c[0] - r); x <= std::min(n[0] - 1, c[0] + r); ++x) {
-          const double d = (g.origin + res * Eigen::Vector3d(x, y, z) - p).norm();
+        const double dy = (g.origin.y() + res * y) - p.y();
+        if (dy * dy + dz * dz > beyond2) continue;
+        float* row = blocked + g.Index(0, y, z);
+        for (int x = x0; x <= x1; ++x) {
+          const double dx = (g.origin.x() + res * x) - p.x();
+          const double sq = (dx * dx + dy * dy) + dz * dz;  // Eigen's squaredNorm order
+          if (sq > beyond2) continue;
+          const double d = std::sqrt(sq);
           if (d >= w) continue;
-          float& depth = ws->blocked[static_cast<std::size_t>(g.Index(x, y, z))];
-          depth = std::max(depth, static_cast<float>(1.0 - d / w));
+          row[x] = std::max(row[x], static_cast<float>(1.0 - d / w));
         }
+      }
+    }
+  }
+}
+
+// The open cells of the search, by cost bands of width `res`/2 (a Dial queue): a move costs at
+// least res (length >= res, factor >= 1), so a move out of a band lands in a later band and a
+// band is complete when the search reaches it: settling band by band gives the costs of a heap
+// of (cost, index) pairs with lazy deletion (internal::GridDijkstra, shared with the local
+// guide). Bands further ahead than the ring holds wait in an overflow list, moved into the ring
+// once per turn.
+class Bands {
+ public:
+  Bands(double res, double max_step, const double* cost, ToolGuideWorkspace* ws)
+      : inv_width_(2.0 / res), cost_(cost), ring_(ws->bands), overflow_(ws->overflow) {
+    const double span = std::ceil(max_step * inv_width_) + 2.0;
+    ring_size_ = static_cast<int>(std::clamp(span, 4.0, 4096.0));
+    if (static_cast<int>(ring_.size()) < ring_size_) ring_.resize(ring_size_);
+    for (int i = 0; i < ring_size_; ++i) ring_[i].clear();
+    overflow_.clear();
+  }
+  std::int64_t current() const { return band_; }  // the band being settled
+  std::int64_t Band(double c) const {
+    return static_cast<std::int64_t>(std::floor(c * inv_width_));
+  }
+  // Files `cell` under its current cost (stale entries are left behind and skipped).
+  void Push(int cell) {
+    const std::int64_t b = Band(cost_[cell]);
+    if (b <= band_) throw std::logic_error("tool guide: a move into the current cost band");
+    if (b - base_ < ring_size_) {
+      ring_[static_cast<std::size_t>(b % ring_size_)].push_back(cell);
+      ++in_ring_;
+    } else {
+      overflow_.push_back(cell);
+    }
+  }
+  // The cells of the next non-empty band (may hold stale and repeated entries); false when
+  // nothing is left.
+  bool Next(std::vector<int>* cells) {
+    for (;;) {
+      if (in_ring_ == 0) {
+        if (overflow_.empty()) return false;
+        std::int64_t lowest = std::numeric_limits<std::int64_t>::max();
+        for (const int c : overflow_) lowest = std::min(lowest, Band(cost_[c]));
+        band_ = std::max(band_, lowest - 1);
+        base_ = band_ + 1;
+        Refill();
+      }
+      ++band_;
+      if (band_ - base_ >= ring_size_) {
+        base_ = band_;
+        Refill();
+      }
+      std::vector<int>& slot = ring_[static_cast<std::size_t>(band_ % ring_size_)];
+      if (slot.empty()) continue;
+      in_ring_ -= static_cast<std::int64_t>(slot.size());
+      cells->swap(slot);
+      slot.clear();
+      return true;
+    }
+  }
+
+ private:
+  // Moves the overflow entries of the bands [base_, base_ + ring) into the ring.
+  void Refill() {
+    std::size_t kept = 0;
+    for (const int c : overflow_) {
+      const std::int64_t b = Band(cost_[c]);
+      if (b - base_ < ring_size_) {
+        ring_[static_cast<std::size_t>(b % ring_size_)].push_back(c);
+        ++in_ring_;
+      } else {
+        overflow_[kept++] = c;
+      }
+    }
+    overflow_.resize(kept);
+  }
+
+  double inv_width_;
+  const double* cost_;
+  std::vector<std::vector<int>>& ring_;
+  std::vector<int>& overflow_;
+  int ring_size_ = 0;
+  std::int64_t band_ = -1;  // the band being settled
+  std::int64_t base_ = 0;   // the ring holds the bands [base_, base_ + ring_size_)
+  std::int64_t in_ring_ = 0;
+};
+
+// −∞ on the padding of the grid, +∞ inside.
+void FillCost(const Grid3& g, std::vector<double>* cost) {
+  cost->assign(static_cast<std::size_t>(g.padded()), std::numeric_limits<double>::infinity());
+  const auto& m = g.m;
+  for (int z = 0; z < m[2]; ++z) {
+    for (int y = 0; y < m[1]; ++y) {
+      double* row = cost->data() + static_cast<std::size_t>(z * m[1] + y) * m[0];
+      if (z == 0 || y == 0 || z + 1 == m[2] || y + 1 == m[1]) {
+        std::fill(row, row + m[0], -std::numeric_limits<double>::infinity());
+      } else {
+        row[0] = row[m[0] - 1] = -std::numeric_limits<double>::infinity();
       }
     }
   }
@@ -118,16 +236,71 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
 // ws->cost: Dijkstra from the goal cell (26-connected) until the tool cell is settled: every
 // cell on its optimal path is settled by then, and every unsettled one is dearer than the
 // tool's. A move costs its length × (1 + blocked_cost · depth²) of the cell it leaves.
+// The moves come from a table (padded index offset, length √k·res: the same values as computed
+// per move); the order of the moves of one cell does not change the search.
 void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuideWorkspace* ws) {
-  auto neighbours = [&](int idx, auto&& relax) {
-    const double t = ws->blocked[static_cast<std::size_t>(idx)];
+  std::array<int, 26> offset{};
+  std::array<double, 26> length{};
+  int k = 0;
+  for (int dz = -1; dz <= 1; ++dz) {
+    for (int dy = -1; dy <= 1; ++dy) {
+      for (int dx = -1; dx <= 1; ++dx) {
+        if ((dx | dy | dz) == 0) continue;
+        offset[k] = (dz * g.m[1] + dy) * g.m[0] + dx;
+        length[k++] = std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)) * g.res;
+      }
+    }
+  }
+  // A blocked_cost so huge that the bands would leave the integers: the plain heap search.
+  if (!(static_cast<double>(g.padded()) * 4.0 * (1.0 + blocked_cost) < 1e18)) {
+    auto neighbours = [&](int idx, auto&& relax) {
+      const double t = ws->blocked[static_cast<std::size_t>(idx)];
+      const double f = 1.0 + blocked_cost * t * t;
+      g.ForNeighbours(idx, [&](int next, int length2) {
+        relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
+      });
+    };
+    internal::GridDijkstra(goal, static_cast<std::size_t>(g.padded()), &ws->cost, &ws->heap,
+                           neighbours, [&](int idx) { return idx == tool; });
+    return;
+  }
+  FillCost(g, &ws->cost);
+  ws->settled.assign(static_cast<std::size_t>(g.padded()), 0);
+  double* cost = ws->cost.data();
+  std::uint8_t* settled = ws->settled.data();
+  const float* blocked = ws->blocked.data();
+  Bands bands(g.res, length[0] * (1.0 + blocked_cost), cost, ws);  // length[0]: the diagonal
+  // Settles idx: relaxes its moves. A settled cell is never improved again (c + step >= c >=
+  // its cost), nor the padding.
+  auto settle = [&](int idx) {
+    settled[idx] = 1;
+    const double c = cost[idx];
+    const double t = blocked[idx];
     const double f = 1.0 + blocked_cost * t * t;
-    g.ForNeighbours(idx, [&](int next, int length2) {
-      relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
-    });
+    for (int j = 0; j < 26; ++j) {
+      const int next = idx + offset[j];
+      const double nc = c + length[j] * f;
+      if (nc < cost[next]) {
+        cost[next] = nc;
+        bands.Push(next);
+      }
+    }
   };
-  internal::GridDijkstra(goal, static_cast<std::size_t>(g.cells()), &ws->cost, &ws->heap,
-                         neighbours, [&](int idx) { return idx == tool; });
+  cost[goal] = 0.0;
+  if (goal == tool) return;
+  settle(goal);
+  // The cells of a band do not reach each other, so their order does not matter, but for the
+  // band of the tool: the heap order settles only the cells before it in (cost, index).
+  std::vector<int>& band = ws->band;
+  while (bands.Next(&band)) {
+    const bool last = std::isfinite(cost[tool]) && bands.Band(cost[tool]) == bands.current();
+    for (const int idx : band) {
+      if (settled[idx]) continue;  // a repeated entry, or one its cost left for an earlier band
+      if (last && !(cost[idx] < cost[tool] || (cost[idx] == cost[tool] && idx < tool))) continue;
+      settle(idx);
+    }
+    if (last) return;
+  }
 }
 
 // ws->path: the tool, then down the cost-to-go to the goal cell (which is the goal itself).
