@@ -144,5 +144,26 @@ TEST(ClosedLoopRegression, PocketBlocksTheGuidedRouteNotTheReference) {
   EXPECT_LE(r.stuck_events, 3);
 }
 
+// The default lidar (±44°, 1 cm noise) loses a cube from its cloud as the cube's elevation from
+// the scanner passes 45° (the upright arm rises above it): forest 0.7, pair 0, seed 10003 drove
+// `bicep_link` into a cube it no longer saw. With perception.memory the regions keep what was
+// seen in the last 15 s and the episode ends at the goal.
+TEST(ClosedLoopRegression, LidarBlindConeIsCoveredByTheCloudMemory) {
+  for (const char* memory : {"0", "15"}) {
+    SCOPED_TRACE(std::string("memory ") + memory);
+    Scenario sc = LoadScenario(
+        kScenarios + "forest_d07.yaml", 10003u,
+        {{"perception.sensor", "{kind: lidar, range_noise: 0.01}"}, {"perception.memory", memory}});
+    SetForestEpisode(&sc, 0.7, 0);
+    const EpisodeResult r = RunEpisode(sc);
+    if (std::string(memory) == "0") {
+      EXPECT_TRUE(r.contact) << "the blind-cone contact is gone: the case no longer tests memory";
+    } else {
+      EXPECT_FALSE(r.contact) << r.contact_body << " with " << r.contact_obstacle;
+      EXPECT_TRUE(r.success) << r.termination << " after " << r.time << " s";
+    }
+  }
+}
+
 }  // namespace
 }  // namespace spatialchain
