@@ -13,13 +13,8 @@
 namespace spatialchain {
 namespace {
 
-void BM_ForestControlStep(benchmark::State& state) {
-  const std::string file = state.range(0) == 4 ? "forest_d04.yaml" : "forest_d07.yaml";
-  Scenario sc = LoadScenario(std::string(SC_SOURCE_DIR) + "/data/scenarios/" + file, 1u);
-  SetForestEpisode(&sc, 0.0, 0);
-  EpisodeOptions o;
-  o.max_steps = 300;
-  o.record_steps = false;
+// Runs the episode once per iteration; the counters are of the last run.
+void RunControlSteps(benchmark::State& state, const Scenario& sc, const EpisodeOptions& o) {
   EpisodeResult r;
   for (auto _ : state) {
     r = RunEpisode(sc, o);
@@ -31,8 +26,28 @@ void BM_ForestControlStep(benchmark::State& state) {
   state.counters["ticks"] = r.steps;
   if (r.contact) state.SkipWithError("the episode touched an obstacle");
 }
+
+void BM_ForestControlStep(benchmark::State& state) {
+  const std::string file = state.range(0) == 4 ? "forest_d04.yaml" : "forest_d07.yaml";
+  Scenario sc = LoadScenario(std::string(SC_SOURCE_DIR) + "/data/scenarios/" + file, 1u);
+  SetForestEpisode(&sc, 0.0, 0);
+  EpisodeOptions o;
+  o.max_steps = 300;
+  o.record_steps = false;
+  RunControlSteps(state, sc, o);
+}
 // Argument: density × 10.
 BENCHMARK(BM_ForestControlStep)->Arg(4)->Arg(7)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+// The same on the whole multifaceted episode (seed 1, 196 ticks; issue 16).
+void BM_MultifacetedControlStep(benchmark::State& state) {
+  const Scenario sc =
+      LoadScenario(std::string(SC_SOURCE_DIR) + "/data/scenarios/multifaceted.yaml", 1u);
+  EpisodeOptions o;
+  o.record_steps = false;
+  RunControlSteps(state, sc, o);
+}
+BENCHMARK(BM_MultifacetedControlStep)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace spatialchain

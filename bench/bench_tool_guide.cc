@@ -4,7 +4,6 @@
 // rough reference, the guide goal guide_distance (2.5 m) further along it as the reference
 // tracker places it, the carrot 0.4 m along the plan. One benchmark iteration plans all 24
 // cases; the counter is the time per call.
-// BM_MultifacetedControlStep is BM_ForestControlStep on the whole multifaceted episode.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -13,7 +12,6 @@
 
 #include "spatialchain/control/tool_guide.h"
 #include "spatialchain/regions/obstacle_box.h"
-#include "spatialchain/sim/episode.h"
 #include "spatialchain/sim/scenario.h"
 
 namespace spatialchain {
@@ -95,23 +93,6 @@ void BM_ToolGuideMultifaceted(benchmark::State& state) {
   state.counters["points"] = points / cases.size();
 }
 BENCHMARK(BM_ToolGuideMultifaceted)->Unit(benchmark::kMillisecond);
-
-void BM_MultifacetedControlStep(benchmark::State& state) {
-  const Scenario sc = Multifaceted();
-  EpisodeOptions o;
-  o.record_steps = false;
-  EpisodeResult r;
-  for (auto _ : state) {
-    r = RunEpisode(sc, o);
-    benchmark::DoNotOptimize(r.steps);
-  }
-  state.counters["step_p50_ms"] = r.step_p50_ms;
-  state.counters["step_p99_ms"] = r.step_p99_ms;
-  state.counters["solve_p50_ms"] = r.solve_p50_ms;
-  state.counters["ticks"] = r.steps;
-  if (r.contact) state.SkipWithError("the episode touched an obstacle");
-}
-BENCHMARK(BM_MultifacetedControlStep)->Unit(benchmark::kMillisecond)->Iterations(3);
 
 }  // namespace
 }  // namespace spatialchain

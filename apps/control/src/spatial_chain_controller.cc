@@ -119,11 +119,9 @@ struct SpatialChainController::Impl {
   ReferenceTracker tracker;
   Eigen::VectorXd posture;
   KdTreeCloud tree;
-  // perception.memory: this tick's cloud with the points remembered from earlier ticks; `cloud`
-  // points at what the regions and the tool guide use this tick (obs.cloud without memory).
+  // perception.memory: this tick's cloud with the points remembered from earlier ticks.
   CloudMemory memory;
   PointCloud remembered_cloud;
-  const PointCloud* cloud = nullptr;
   std::vector<LinkSeed> seeds;
   std::vector<int> seed_body;
   std::vector<Region> regions;
@@ -177,7 +175,12 @@ struct SpatialChainController::Impl {
     if (p.resolution > 0.0 && std::isfinite(p.resolution)) o.resolution = p.resolution;
     return o;
   }
+  // Remembers this tick's cloud (perception.memory) and returns what the regions and the tool
+  // guide use: Cloud(obs).
   const PointCloud& Perceive(const Observation& obs);
+  const PointCloud& Cloud(const Observation& obs) const {
+    return perception.memory > 0.0 ? remembered_cloud : obs.cloud;
+  }
   static StuckMonitorOptions MonitorOptions(const ControllerSettings& c) {
     StuckMonitorOptions o;
     o.window = c.stuck_time;
@@ -393,15 +396,13 @@ void SpatialChainController::Impl::AddMovingObstacles(double res, double low_top
 }
 
 const PointCloud& SpatialChainController::Impl::Perceive(const Observation& obs) {
-  cloud = &obs.cloud;
-  if (perception.memory <= 0.0) return *cloud;
+  if (perception.memory <= 0.0) return obs.cloud;
   std::function<bool(const Eigen::Vector3d&)> moving;
   if (perception.track_obstacles)
     moving = [this](const Eigen::Vector3d& p) { return OnMovingObstacle(p); };
   memory.Update(obs.time, obs.cloud, Eigen::Vector2d(obs.measured.x, obs.measured.y),
                 perception.radius, moving, &remembered_cloud);
-  cloud = &remembered_cloud;
-  return *cloud;
+  return remembered_cloud;
 }
 
 // Regions around every shaped link's skeleton at the measured pose.
@@ -500,7 +501,7 @@ void SpatialChainController::Impl::GuideTool(const Observation& obs, Eigen::Isom
                                              const Eigen::Vector3d& guide_goal) {
   const Eigen::Vector3d plain = pose->translation();
   const double lookahead = (plain - tool.translation()).norm();
-  const ToolGuideResult plan = PlanToolGuide(*cloud, tool.translation(), guide_goal, lookahead,
+  const ToolGuideResult plan = PlanToolGuide(Cloud(obs), tool.translation(), guide_goal, lookahead,
                                              MakeToolGuideOptions(settings), &tool_guide);
   if (plan.ok && lookahead > 1e-6) {
     const Eigen::Vector3d a = plain - tool.translation(), b = plan.carrot - tool.translation();
