@@ -8,7 +8,6 @@
 #include <limits>
 #include <stdexcept>
 
-#include "grid_dijkstra.h"
 #include "polyline.h"
 
 namespace spatialchain {
@@ -36,7 +35,6 @@ namespace {
 // that moved with the tool would rasterise the boards differently at every sub-cell position
 // and the plan would flip. The buffers hold it padded by one cell on every side (m = n + 2),
 // so that the search needs no bounds checks: the padding's cost is −∞, which no move improves.
-// The padded index grows with (z, y, x) as the plain one does, so ties break alike.
 struct Grid3 {
   double res = 0.0;
   Eigen::Vector3d origin;  // centre of cell (0, 0, 0)
@@ -72,23 +70,6 @@ struct Grid3 {
     const auto c = Cell(idx);
     return Eigen::Vector3d(origin.x() + c[0] * res, origin.y() + c[1] * res,
                            origin.z() + c[2] * res);
-  }
-  // f(neighbour index, squared offset length) for the 26 neighbours of idx inside the grid.
-  template <typename F>
-  void ForNeighbours(int idx, F&& f) const {
-    const auto [x, y, z] = Cell(idx);
-    for (int dz = -1; dz <= 1; ++dz) {
-      for (int dy = -1; dy <= 1; ++dy) {
-        for (int dx = -1; dx <= 1; ++dx) {
-          const int nx = x + dx, ny = y + dy, nz = z + dz;
-          if ((dx | dy | dz) == 0 || nx < 0 || ny < 0 || nz < 0 || nx >= n[0] || ny >= n[1] ||
-              nz >= n[2]) {
-            continue;
-          }
-          f(Index(nx, ny, nz), dx * dx + dy * dy + dz * dz);
-        }
-      }
-    }
   }
 };
 
@@ -134,89 +115,6 @@ void Inflate(const PointCloud& cloud, const Grid3& g, double w, ToolGuideWorkspa
   }
 }
 
-// The open cells of the search, by cost bands of width `res`/2 (a Dial queue): a move costs at
-// least res (length >= res, factor >= 1), so a move out of a band lands in a later band and a
-// band is complete when the search reaches it: settling band by band gives the costs of a heap
-// of (cost, index) pairs with lazy deletion (internal::GridDijkstra, shared with the local
-// guide). Bands further ahead than the ring holds wait in an overflow list, moved into the ring
-// once per turn.
-class Bands {
- public:
-  Bands(double res, double max_step, const double* cost, ToolGuideWorkspace* ws)
-      : inv_width_(2.0 / res), cost_(cost), ring_(ws->bands), overflow_(ws->overflow) {
-    const double span = std::ceil(max_step * inv_width_) + 2.0;
-    ring_size_ = static_cast<int>(std::clamp(span, 4.0, 4096.0));
-    if (static_cast<int>(ring_.size()) < ring_size_) ring_.resize(ring_size_);
-    for (int i = 0; i < ring_size_; ++i) ring_[i].clear();
-    overflow_.clear();
-  }
-  std::int64_t current() const { return band_; }  // the band being settled
-  std::int64_t Band(double c) const {
-    return static_cast<std::int64_t>(std::floor(c * inv_width_));
-  }
-  // Files `cell` under its current cost (stale entries are left behind and skipped).
-  void Push(int cell) {
-    const std::int64_t b = Band(cost_[cell]);
-    if (b <= band_) throw std::logic_error("tool guide: a move into the current cost band");
-    if (b - base_ < ring_size_) {
-      ring_[static_cast<std::size_t>(b % ring_size_)].push_back(cell);
-      ++in_ring_;
-    } else {
-      overflow_.push_back(cell);
-    }
-  }
-  // The cells of the next non-empty band (may hold stale and repeated entries); false when
-  // nothing is left.
-  bool Next(std::vector<int>* cells) {
-    for (;;) {
-      if (in_ring_ == 0) {
-        if (overflow_.empty()) return false;
-        std::int64_t lowest = std::numeric_limits<std::int64_t>::max();
-        for (const int c : overflow_) lowest = std::min(lowest, Band(cost_[c]));
-        band_ = std::max(band_, lowest - 1);
-        base_ = band_ + 1;
-        Refill();
-      }
-      ++band_;
-      if (band_ - base_ >= ring_size_) {
-        base_ = band_;
-        Refill();
-      }
-      std::vector<int>& slot = ring_[static_cast<std::size_t>(band_ % ring_size_)];
-      if (slot.empty()) continue;
-      in_ring_ -= static_cast<std::int64_t>(slot.size());
-      cells->swap(slot);
-      slot.clear();
-      return true;
-    }
-  }
-
- private:
-  // Moves the overflow entries of the bands [base_, base_ + ring) into the ring.
-  void Refill() {
-    std::size_t kept = 0;
-    for (const int c : overflow_) {
-      const std::int64_t b = Band(cost_[c]);
-      if (b - base_ < ring_size_) {
-        ring_[static_cast<std::size_t>(b % ring_size_)].push_back(c);
-        ++in_ring_;
-      } else {
-        overflow_[kept++] = c;
-      }
-    }
-    overflow_.resize(kept);
-  }
-
-  double inv_width_;
-  const double* cost_;
-  std::vector<std::vector<int>>& ring_;
-  std::vector<int>& overflow_;
-  int ring_size_ = 0;
-  std::int64_t band_ = -1;  // the band being settled
-  std::int64_t base_ = 0;   // the ring holds the bands [base_, base_ + ring_size_)
-  std::int64_t in_ring_ = 0;
-};
-
 // −∞ on the padding of the grid, +∞ inside.
 void FillCost(const Grid3& g, std::vector<double>* cost) {
   cost->assign(static_cast<std::size_t>(g.padded()), std::numeric_limits<double>::infinity());
@@ -233,11 +131,14 @@ void FillCost(const Grid3& g, std::vector<double>* cost) {
   }
 }
 
-// ws->cost: Dijkstra from the goal cell (26-connected) until the tool cell is settled: every
-// cell on its optimal path is settled by then, and every unsettled one is dearer than the
-// tool's. A move costs its length × (1 + blocked_cost · depth²) of the cell it leaves.
-// The moves come from a table (padded index offset, length √k·res: the same values as computed
-// per move); the order of the moves of one cell does not change the search.
+// ws->cost and ws->parent: an A* search from the goal cell (26-connected) until the tool cell
+// is settled. A move costs its length × (1 + blocked_cost · depth²) of the cell it leaves, so
+// never less than its length: the straight distance to the tool is a consistent heuristic, and
+// every settled cell has its exact cost-to-go, the tool's parent chain an optimal path. Unlike a
+// plain Dijkstra from the goal, which settles every cell cheaper than the tool (a ball round
+// the goal), it settles the cells near the ellipsoid of the two ends (issue 16: 3–10× fewer on
+// the multifaceted task). The heuristic is shrunk by 1e-9 so that rounding cannot make it
+// inconsistent. Open cells in a binary heap of (cost + heuristic, index): deterministic.
 void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuideWorkspace* ws) {
   std::array<int, 26> offset{};
   std::array<double, 26> length{};
@@ -251,73 +152,58 @@ void CostToGo(const Grid3& g, int goal, int tool, double blocked_cost, ToolGuide
       }
     }
   }
-  // A blocked_cost so huge that the bands would leave the integers: the plain heap search.
-  if (!(static_cast<double>(g.padded()) * 4.0 * (1.0 + blocked_cost) < 1e18)) {
-    auto neighbours = [&](int idx, auto&& relax) {
-      const double t = ws->blocked[static_cast<std::size_t>(idx)];
-      const double f = 1.0 + blocked_cost * t * t;
-      g.ForNeighbours(idx, [&](int next, int length2) {
-        relax(next, std::sqrt(static_cast<double>(length2)) * g.res * f);
-      });
-    };
-    internal::GridDijkstra(goal, static_cast<std::size_t>(g.padded()), &ws->cost, &ws->heap,
-                           neighbours, [&](int idx) { return idx == tool; });
-    return;
-  }
   FillCost(g, &ws->cost);
   ws->settled.assign(static_cast<std::size_t>(g.padded()), 0);
+  ws->parent.resize(static_cast<std::size_t>(g.padded()));
   double* cost = ws->cost.data();
+  int* parent = ws->parent.data();
   std::uint8_t* settled = ws->settled.data();
   const float* blocked = ws->blocked.data();
-  Bands bands(g.res, length[0] * (1.0 + blocked_cost), cost, ws);  // length[0]: the diagonal
-  // Settles idx: relaxes its moves. A settled cell is never improved again (c + step >= c >=
-  // its cost), nor the padding.
-  auto settle = [&](int idx) {
+  const auto target = g.Cell(tool);
+  const double h_scale = g.res * (1.0 - 1e-9);
+  auto heuristic = [&](int idx) {
+    const auto c = g.Cell(idx);
+    const double dx = c[0] - target[0], dy = c[1] - target[1], dz = c[2] - target[2];
+    return h_scale * std::sqrt(dx * dx + dy * dy + dz * dz);
+  };
+  auto& open = ws->heap;
+  open.clear();
+  const auto greater = std::greater<std::pair<double, int>>();
+  cost[goal] = 0.0;
+  parent[goal] = goal;
+  open.emplace_back(heuristic(goal), goal);
+  while (!open.empty()) {
+    std::pop_heap(open.begin(), open.end(), greater);
+    const int idx = open.back().second;
+    open.pop_back();
+    if (settled[idx]) continue;  // a stale entry
     settled[idx] = 1;
+    if (idx == tool) return;
     const double c = cost[idx];
     const double t = blocked[idx];
     const double f = 1.0 + blocked_cost * t * t;
     for (int j = 0; j < 26; ++j) {
       const int next = idx + offset[j];
       const double nc = c + length[j] * f;
-      if (nc < cost[next]) {
+      if (nc < cost[next]) {  // never true on the padding (−∞)
         cost[next] = nc;
-        bands.Push(next);
+        parent[next] = idx;
+        open.emplace_back(nc + heuristic(next), next);
+        std::push_heap(open.begin(), open.end(), greater);
       }
     }
-  };
-  cost[goal] = 0.0;
-  if (goal == tool) return;
-  settle(goal);
-  // The cells of a band do not reach each other, so their order does not matter, but for the
-  // band of the tool: the heap order settles only the cells before it in (cost, index).
-  std::vector<int>& band = ws->band;
-  while (bands.Next(&band)) {
-    const bool last = std::isfinite(cost[tool]) && bands.Band(cost[tool]) == bands.current();
-    for (const int idx : band) {
-      if (settled[idx]) continue;  // a repeated entry, or one its cost left for an earlier band
-      if (last && !(cost[idx] < cost[tool] || (cost[idx] == cost[tool] && idx < tool))) continue;
-      settle(idx);
-    }
-    if (last) return;
   }
 }
 
-// ws->path: the tool, then down the cost-to-go to the goal cell (which is the goal itself).
+// ws->grid_path and ws->path: the tool, then up the tool's parent chain to the goal cell (which
+// is the goal itself). Costs fall strictly along the chain, so it ends.
 void Descend(const Grid3& g, const Eigen::Vector3d& tool, const Eigen::Vector3d& goal, int tool_idx,
              int goal_idx, ToolGuideWorkspace* ws) {
+  ws->grid_path.assign(1, tool_idx);
   ws->path.assign(1, tool);
   for (int at = tool_idx; at != goal_idx;) {
-    int best = -1;
-    double best_cost = ws->cost[at];
-    g.ForNeighbours(at, [&](int next, int) {
-      if (ws->cost[next] < best_cost) {
-        best_cost = ws->cost[next];
-        best = next;
-      }
-    });
-    if (best < 0) break;
-    at = best;
+    at = ws->parent[static_cast<std::size_t>(at)];
+    ws->grid_path.push_back(at);
     ws->path.push_back(at == goal_idx ? goal : g.Centre(at));
   }
   if (ws->path.size() == 1) ws->path.push_back(goal);

@@ -47,10 +47,10 @@ struct ToolGuideWorkspace {
   std::vector<float> blocked;  // depth into the inflation per cell, 0 outside
   std::vector<double> cost;    // cost-to-go per cell (−∞ on the padding)
   std::vector<std::uint8_t> settled;
-  std::vector<std::vector<int>> bands;       // the search's open cells by cost band (a ring)
-  std::vector<int> overflow, band;           // bands beyond the ring; the band being settled
-  std::vector<std::pair<double, int>> heap;  // the search at a huge blocked_cost
-  std::vector<Eigen::Vector3d> path;         // tool → goal (world frame)
+  std::vector<int> parent;                   // the cell each reached cell was reached from
+  std::vector<std::pair<double, int>> heap;  // the search's open cells
+  std::vector<int> grid_path;                // tool cell → goal cell (padded indices)
+  std::vector<Eigen::Vector3d> path;         // tool → goal (world frame), strings pulled
 };
 
 // Plans from `tool` to `goal` and returns the carrot `lookahead` metres along the plan.
