@@ -38,8 +38,7 @@ void RequireCount(const std::vector<double>& v, std::size_t n, const std::string
                   const char* form) {
   if (v.size() != n) {
     std::ostringstream os;
-    os << "shape '" << spec << "': expected " << n << " numbers (" << form << "), got "
-       << v.size();
+    os << "shape '" << spec << "': expected " << n << " numbers (" << form << "), got " << v.size();
     throw std::invalid_argument(os.str());
   }
 }
@@ -50,14 +49,22 @@ Monomial3 M(double c, int ex, int ey, int ez) { return Monomial3{c, ex, ey, ez};
 
 const char* ShapeKindName(ShapeKind kind) {
   switch (kind) {
-    case ShapeKind::kBox: return "box";
-    case ShapeKind::kSphere: return "sphere";
-    case ShapeKind::kCylinder: return "cylinder";
-    case ShapeKind::kCapsule: return "capsule";
-    case ShapeKind::kEllipsoid: return "ellipsoid";
-    case ShapeKind::kSuperellipsoid: return "superellipsoid";
-    case ShapeKind::kPolytope: return "polytope";
-    case ShapeKind::kPolynomialSet: return "polynomial";
+    case ShapeKind::kBox:
+      return "box";
+    case ShapeKind::kSphere:
+      return "sphere";
+    case ShapeKind::kCylinder:
+      return "cylinder";
+    case ShapeKind::kCapsule:
+      return "capsule";
+    case ShapeKind::kEllipsoid:
+      return "ellipsoid";
+    case ShapeKind::kSuperellipsoid:
+      return "superellipsoid";
+    case ShapeKind::kPolytope:
+      return "polytope";
+    case ShapeKind::kPolynomialSet:
+      return "polynomial";
   }
   return "?";
 }
@@ -152,13 +159,15 @@ Shape Shape::Polytope(const Eigen::Matrix3Xd& v) {
 Shape Shape::PolynomialSet(std::vector<Polynomial3Terms> inequalities,
                            const Eigen::Vector3d& bounds) {
   if (inequalities.empty()) throw std::invalid_argument("polynomial set needs >= 1 inequality");
-  for (int i = 0; i < 3; ++i) RequirePositive(bounds[i], "polynomial set bound " + std::to_string(i));
+  for (int i = 0; i < 3; ++i)
+    RequirePositive(bounds[i], "polynomial set bound " + std::to_string(i));
   for (const auto& p : inequalities) {
     for (const auto& m : p) {
       if (!std::isfinite(m.coefficient) || m.ex < 0 || m.ey < 0 || m.ez < 0 ||
           std::max({m.ex, m.ey, m.ez}) > kMaxMonomialExponent) {
-        throw std::invalid_argument("polynomial set: bad monomial (non-finite coefficient or exponent outside [0, " +
-                                    std::to_string(kMaxMonomialExponent) + "])");
+        throw std::invalid_argument(
+            "polynomial set: bad monomial (non-finite coefficient or exponent outside [0, " +
+            std::to_string(kMaxMonomialExponent) + "])");
       }
     }
   }
@@ -183,8 +192,8 @@ void Shape::BuildPolynomials() {
       }
       break;
     case ShapeKind::kSphere:
-      polys_.push_back({M(radius_ * radius_, 0, 0, 0), M(-1, 2, 0, 0), M(-1, 0, 2, 0),
-                        M(-1, 0, 0, 2)});
+      polys_.push_back(
+          {M(radius_ * radius_, 0, 0, 0), M(-1, 2, 0, 0), M(-1, 0, 2, 0), M(-1, 0, 0, 2)});
       break;
     case ShapeKind::kCylinder: {
       const double h = 0.5 * length_;
@@ -240,8 +249,8 @@ void Shape::BuildPolynomials() {
             if (!duplicate) facets.emplace_back(nrm.x(), nrm.y(), nrm.z(), d);
           }
       for (const auto& f : facets) {
-        polys_.push_back({M(f[3], 0, 0, 0), M(-f[0], 1, 0, 0), M(-f[1], 0, 1, 0),
-                          M(-f[2], 0, 0, 1)});
+        polys_.push_back(
+            {M(f[3], 0, 0, 0), M(-f[0], 1, 0, 0), M(-f[1], 0, 1, 0), M(-f[2], 0, 0, 1)});
       }
       break;
     }
@@ -319,16 +328,23 @@ double Shape::Support(const Eigen::Vector3d& u, Eigen::Vector3d* argmax) const {
       break;
     }
     case ShapeKind::kSuperellipsoid: {
-      // h(u) = ‖a∘u‖_q with q = p/(p-1); maximiser from Hölder's equality case.
-      const double p = exponent_;
-      const double q = p / (p - 1.0);
+      // h(u) = ‖a∘u‖_q with q = p/(p-1); maximiser from Hölder's equality case,
+      // x_i = a_i sgn(v_i) (|v_i|/h)^(q-1), written as a_i sgn(v_i) (w_i/|v_i|)(h/s) with
+      // w_i = |v_i|^q and s = Σ w_i = h^q: four powers instead of seven (std::pow was a third
+      // of the solve time on the multifaceted task), and for the common p = 4 (q = 4/3) cube
+      // and square roots.
+      const bool quartic = exponent_ == 4.0;
+      const double q = exponent_ / (exponent_ - 1.0);
       const Eigen::Vector3d v = size_.cwiseProduct(u);
-      double s = 0.0;
-      for (int i = 0; i < 3; ++i) s += std::pow(std::abs(v[i]), q);
-      h = std::pow(s, 1.0 / q);
+      const Eigen::Vector3d a = v.cwiseAbs();
+      Eigen::Vector3d w;
+      for (int i = 0; i < 3; ++i) w[i] = quartic ? a[i] * std::cbrt(a[i]) : std::pow(a[i], q);
+      const double s = w.sum();
+      h = quartic ? std::sqrt(s) * std::sqrt(std::sqrt(s)) : std::pow(s, 1.0 / q);
       if (h > 0.0) {
+        const double scale = h / s;
         for (int i = 0; i < 3; ++i) {
-          const double yi = std::pow(std::abs(v[i]) / h, q - 1.0);
+          const double yi = a[i] > 0.0 ? w[i] / a[i] * scale : 0.0;
           x[i] = size_[i] * (v[i] >= 0.0 ? yi : -yi);
         }
       }
@@ -420,7 +436,8 @@ Shape Shape::Parse(const std::string& spec) {
   }
   if (kind == "superellipsoid") {
     RequireCount(v, 4, spec, "semi-axes a,b,c and even exponent p");
-    if (v[3] != std::floor(v[3])) throw std::invalid_argument("shape '" + spec + "': p must be an integer");
+    if (v[3] != std::floor(v[3]))
+      throw std::invalid_argument("shape '" + spec + "': p must be an integer");
     // Range check before the cast: a double beyond int's range makes the cast undefined.
     if (v[3] < 2.0 || v[3] > kMaxSuperellipsoidExponent) {
       throw std::invalid_argument("shape '" + spec + "': p must be even and in [2, " +

@@ -17,9 +17,12 @@ CollisionForm ParseCollisionForm(const std::string& name) {
 
 const char* CollisionFormName(CollisionForm form) {
   switch (form) {
-    case CollisionForm::kAlpha: return "alpha";
-    case CollisionForm::kFaces: return "faces";
-    case CollisionForm::kVertices: return "vertices";
+    case CollisionForm::kAlpha:
+      return "alpha";
+    case CollisionForm::kFaces:
+      return "faces";
+    case CollisionForm::kVertices:
+      return "vertices";
   }
   return "?";
 }
@@ -60,7 +63,8 @@ int CountFaceRows(const std::shared_ptr<const AlphaModel>& model, int nf, bool s
   Eigen::Matrix3Xd points;
   double radius = 0.0;
   for (const PlacedShape& s : model->shapes()) {
-    rows += nf * (split && s.shape.Generators(&points, &radius) ? static_cast<int>(points.cols()) : 1);
+    rows +=
+        nf * (split && s.shape.Generators(&points, &radius) ? static_cast<int>(points.cols()) : 1);
   }
   return rows;
 }
@@ -164,6 +168,10 @@ FacesCollisionConstraint::FacesCollisionConstraint(std::shared_ptr<const AlphaMo
     layout_.push_back(std::move(rows));
   }
   ValidateRegion(region_, "FacesCollisionConstraint");
+  // Per face, once: the rows need its norm (the ball of a split shape) and the row scale.
+  face_norm_ = region_.A.rowwise().norm();
+  face_scale_ = options_.normalize_faces ? face_norm_.cwiseInverse().eval()
+                                         : Eigen::VectorXd::Ones(face_norm_.size()).eval();
   std::string why;
   if (!options_.IsValid(&why)) throw std::invalid_argument("FacesCollisionConstraint: " + why);
   if (options_.smoothing > 0.0 && model_->options().method != AlphaMethod::kClosedForm) {
@@ -190,12 +198,12 @@ bool FacesCollisionConstraint::Rows(const Eigen::Matrix3d& R, const Eigen::Vecto
     const ShapeRows& layout = layout_[static_cast<std::size_t>(s)];
     for (int j = 0; j < nf; ++j) {
       const Eigen::Vector3d f = region_.A.row(j).transpose();
-      const double scale = options_.normalize_faces ? 1.0 / f.norm() : 1.0;
+      const double scale = face_scale_[j];
       const Eigen::Vector3d u = R.transpose() * f;
       const double base = f.dot(d) - keep * region_.g(j);
       if (layout.split) {
-        // Exact and smooth: no SDP, no smoothing needed.
-        const double ball = layout.radius * u.norm();
+        // Exact and smooth: no SDP, no smoothing needed. ‖u‖ = ‖f‖ (R is a rotation).
+        const double ball = layout.radius * face_norm_[j];
         for (int i = 0; i < layout.points.cols(); ++i, ++row) {
           c[row] = (base + u.dot(layout.points.col(i)) + ball) * scale - relaxation_[row];
           if (grad) {
@@ -236,14 +244,12 @@ void FacesCollisionConstraint::Calc(ConstraintData* data_base, const ConstVector
   Eigen::Vector3d p;
   Pose(x, &R, &p);
   data->used_fallback = false;
-  if (model_->options().method == AlphaMethod::kClosedForm) {
-    Rows(R, p, data->c, nullptr, false);
-  } else {
-    if (!Rows(R, p, data->c, &data->rows_grad, false)) {
-      Rows(R, p, data->c, &data->rows_grad, true);
-      data->used_fallback = true;
-      ++data->sdp_failures;
-    }
+  // The gradients come with the rows (a cross product per row beside the support evaluation),
+  // so that CalcDiff at the same pose, the solvers' usual order, only copies them.
+  if (!Rows(R, p, data->c, &data->rows_grad, false)) {
+    Rows(R, p, data->c, &data->rows_grad, true);
+    data->used_fallback = true;
+    ++data->sdp_failures;
   }
   data->x_calc = x;
   data->has_calc = true;
@@ -252,21 +258,15 @@ void FacesCollisionConstraint::Calc(ConstraintData* data_base, const ConstVector
 void FacesCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVectorRef& x,
                                         const ConstVectorRef& u) const {
   auto* data = static_cast<CollisionData*>(data_base);
-  if (model_->options().method == AlphaMethod::kClosedForm) {
-    Eigen::Matrix3d R;
-    Eigen::Vector3d p;
-    Pose(x, &R, &p);
-    Rows(R, p, data->c, &data->rows_grad, false);
-  } else if (!SameX(*data, x)) {
-    Calc(data, x, u);
-  }
+  if (!SameX(*data, x)) Calc(data, x, u);
   data->Cx = data->rows_grad;
   data->Cu.setZero();
 }
 
-std::shared_ptr<ConstraintModel> MakeCollisionConstraint(
-    std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
-    const CollisionConstraintOptions& options, Eigen::VectorXd relaxation) {
+std::shared_ptr<ConstraintModel> MakeCollisionConstraint(std::shared_ptr<const AlphaModel> model,
+                                                         ConvexRegion region, int nu,
+                                                         const CollisionConstraintOptions& options,
+                                                         Eigen::VectorXd relaxation) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("MakeCollisionConstraint: " + why);
   if (options.form == CollisionForm::kAlpha) {

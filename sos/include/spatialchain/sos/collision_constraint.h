@@ -51,7 +51,7 @@ struct CollisionConstraintOptions {
 struct CollisionData : ConstraintData {
   CollisionData(int nc, int ndx, int nu);
   AlphaResult last;           // alpha form: result of the last Calc
-  Eigen::MatrixXd rows_grad;  // nc x 6, gradients found by the last Calc (SOS)
+  Eigen::MatrixXd rows_grad;  // nc x 6, faces form: gradients found by the last Calc
   Eigen::Matrix<double, 7, 1> x_calc = Eigen::Matrix<double, 7, 1>::Zero();
   bool has_calc = false;
   int sdp_failures = 0;        // Calc calls in which an SDP failed (fallback used)
@@ -86,9 +86,7 @@ class FacesCollisionConstraint final : public ConstraintModel {
   FacesCollisionConstraint(std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
                            const CollisionConstraintOptions& options,
                            Eigen::VectorXd relaxation = {});
-  std::string name() const override {
-    return split_ ? "collision_vertices" : "collision_faces";
-  }
+  std::string name() const override { return split_ ? "collision_vertices" : "collision_faces"; }
   std::unique_ptr<ConstraintData> CreateData() const override;
   void Calc(ConstraintData* data, const ConstVectorRef& x, const ConstVectorRef& u) const override;
   void CalcDiff(ConstraintData* data, const ConstVectorRef& x,
@@ -116,7 +114,8 @@ class FacesCollisionConstraint final : public ConstraintModel {
   CollisionConstraintOptions options_;
   bool split_;
   std::vector<ShapeRows> layout_;
-  Eigen::VectorXd relaxation_;  // nc, zeros when none
+  Eigen::VectorXd face_norm_, face_scale_;  // per face: ‖A_j‖, row scale (1/‖A_j‖ or 1)
+  Eigen::VectorXd relaxation_;              // nc, zeros when none
 };
 
 // The form chosen in `options`; `relaxation` empty or one value ≥ 0 per row of that form.
