@@ -1,3 +1,4 @@
+#include <cmath>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -24,9 +25,12 @@ TEST(Shape, SupportFunctionsBoundSampledMaxima) {
   std::mt19937 rng(7);
   std::normal_distribution<double> n(0.0, 1.0);
   const std::vector<Shape> shapes = {
-      Shape::Box({0.1, 0.2, 0.3}),        Shape::Sphere(0.2),
-      Shape::Cylinder(0.1, 0.4),          Shape::Capsule(0.05, 0.3),
-      Shape::Ellipsoid({0.1, 0.2, 0.15}), Shape::Superellipsoid({0.1, 0.2, 0.15}, 4),
+      Shape::Box({0.1, 0.2, 0.3}),
+      Shape::Sphere(0.2),
+      Shape::Cylinder(0.1, 0.4),
+      Shape::Capsule(0.05, 0.3),
+      Shape::Ellipsoid({0.1, 0.2, 0.15}),
+      Shape::Superellipsoid({0.1, 0.2, 0.15}, 4),
       Shape::Parse("polytope:0,0,0;0.2,0,0;0,0.2,0;0,0,0.2;0.2,0.2,0.2")};
   for (const auto& s : shapes) {
     for (int t = 0; t < 3; ++t) {
@@ -38,6 +42,37 @@ TEST(Shape, SupportFunctionsBoundSampledMaxima) {
       EXPECT_LT(h - sampled, 0.02 * u.norm()) << s.Spec();
       EXPECT_NEAR(u.dot(argmax), h, 1e-9) << s.Spec();
       EXPECT_TRUE(s.Contains(argmax, 1e-9)) << s.Spec();
+    }
+  }
+}
+
+// The superellipsoid support is computed with four powers (cube and square roots for p = 4):
+// against Hölder's equality case written out with seven std::pow calls, for p = 4 and others,
+// on random directions and on directions with zero components.
+TEST(Shape, SuperellipsoidSupportMatchesHoldersEqualityCase) {
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n(0.0, 1.0);
+  const Eigen::Vector3d a(0.045, 0.05, 0.065);
+  for (const int p : {4, 6, 10}) {
+    const Shape s = Shape::Superellipsoid(a, p);
+    const double q = p / (p - 1.0);
+    for (int t = 0; t < 40; ++t) {
+      Eigen::Vector3d u(n(rng), n(rng), n(rng));
+      if (t % 4 == 1) u[t % 3] = 0.0;
+      if (t % 8 == 3) u = Eigen::Vector3d::Unit(t % 3) * n(rng);
+      const Eigen::Vector3d v = a.cwiseProduct(u);
+      double sum = 0.0;
+      for (int i = 0; i < 3; ++i) sum += std::pow(std::abs(v[i]), q);
+      const double h_ref = std::pow(sum, 1.0 / q);
+      Eigen::Vector3d x_ref;
+      for (int i = 0; i < 3; ++i) {
+        const double yi = std::pow(std::abs(v[i]) / h_ref, q - 1.0);
+        x_ref[i] = a[i] * (v[i] >= 0.0 ? yi : -yi);
+      }
+      Eigen::Vector3d x;
+      const double h = s.Support(u, &x);
+      EXPECT_NEAR(h, h_ref, 1e-14 * std::max(1.0, h_ref)) << "p " << p << " draw " << t;
+      EXPECT_LT((x - x_ref).norm(), 1e-14) << "p " << p << " draw " << t;
     }
   }
 }
@@ -61,8 +96,8 @@ TEST(Shape, ParseRoundTripAndErrors) {
 }
 
 TEST(Shape, PolytopeFacetsDescribeTheHull) {
-  const Shape cube = Shape::Parse(
-      "polytope:-1,-1,-1;1,-1,-1;-1,1,-1;1,1,-1;-1,-1,1;1,-1,1;-1,1,1;1,1,1;0,0,0");
+  const Shape cube =
+      Shape::Parse("polytope:-1,-1,-1;1,-1,-1;-1,1,-1;1,1,-1;-1,-1,1;1,-1,1;-1,1,1;1,1,1;0,0,0");
   EXPECT_EQ(cube.polynomial_inequalities().size(), 6u);
   EXPECT_TRUE(cube.Contains({0.9, -0.9, 0.5}));
   EXPECT_FALSE(cube.Contains({1.1, 0, 0}));
