@@ -16,13 +16,17 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using ConstMap = Eigen::Map<const Eigen::VectorXd>;
 
-// Σ w r² and its gradient / Gauss-Newton Hessian blocks from evaluated residuals (the same
-// convention as the problem: no ½, Hessian 2 Σ w Rᵀ R).
-void AccumulateCost(const std::vector<CostTerm>& terms, StageData* sd, bool derivatives) {
+// Σ w r² and, from evaluated residuals, its gradient (level ≥ kGradient) and Gauss-Newton
+// Hessian blocks (kGaussNewton); the same convention as the problem: no ½, Hessian 2 Σ w Rᵀ R.
+void AccumulateCost(const std::vector<CostTerm>& terms, StageData* sd, CostLevel level) {
+  const bool gradient = level != CostLevel::kValues;
+  const bool gauss_newton = level == CostLevel::kGaussNewton;
   sd->cost = 0.0;
-  if (derivatives) {
+  if (gradient) {
     sd->Lx.setZero();
     sd->Lu.setZero();
+  }
+  if (gauss_newton) {
     sd->Lxx.setZero();
     sd->Luu.setZero();
     sd->Lux.setZero();
@@ -31,18 +35,38 @@ void AccumulateCost(const std::vector<CostTerm>& terms, StageData* sd, bool deri
     const Eigen::VectorXd& w = terms[t].weights;
     const ResidualData& rd = *sd->residuals[t];
     sd->cost += (w.array() * rd.r.array().square()).sum();
-    if (!derivatives) continue;
+    if (!gradient) continue;
     for (int i = 0; i < w.size(); ++i) {
       if (w[i] == 0.0) continue;
       const double wi = 2.0 * w[i];
       sd->Lx.noalias() += wi * rd.r[i] * rd.Rx.row(i).transpose();
-      sd->Lxx.noalias() += wi * rd.Rx.row(i).transpose() * rd.Rx.row(i);
+      if (gauss_newton) sd->Lxx.noalias() += wi * rd.Rx.row(i).transpose() * rd.Rx.row(i);
       if (rd.Ru.cols() > 0) {
         sd->Lu.noalias() += wi * rd.r[i] * rd.Ru.row(i).transpose();
-        sd->Luu.noalias() += wi * rd.Ru.row(i).transpose() * rd.Ru.row(i);
-        sd->Lux.noalias() += wi * rd.Ru.row(i).transpose() * rd.Rx.row(i);
+        if (gauss_newton) {
+          sd->Luu.noalias() += wi * rd.Ru.row(i).transpose() * rd.Ru.row(i);
+          sd->Lux.noalias() += wi * rd.Ru.row(i).transpose() * rd.Rx.row(i);
+        }
       }
     }
+  }
+}
+
+// Scalar costs of stage k: AddScalarCosts, but with only the gradient added at kGradient (the
+// models still compute their Hessians; the sums into Lxx, Luu, Lux are skipped).
+void AddStageScalarCosts(const StagewiseProblem& problem, int k, const Eigen::VectorXd& x,
+                         const ConstMap& u, CostLevel level, StageData* sd) {
+  if (level != CostLevel::kGradient) {
+    AddScalarCosts(problem, k, x, u, level == CostLevel::kGaussNewton, sd);
+    return;
+  }
+  const auto& models = problem.scalar_costs(k);
+  for (std::size_t t = 0; t < models.size(); ++t) {
+    ScalarCostData* d = sd->scalar_costs[t].get();
+    models[t]->CalcDiff(d, x, u);
+    sd->cost += d->value;
+    sd->Lx += d->Lx;
+    if (d->Lu.size() > 0) sd->Lu += d->Lu;
   }
 }
 
@@ -255,11 +279,13 @@ Eigen::VectorXd MultipleShootingNlp::Pack(const Eigen::VectorXd& us,
   return z;
 }
 
-bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, StageEval* e) const {
+bool MultipleShootingNlp::EvalKnotAndModels(int k, const double* z, CostLevel level,
+                                            StageEval* e) const {
   const int n_st = num_stages_;
   const StateSpace& s = problem_.state_space(k);
   const int ndx = s.ndx();
   const int nu = k < n_st ? problem_.nu(k) : 0;
+  const bool derivatives = level != CostLevel::kValues;
   const double* u_ptr = k < n_st ? z + u_off_[k] : z;  // unused when nu == 0
   const ConstMap u(u_ptr, nu);
   if (k >= 1) s.Integrate(ref_[k], ConstMap(z + dx_off_[k], ndx), e->x);
@@ -270,8 +296,8 @@ bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, St
     costs[t].residual->Calc(sd.residuals[t].get(), e->x, u);
     if (derivatives) costs[t].residual->CalcDiff(sd.residuals[t].get(), e->x, u);
   }
-  AccumulateCost(costs, &sd, derivatives);
-  AddScalarCosts(problem_, k, e->x, u, derivatives, &sd);
+  AccumulateCost(costs, &sd, level);
+  AddStageScalarCosts(problem_, k, e->x, u, level, &sd);
   int row = 0;
   for (std::size_t c = 0; c < cons.size(); ++c) {
     ConstraintData* cd = sd.constraints[c].get();
@@ -287,39 +313,54 @@ bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, St
   }
   bool ok = std::isfinite(sd.cost) && sd.c.allFinite();
   if (k < n_st) {
-    const DynamicsModel& f = *problem_.stage(k).dynamics;
-    const StateSpace& sn = problem_.state_space(k + 1);
-    DynamicsData* dd = sd.dynamics.get();
-    f.Calc(dd, e->x, u);
-    const ConstMap dnext(z + dx_off_[k + 1], sn.ndx());
-    sn.Integrate(ref_[k + 1], dnext, e->x_next);
-    sn.Difference(e->x_next, dd->xnext, e->defect);
-    ok = ok && e->defect.allFinite();
-    if (derivatives) {
-      f.CalcDiff(dd, e->x, u);
-      sn.JacobiansIntegrate(ref_[k + 1], dnext, e->jx_scratch_next, e->jint_next);
-      sn.JacobiansDifference(e->x_next, dd->xnext, e->jd0, e->jd1);
-      e->c.noalias() = e->jd0 * e->jint_next;
-      if (nu > 0) e->b.noalias() = e->jd1 * dd->Fu;
-    }
+    problem_.stage(k).dynamics->Calc(sd.dynamics.get(), e->x, u);
+    if (derivatives) problem_.stage(k).dynamics->CalcDiff(sd.dynamics.get(), e->x, u);
   }
   if (derivatives) {
-    if (k >= 1) {
+    if (k >= 1)
       s.JacobiansIntegrate(ref_[k], ConstMap(z + dx_off_[k], ndx), e->jx_scratch, e->jint);
-      e->gd.noalias() = e->jint.transpose() * sd.Lx;
-      if (sd.Cx.rows() > 0) e->cd.noalias() = sd.Cx * e->jint;
-      e->lj.noalias() = sd.Lxx * e->jint;
-      e->hdd.noalias() = e->jint.transpose() * e->lj;
-      if (nu > 0) e->hud.noalias() = sd.Lux * e->jint;
-      if (k < n_st) {
-        e->tmp.noalias() = sd.dynamics->Fx * e->jint;
-        e->a.noalias() = e->jd1 * e->tmp;
-      }
-    }
     ok = ok && sd.Lx.allFinite() && sd.Lu.allFinite() && sd.Cx.allFinite() && sd.Cu.allFinite() &&
-         e->jint.allFinite() && e->a.allFinite() && e->b.allFinite() && e->c.allFinite();
+         e->jint.allFinite();
   }
   return ok;
+}
+
+bool MultipleShootingNlp::EvalDefect(int k, const double* z, const Eigen::VectorXd& f_next,
+                                     bool derivatives, StageEval* e) const {
+  const StateSpace& sn = problem_.state_space(k + 1);
+  const ConstMap dnext(z + dx_off_[k + 1], sn.ndx());
+  sn.Integrate(ref_[k + 1], dnext, e->x_next);
+  sn.Difference(e->x_next, f_next, e->defect);
+  if (!derivatives) return e->defect.allFinite();
+  sn.JacobiansIntegrate(ref_[k + 1], dnext, e->jx_scratch_next, e->jint_next);
+  sn.JacobiansDifference(e->x_next, f_next, e->jd0, e->jd1);
+  return e->defect.allFinite() && e->jint_next.allFinite() && e->jd0.allFinite() &&
+         e->jd1.allFinite();
+}
+
+bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, StageEval* e) const {
+  const int n_st = num_stages_;
+  bool ok = EvalKnotAndModels(k, z, derivatives ? CostLevel::kGaussNewton : CostLevel::kValues, e);
+  if (k < n_st) ok = EvalDefect(k, z, e->sd.dynamics->xnext, derivatives, e) && ok;
+  if (!derivatives) return ok;
+  const StageData& sd = e->sd;
+  const int nu = k < n_st ? problem_.nu(k) : 0;
+  if (k < n_st) {
+    e->c.noalias() = e->jd0 * e->jint_next;
+    if (nu > 0) e->b.noalias() = e->jd1 * sd.dynamics->Fu;
+  }
+  if (k >= 1) {
+    e->gd.noalias() = e->jint.transpose() * sd.Lx;
+    if (sd.Cx.rows() > 0) e->cd.noalias() = sd.Cx * e->jint;
+    e->lj.noalias() = sd.Lxx * e->jint;
+    e->hdd.noalias() = e->jint.transpose() * e->lj;
+    if (nu > 0) e->hud.noalias() = sd.Lux * e->jint;
+    if (k < n_st) {
+      e->tmp.noalias() = sd.dynamics->Fx * e->jint;
+      e->a.noalias() = e->jd1 * e->tmp;
+    }
+  }
+  return ok && e->a.allFinite() && e->b.allFinite() && e->c.allFinite();
 }
 
 bool MultipleShootingNlp::Update(const double* z, bool derivatives) {
@@ -387,11 +428,11 @@ bool MultipleShootingNlp::JacobianValues(const double* z, double* values) {
   return true;
 }
 
-void MultipleShootingNlp::LocalLagrangianGradient(int k, StageEval* ep, double sigma,
-                                                  const double* lambda,
+void MultipleShootingNlp::LocalLagrangianGradient(int k, const StageEval& base, StageEval* ep,
+                                                  double sigma, const double* lambda,
                                                   Eigen::VectorXd* out) const {
   StageEval& e = *ep;
-  const StageData& sd = e.sd;
+  const StageData& sd = base.sd;
   const int nc = problem_.nc(k);
   const ConstMap lc(lambda + c_row_[k], nc);
   int pos = 0;
@@ -405,7 +446,7 @@ void MultipleShootingNlp::LocalLagrangianGradient(int k, StageEval* ep, double s
     e.w = sigma * sd.Lx;
     if (nc > 0) e.w.noalias() += sd.Cx.transpose() * lc;
     if (k < num_stages_) e.w.noalias() += sd.dynamics->Fx.transpose() * e.wn;
-    out->segment(pos, ndx).noalias() = e.jint.transpose() * e.w;
+    out->segment(pos, ndx).noalias() = base.jint.transpose() * e.w;
     pos += ndx;
   }
   if (k < num_stages_) {
@@ -422,6 +463,42 @@ void MultipleShootingNlp::LocalLagrangianGradient(int k, StageEval* ep, double s
   }
 }
 
+bool MultipleShootingNlp::PerturbedLagrangianGradient(int k, const double* z, bool next_only,
+                                                      double sigma, const double* lambda,
+                                                      Eigen::VectorXd* out) {
+  StageEval& e = fd_[k];
+  if (next_only) {
+    // Only the defect term depends on δ_{k+1}: the stage's models at (x_k, u_k) are main_[k]'s.
+    if (!EvalDefect(k, z, main_[k].sd.dynamics->xnext, true, &e)) return false;
+    LocalLagrangianGradient(k, main_[k], &e, sigma, lambda, out);
+    return true;
+  }
+  bool ok = EvalKnotAndModels(k, z, CostLevel::kGradient, &e);
+  if (k < num_stages_) ok = EvalDefect(k, z, e.sd.dynamics->xnext, true, &e) && ok;
+  if (!ok) return false;
+  LocalLagrangianGradient(k, e, &e, sigma, lambda, out);
+  return true;
+}
+
+void MultipleShootingNlp::GaussNewtonBlocks(double sigma, double* values) {
+  for (int k = 0; k <= num_stages_; ++k) {
+    if (hess_block_index_[k].empty()) continue;
+    const StageEval& e = main_[k];
+    Eigen::MatrixXd& h = h_local_[k];
+    const int ndx = k >= 1 ? problem_.state_space(k).ndx() : 0;
+    const int nu = k < num_stages_ ? problem_.nu(k) : 0;
+    if (ndx > 0) h.topLeftCorner(ndx, ndx) = sigma * e.hdd;
+    if (nu > 0) {
+      h.bottomRightCorner(nu, nu) = sigma * e.sd.Luu;
+      if (ndx > 0) {
+        h.block(ndx, 0, nu, ndx) = sigma * e.hud;
+        h.block(0, ndx, ndx, nu) = sigma * e.hud.transpose();
+      }
+    }
+    AddLowerTriangle(h, hess_block_index_[k], values);
+  }
+}
+
 bool MultipleShootingNlp::HessianValues(const double* z, double sigma, const double* lambda,
                                         double* values) {
   if (mode_ == HessianMode::kLimitedMemory) {
@@ -429,41 +506,30 @@ bool MultipleShootingNlp::HessianValues(const double* z, double sigma, const dou
   }
   EvalScope scope(false, false);  // times the finite differences (counted by Ipopt)
   std::fill(values, values + hess_rows_.size(), 0.0);
+  // Both modes read the stage evaluations at z (usually cached from the gradient call).
+  if (!Update(z, true)) return false;
   if (mode_ == HessianMode::kGaussNewton) {
-    if (!Update(z, true)) return false;
-    for (int k = 0; k <= num_stages_; ++k) {
-      if (hess_block_index_[k].empty()) continue;
-      const StageEval& e = main_[k];
-      Eigen::MatrixXd& h = h_local_[k];
-      const int ndx = k >= 1 ? problem_.state_space(k).ndx() : 0;
-      const int nu = k < num_stages_ ? problem_.nu(k) : 0;
-      if (ndx > 0) h.topLeftCorner(ndx, ndx) = sigma * e.hdd;
-      if (nu > 0) {
-        h.bottomRightCorner(nu, nu) = sigma * e.sd.Luu;
-        if (ndx > 0) {
-          h.block(ndx, 0, nu, ndx) = sigma * e.hud;
-          h.block(0, ndx, ndx, nu) = sigma * e.hud.transpose();
-        }
-      }
-      AddLowerTriangle(h, hess_block_index_[k], values);
-    }
+    GaussNewtonBlocks(sigma, values);
     return true;
   }
-  // Central differences of the analytic gradient of each stage's Lagrangian term.
+  // Central differences of the analytic gradient of each stage's Lagrangian term, with the lean
+  // evaluation of only what that gradient reads.
   z_fd_ = ConstMap(z, n());
   for (int k = 0; k <= num_stages_; ++k) {
     const int first = LocalFirst(k), size = LocalSize(k);
     if (size == 0) continue;
+    const int next_first = k < num_stages_ ? size - problem_.state_space(k + 1).ndx() : size;
     Eigen::MatrixXd& h = h_local_[k];
     for (int j = 0; j < size; ++j) {
       const int idx = first + j;
+      const bool next_only = j >= next_first;
       const double step = fd_step_ * std::max(1.0, std::abs(z[idx]));
       z_fd_[idx] = z[idx] + step;
-      if (!EvalStage(k, z_fd_.data(), true, &fd_[k])) return false;
-      LocalLagrangianGradient(k, &fd_[k], sigma, lambda, &g_plus_[k]);
+      if (!PerturbedLagrangianGradient(k, z_fd_.data(), next_only, sigma, lambda, &g_plus_[k]))
+        return false;
       z_fd_[idx] = z[idx] - step;
-      if (!EvalStage(k, z_fd_.data(), true, &fd_[k])) return false;
-      LocalLagrangianGradient(k, &fd_[k], sigma, lambda, &g_minus_[k]);
+      if (!PerturbedLagrangianGradient(k, z_fd_.data(), next_only, sigma, lambda, &g_minus_[k]))
+        return false;
       z_fd_[idx] = z[idx];
       h.col(j) = (g_plus_[k] - g_minus_[k]) / (2.0 * step);
     }

@@ -20,6 +20,10 @@
 
 namespace spatialchain::internal {
 
+// What a stage evaluation computes of its residual and scalar costs: values only, also the
+// gradient (all the finite-difference Hessian reads), or also the Gauss-Newton blocks.
+enum class CostLevel { kValues, kGradient, kGaussNewton };
+
 // How the Lagrangian Hessian is provided to the NLP solver.
 enum class HessianMode {
   kGaussNewton,    // σ ∇²J with Gauss-Newton residual curvature; constraint curvature ignored
@@ -138,12 +142,25 @@ class MultipleShootingNlp final : public NlpTranscription {
   };
 
  private:
-  // Values (and derivatives) of stage k at z; only δ_k, u_k, δ_{k+1} are read.
+  // Values (and derivatives, Gauss-Newton blocks, Jacobian blocks) of stage k at z; only δ_k,
+  // u_k, δ_{k+1} are read.
   bool EvalStage(int k, const double* z, bool derivatives, StageEval* e) const;
-  // Gradient of σ J_k + λ_dᵀ d_k + λ_cᵀ c_k with respect to stage k's local variables.
-  // Uses e's scratch vectors.
-  void LocalLagrangianGradient(int k, StageEval* e, double sigma, const double* lambda,
-                               Eigen::VectorXd* out) const;
+  // Knot x_k, the stage's costs, constraints and propagation f(x_k, u_k) (with their first
+  // derivatives and jint unless level is kValues): everything that does not read δ_{k+1}.
+  bool EvalKnotAndModels(int k, const double* z, CostLevel level, StageEval* e) const;
+  // Knot x_{k+1} and the defect f_next ⊖ x_{k+1} (with jint_next, jd0, jd1 on derivatives).
+  bool EvalDefect(int k, const double* z, const Eigen::VectorXd& f_next, bool derivatives,
+                  StageEval* e) const;
+  // Gradient of σ J_k + λ_dᵀ d_k + λ_cᵀ c_k with respect to stage k's local variables, from the
+  // models' derivatives and jint in `base` and the defect's derivatives in `e` (whose scratch
+  // vectors it uses; e may be &base).
+  void LocalLagrangianGradient(int k, const StageEval& base, StageEval* e, double sigma,
+                               const double* lambda, Eigen::VectorXd* out) const;
+  // That gradient at z (a perturbation of main_'s point in one of stage k's variables) from a
+  // lean evaluation into fd_[k]; `next_only`: the perturbed variable is in δ_{k+1}.
+  bool PerturbedLagrangianGradient(int k, const double* z, bool next_only, double sigma,
+                                   const double* lambda, Eigen::VectorXd* out);
+  void GaussNewtonBlocks(double sigma, double* values);
   bool Update(const double* z, bool derivatives);
   int LocalFirst(int k) const;  // first variable of stage k's Hessian block
   int LocalSize(int k) const;

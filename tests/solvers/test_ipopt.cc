@@ -11,6 +11,9 @@
 #include <vector>
 
 #include "common/example_problems.h"
+#ifdef SC_WITH_CHAIN_EXAMPLES
+#include "common/chain_examples.h"
+#endif
 #include "common/finite_differences.h"
 #include "ipopt_transcription.h"
 #include "spatialchain/solvers/solver.h"
@@ -334,8 +337,8 @@ void CheckDerivatives(NlpTranscription* nlp, const Eigen::VectorXd& z, std::mt19
   EXPECT_TRUE(testing_util::MatchesDifferences(grad.transpose(), objective, z, EntryTolerance(1e-5),
                                                false, "grad"));
   // Entries outside the structure are 0 in `jac`: this also checks the sparsity.
-  EXPECT_TRUE(testing_util::MatchesDifferences(jac, constraints, z, EntryTolerance(1e-5), false,
-                                               "jac"));
+  EXPECT_TRUE(
+      testing_util::MatchesDifferences(jac, constraints, z, EntryTolerance(1e-5), false, "jac"));
   if (nlp->hessian_mode() != HessianMode::kFiniteDifference) return;
   std::normal_distribution<double> nd(0.0, 1.0);
   Eigen::VectorXd lambda(m);
@@ -350,8 +353,8 @@ void CheckDerivatives(NlpTranscription* nlp, const Eigen::VectorXd& z, std::mt19
   };
   NumDiffOptions hessian_options = EntryTolerance(2e-4);
   hessian_options.step = 1e-5;
-  EXPECT_TRUE(testing_util::MatchesDifferences(hess, lagrangian_gradient, z, hessian_options,
-                                               false, "hess"));
+  EXPECT_TRUE(testing_util::MatchesDifferences(hess, lagrangian_gradient, z, hessian_options, false,
+                                               "hess"));
 }
 
 Eigen::VectorXd RandomControls(const StagewiseProblem& p, std::mt19937* rng) {
@@ -385,6 +388,52 @@ TEST_P(TranscriptionDerivatives, SingleShootingMatchesFiniteDifferences) {
   SingleShootingNlp nlp(p, HessianMode::kFiniteDifference, 1e-5);
   const Eigen::VectorXd z = RandomControls(p, &rng);
   CheckDerivatives(&nlp, z, &rng);
+}
+
+// The finite-difference Hessian is the stage-wise assembly of central differences of the
+// stages' Lagrangian gradients with a lean evaluation. It must equal, to rounding, the plain
+// central differences (same steps) of the NLP's full Lagrangian gradient σ∇f + Jᵀλ built from
+// Gradient() and JacobianValues(), symmetrised; entries outside the structure are 0 in both.
+void ExpectFdHessianEqualsFullDifferences(const StagewiseProblem& p) {
+  std::mt19937 rng(5);
+  ProblemData data = CreateProblemData(p);
+  Rollout(p, RandomControls(p, &rng), &data);
+  const double fd_step = 1e-5;
+  MultipleShootingNlp nlp(p, data.xs, HessianMode::kFiniteDifference, fd_step);
+  std::normal_distribution<double> nd(0.0, 0.2);
+  Eigen::VectorXd z = nlp.Pack(RandomControls(p, &rng), data.xs);
+  for (int k = 1; k <= p.num_stages(); ++k) {
+    for (int i = 0; i < p.state_space(k).ndx(); ++i) z[nlp.knot_offset(k) + i] += nd(rng);
+  }
+  Eigen::VectorXd lambda(nlp.m());
+  for (int i = 0; i < lambda.size(); ++i) lambda[i] = 3.0 * nd(rng);
+  const double sigma = 0.7;
+  const Eigen::MatrixXd hess = DenseHessian(&nlp, z, sigma, lambda);
+  const auto lagrangian_gradient = [&](const Eigen::VectorXd& v) {
+    Eigen::VectorXd g(nlp.n());
+    EXPECT_TRUE(nlp.Gradient(v.data(), g.data()));
+    return Eigen::VectorXd(sigma * g + DenseJacobian(&nlp, v).transpose() * lambda);
+  };
+  Eigen::MatrixXd diff(nlp.n(), nlp.n());
+  Eigen::VectorXd zp = z;
+  for (int j = 0; j < nlp.n(); ++j) {
+    const double step = fd_step * std::max(1.0, std::abs(z[j]));
+    zp[j] = z[j] + step;
+    const Eigen::VectorXd g_plus = lagrangian_gradient(zp);
+    zp[j] = z[j] - step;
+    const Eigen::VectorXd g_minus = lagrangian_gradient(zp);
+    zp[j] = z[j];
+    diff.col(j) = (g_plus - g_minus) / (2.0 * step);
+  }
+  const Eigen::MatrixXd reference = 0.5 * (diff + diff.transpose());
+  const double scale = reference.cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 0.0);
+  const double error = (hess - reference).cwiseAbs().maxCoeff();
+  EXPECT_LE(error, 1e-6 * scale) << "max |H| " << scale;
+}
+
+TEST_P(TranscriptionDerivatives, MultipleShootingFdHessianEqualsFullLagrangianDifferences) {
+  ExpectFdHessianEqualsFullDifferences(*GetParam().problem);
 }
 
 // At the rollout of u, the knots are consistent: zero defects, and cost / constraints equal
@@ -464,6 +513,21 @@ INSTANTIATE_TEST_SUITE_P(AllProblems, TranscriptionDerivatives,
                          [](const ::testing::TestParamInfo<ExampleProblem>& info) {
                            return Name(info.param.name);
                          });
+
+#ifdef SC_WITH_CHAIN_EXAMPLES
+// The spatial-chain problems (kinematic residuals, collision constraints) on the default robot.
+class ChainTranscriptionHessian : public ::testing::TestWithParam<ExampleProblem> {};
+
+TEST_P(ChainTranscriptionHessian, FdHessianEqualsFullLagrangianDifferences) {
+  ExpectFdHessianEqualsFullDifferences(*GetParam().problem);
+}
+
+INSTANTIATE_TEST_SUITE_P(DefaultRobot, ChainTranscriptionHessian,
+                         ::testing::ValuesIn(examples::DefaultRobotExampleProblems()),
+                         [](const ::testing::TestParamInfo<ExampleProblem>& info) {
+                           return Name(info.param.name);
+                         });
+#endif
 
 }  // namespace
 }  // namespace spatialchain
