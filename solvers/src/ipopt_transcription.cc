@@ -280,7 +280,7 @@ Eigen::VectorXd MultipleShootingNlp::Pack(const Eigen::VectorXd& us,
 }
 
 bool MultipleShootingNlp::EvalKnotAndModels(int k, const double* z, CostLevel level,
-                                            StageEval* e) const {
+                                            bool update_knot, StageEval* e) const {
   const int n_st = num_stages_;
   const StateSpace& s = problem_.state_space(k);
   const int ndx = s.ndx();
@@ -288,7 +288,7 @@ bool MultipleShootingNlp::EvalKnotAndModels(int k, const double* z, CostLevel le
   const bool derivatives = level != CostLevel::kValues;
   const double* u_ptr = k < n_st ? z + u_off_[k] : z;  // unused when nu == 0
   const ConstMap u(u_ptr, nu);
-  if (k >= 1) s.Integrate(ref_[k], ConstMap(z + dx_off_[k], ndx), e->x);
+  if (k >= 1 && update_knot) s.Integrate(ref_[k], ConstMap(z + dx_off_[k], ndx), e->x);
   const auto& costs = k < n_st ? problem_.stage(k).costs : problem_.terminal().costs;
   const auto& cons = k < n_st ? problem_.stage(k).constraints : problem_.terminal().constraints;
   StageData& sd = e->sd;
@@ -316,32 +316,30 @@ bool MultipleShootingNlp::EvalKnotAndModels(int k, const double* z, CostLevel le
     problem_.stage(k).dynamics->Calc(sd.dynamics.get(), e->x, u);
     if (derivatives) problem_.stage(k).dynamics->CalcDiff(sd.dynamics.get(), e->x, u);
   }
-  if (derivatives) {
-    if (k >= 1)
-      s.JacobiansIntegrate(ref_[k], ConstMap(z + dx_off_[k], ndx), e->jx_scratch, e->jint);
-    ok = ok && sd.Lx.allFinite() && sd.Lu.allFinite() && sd.Cx.allFinite() && sd.Cu.allFinite() &&
-         e->jint.allFinite();
+  if (derivatives && k >= 1 && update_knot) {
+    s.JacobiansIntegrate(ref_[k], ConstMap(z + dx_off_[k], ndx), e->jx_scratch, e->jint);
   }
   return ok;
 }
 
 bool MultipleShootingNlp::EvalDefect(int k, const double* z, const Eigen::VectorXd& f_next,
-                                     bool derivatives, StageEval* e) const {
+                                     bool derivatives, bool update_next, StageEval* e) const {
   const StateSpace& sn = problem_.state_space(k + 1);
   const ConstMap dnext(z + dx_off_[k + 1], sn.ndx());
-  sn.Integrate(ref_[k + 1], dnext, e->x_next);
+  if (update_next) sn.Integrate(ref_[k + 1], dnext, e->x_next);
   sn.Difference(e->x_next, f_next, e->defect);
-  if (!derivatives) return e->defect.allFinite();
-  sn.JacobiansIntegrate(ref_[k + 1], dnext, e->jx_scratch_next, e->jint_next);
-  sn.JacobiansDifference(e->x_next, f_next, e->jd0, e->jd1);
-  return e->defect.allFinite() && e->jint_next.allFinite() && e->jd0.allFinite() &&
-         e->jd1.allFinite();
+  if (derivatives) {
+    if (update_next) sn.JacobiansIntegrate(ref_[k + 1], dnext, e->jx_scratch_next, e->jint_next);
+    sn.JacobiansDifference(e->x_next, f_next, e->jd0, e->jd1);
+  }
+  return e->defect.allFinite();
 }
 
 bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, StageEval* e) const {
   const int n_st = num_stages_;
-  bool ok = EvalKnotAndModels(k, z, derivatives ? CostLevel::kGaussNewton : CostLevel::kValues, e);
-  if (k < n_st) ok = EvalDefect(k, z, e->sd.dynamics->xnext, derivatives, e) && ok;
+  const CostLevel level = derivatives ? CostLevel::kGaussNewton : CostLevel::kValues;
+  bool ok = EvalKnotAndModels(k, z, level, true, e);
+  if (k < n_st) ok = EvalDefect(k, z, e->sd.dynamics->xnext, derivatives, true, e) && ok;
   if (!derivatives) return ok;
   const StageData& sd = e->sd;
   const int nu = k < n_st ? problem_.nu(k) : 0;
@@ -360,7 +358,8 @@ bool MultipleShootingNlp::EvalStage(int k, const double* z, bool derivatives, St
       e->a.noalias() = e->jd1 * e->tmp;
     }
   }
-  return ok && e->a.allFinite() && e->b.allFinite() && e->c.allFinite();
+  return ok && sd.Lx.allFinite() && sd.Lu.allFinite() && sd.Cx.allFinite() && sd.Cu.allFinite() &&
+         e->jint.allFinite() && e->a.allFinite() && e->b.allFinite() && e->c.allFinite();
 }
 
 bool MultipleShootingNlp::Update(const double* z, bool derivatives) {
@@ -463,21 +462,31 @@ void MultipleShootingNlp::LocalLagrangianGradient(int k, const StageEval& base, 
   }
 }
 
-bool MultipleShootingNlp::PerturbedLagrangianGradient(int k, const double* z, bool next_only,
+bool MultipleShootingNlp::PerturbedLagrangianGradient(int k, const double* z, Perturbed which,
                                                       double sigma, const double* lambda,
                                                       Eigen::VectorXd* out) {
   StageEval& e = fd_[k];
-  if (next_only) {
+  if (which == Perturbed::kNextKnot) {
     // Only the defect term depends on δ_{k+1}: the stage's models at (x_k, u_k) are main_[k]'s.
-    if (!EvalDefect(k, z, main_[k].sd.dynamics->xnext, true, &e)) return false;
+    if (!EvalDefect(k, z, main_[k].sd.dynamics->xnext, true, true, &e)) return false;
     LocalLagrangianGradient(k, main_[k], &e, sigma, lambda, out);
-    return true;
+    return out->allFinite();
   }
-  bool ok = EvalKnotAndModels(k, z, CostLevel::kGradient, &e);
-  if (k < num_stages_) ok = EvalDefect(k, z, e.sd.dynamics->xnext, true, &e) && ok;
+  // x_{k+1} (and x_k for a control) are z's: e holds them from ResetPerturbation().
+  bool ok = EvalKnotAndModels(k, z, CostLevel::kGradient, which == Perturbed::kKnot, &e);
+  if (k < num_stages_) ok = EvalDefect(k, z, e.sd.dynamics->xnext, true, false, &e) && ok;
   if (!ok) return false;
   LocalLagrangianGradient(k, e, &e, sigma, lambda, out);
-  return true;
+  return out->allFinite();
+}
+
+void MultipleShootingNlp::ResetPerturbation(int k) {
+  fd_[k].x = main_[k].x;
+  fd_[k].jint = main_[k].jint;
+  if (k < num_stages_) {
+    fd_[k].x_next = main_[k].x_next;
+    fd_[k].jint_next = main_[k].jint_next;
+  }
 }
 
 void MultipleShootingNlp::GaussNewtonBlocks(double sigma, double* values) {
@@ -518,17 +527,22 @@ bool MultipleShootingNlp::HessianValues(const double* z, double sigma, const dou
   for (int k = 0; k <= num_stages_; ++k) {
     const int first = LocalFirst(k), size = LocalSize(k);
     if (size == 0) continue;
-    const int next_first = k < num_stages_ ? size - problem_.state_space(k + 1).ndx() : size;
+    const int ndx = k >= 1 ? problem_.state_space(k).ndx() : 0;
+    const int next_first = k < num_stages_ ? ndx + problem_.nu(k) : size;
     Eigen::MatrixXd& h = h_local_[k];
     for (int j = 0; j < size; ++j) {
+      // Columns in order δ_k, u_k, δ_{k+1}: the control columns need x_k back at z.
+      if (j == 0 || j == ndx) ResetPerturbation(k);
+      const Perturbed which = j < ndx          ? Perturbed::kKnot
+                              : j < next_first ? Perturbed::kControl
+                                               : Perturbed::kNextKnot;
       const int idx = first + j;
-      const bool next_only = j >= next_first;
       const double step = fd_step_ * std::max(1.0, std::abs(z[idx]));
       z_fd_[idx] = z[idx] + step;
-      if (!PerturbedLagrangianGradient(k, z_fd_.data(), next_only, sigma, lambda, &g_plus_[k]))
+      if (!PerturbedLagrangianGradient(k, z_fd_.data(), which, sigma, lambda, &g_plus_[k]))
         return false;
       z_fd_[idx] = z[idx] - step;
-      if (!PerturbedLagrangianGradient(k, z_fd_.data(), next_only, sigma, lambda, &g_minus_[k]))
+      if (!PerturbedLagrangianGradient(k, z_fd_.data(), which, sigma, lambda, &g_minus_[k]))
         return false;
       z_fd_[idx] = z[idx];
       h.col(j) = (g_plus_[k] - g_minus_[k]) / (2.0 * step);

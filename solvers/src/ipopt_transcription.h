@@ -147,19 +147,26 @@ class MultipleShootingNlp final : public NlpTranscription {
   bool EvalStage(int k, const double* z, bool derivatives, StageEval* e) const;
   // Knot x_k, the stage's costs, constraints and propagation f(x_k, u_k) (with their first
   // derivatives and jint unless level is kValues): everything that does not read δ_{k+1}.
-  bool EvalKnotAndModels(int k, const double* z, CostLevel level, StageEval* e) const;
-  // Knot x_{k+1} and the defect f_next ⊖ x_{k+1} (with jint_next, jd0, jd1 on derivatives).
+  // Without update_knot, e's x_k and jint are taken as z's. Checks values only (cost, c).
+  bool EvalKnotAndModels(int k, const double* z, CostLevel level, bool update_knot,
+                         StageEval* e) const;
+  // Knot x_{k+1} and the defect f_next ⊖ x_{k+1} (with jint_next, jd0, jd1 on derivatives);
+  // without update_next, e's x_{k+1} and jint_next are taken as z's. Checks the defect only.
   bool EvalDefect(int k, const double* z, const Eigen::VectorXd& f_next, bool derivatives,
-                  StageEval* e) const;
+                  bool update_next, StageEval* e) const;
   // Gradient of σ J_k + λ_dᵀ d_k + λ_cᵀ c_k with respect to stage k's local variables, from the
   // models' derivatives and jint in `base` and the defect's derivatives in `e` (whose scratch
   // vectors it uses; e may be &base).
   void LocalLagrangianGradient(int k, const StageEval& base, StageEval* e, double sigma,
                                const double* lambda, Eigen::VectorXd* out) const;
-  // That gradient at z (a perturbation of main_'s point in one of stage k's variables) from a
-  // lean evaluation into fd_[k]; `next_only`: the perturbed variable is in δ_{k+1}.
-  bool PerturbedLagrangianGradient(int k, const double* z, bool next_only, double sigma,
+  // Which of stage k's variables a finite-difference point perturbs.
+  enum class Perturbed { kKnot, kControl, kNextKnot };  // δ_k, u_k, δ_{k+1}
+  // That gradient at z (main_'s point perturbed in one variable) from a lean evaluation into
+  // fd_[k] that recomputes only what depends on the perturbed variable; false if not finite.
+  bool PerturbedLagrangianGradient(int k, const double* z, Perturbed which, double sigma,
                                    const double* lambda, Eigen::VectorXd* out);
+  // fd_[k]'s knots and their Jacobians back to main_[k]'s (the unperturbed point).
+  void ResetPerturbation(int k);
   void GaussNewtonBlocks(double sigma, double* values);
   bool Update(const double* z, bool derivatives);
   int LocalFirst(int k) const;  // first variable of stage k's Hessian block
