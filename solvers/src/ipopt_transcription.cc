@@ -224,6 +224,8 @@ MultipleShootingNlp::MultipleShootingNlp(const StagewiseProblem& problem,
       e->hud = Eigen::MatrixXd::Zero(nu, ndx);
       e->lj = Eigen::MatrixXd::Zero(ndx, ndx);
       e->w = Eigen::VectorXd::Zero(ndx);
+      e->wx = Eigen::VectorXd::Zero(ndx);
+      e->wu = Eigen::VectorXd::Zero(nu);
       if (k < n_st) {
         const StateSpace& sn = problem.state_space(k + 1);
         const int ndn = sn.ndx();
@@ -427,13 +429,26 @@ bool MultipleShootingNlp::JacobianValues(const double* z, double* values) {
   return true;
 }
 
-void MultipleShootingNlp::LocalLagrangianGradient(int k, const StageEval& base, StageEval* ep,
-                                                  double sigma, const double* lambda,
-                                                  Eigen::VectorXd* out) const {
-  StageEval& e = *ep;
-  const StageData& sd = base.sd;
+void MultipleShootingNlp::CostConstraintGradient(int k, const StageData& sd, double sigma,
+                                                 const double* lambda, Eigen::VectorXd* wx,
+                                                 Eigen::VectorXd* wu) const {
   const int nc = problem_.nc(k);
   const ConstMap lc(lambda + c_row_[k], nc);
+  if (k >= 1) {
+    *wx = sigma * sd.Lx;
+    if (nc > 0) wx->noalias() += sd.Cx.transpose() * lc;
+  }
+  if (k < num_stages_ && problem_.nu(k) > 0) {
+    *wu = sigma * sd.Lu;
+    if (nc > 0) wu->noalias() += sd.Cu.transpose() * lc;
+  }
+}
+
+void MultipleShootingNlp::AddDefectGradient(int k, const StageEval& base, const Eigen::VectorXd& wx,
+                                            const Eigen::VectorXd& wu, StageEval* ep,
+                                            const double* lambda, Eigen::VectorXd* out) const {
+  StageEval& e = *ep;
+  const StageData& sd = base.sd;
   int pos = 0;
   if (k < num_stages_) {
     const ConstMap ld(lambda + d_row_[k], e.defect.size());
@@ -442,8 +457,7 @@ void MultipleShootingNlp::LocalLagrangianGradient(int k, const StageEval& base, 
   }
   if (k >= 1) {
     const int ndx = problem_.state_space(k).ndx();
-    e.w = sigma * sd.Lx;
-    if (nc > 0) e.w.noalias() += sd.Cx.transpose() * lc;
+    e.w = wx;
     if (k < num_stages_) e.w.noalias() += sd.dynamics->Fx.transpose() * e.wn;
     out->segment(pos, ndx).noalias() = base.jint.transpose() * e.w;
     pos += ndx;
@@ -452,8 +466,7 @@ void MultipleShootingNlp::LocalLagrangianGradient(int k, const StageEval& base, 
     const int nu = problem_.nu(k);
     if (nu > 0) {
       auto gu = out->segment(pos, nu);
-      gu = sigma * sd.Lu;
-      if (nc > 0) gu.noalias() += sd.Cu.transpose() * lc;
+      gu = wu;
       gu.noalias() += sd.dynamics->Fu.transpose() * e.wn;
       pos += nu;
     }
@@ -468,15 +481,17 @@ bool MultipleShootingNlp::PerturbedLagrangianGradient(int k, const double* z, Pe
   StageEval& e = fd_[k];
   if (which == Perturbed::kNextKnot) {
     // Only the defect term depends on δ_{k+1}: the stage's models at (x_k, u_k) are main_[k]'s.
+    // main_[k].wx, wu hold its cost and constraint terms (see HessianValues).
     if (!EvalDefect(k, z, main_[k].sd.dynamics->xnext, true, true, &e)) return false;
-    LocalLagrangianGradient(k, main_[k], &e, sigma, lambda, out);
+    AddDefectGradient(k, main_[k], main_[k].wx, main_[k].wu, &e, lambda, out);
     return out->allFinite();
   }
   // x_{k+1} (and x_k for a control) are z's: e holds them from ResetPerturbation().
   bool ok = EvalKnotAndModels(k, z, CostLevel::kGradient, which == Perturbed::kKnot, &e);
   if (k < num_stages_) ok = EvalDefect(k, z, e.sd.dynamics->xnext, true, false, &e) && ok;
   if (!ok) return false;
-  LocalLagrangianGradient(k, e, &e, sigma, lambda, out);
+  CostConstraintGradient(k, e.sd, sigma, lambda, &e.wx, &e.wu);
+  AddDefectGradient(k, e, e.wx, e.wu, &e, lambda, out);
   return out->allFinite();
 }
 
@@ -533,6 +548,8 @@ bool MultipleShootingNlp::HessianValues(const double* z, double sigma, const dou
     for (int j = 0; j < size; ++j) {
       // Columns in order δ_k, u_k, δ_{k+1}: the control columns need x_k back at z.
       if (j == 0 || j == ndx) ResetPerturbation(k);
+      if (j == next_first)
+        CostConstraintGradient(k, main_[k].sd, sigma, lambda, &main_[k].wx, &main_[k].wu);
       const Perturbed which = j < ndx          ? Perturbed::kKnot
                               : j < next_first ? Perturbed::kControl
                                                : Perturbed::kNextKnot;

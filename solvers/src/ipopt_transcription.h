@@ -139,6 +139,7 @@ class MultipleShootingNlp final : public NlpTranscription {
     Eigen::MatrixXd hdd, hud;    // Gauss-Newton blocks in (δ_k, u_k)
     Eigen::MatrixXd lj;          // scratch Lxx · jint
     Eigen::VectorXd w, wn, wn2;  // scratch for Lagrangian gradients
+    Eigen::VectorXd wx, wu;      // σ Lx + Cxᵀ λ_c, σ Lu + Cuᵀ λ_c
   };
 
  private:
@@ -154,11 +155,16 @@ class MultipleShootingNlp final : public NlpTranscription {
   // without update_next, e's x_{k+1} and jint_next are taken as z's. Checks the defect only.
   bool EvalDefect(int k, const double* z, const Eigen::VectorXd& f_next, bool derivatives,
                   bool update_next, StageEval* e) const;
-  // Gradient of σ J_k + λ_dᵀ d_k + λ_cᵀ c_k with respect to stage k's local variables, from the
-  // models' derivatives and jint in `base` and the defect's derivatives in `e` (whose scratch
-  // vectors it uses; e may be &base).
-  void LocalLagrangianGradient(int k, const StageEval& base, StageEval* e, double sigma,
-                               const double* lambda, Eigen::VectorXd* out) const;
+  // The gradient of σ J_k + λ_dᵀ d_k + λ_cᵀ c_k with respect to stage k's local variables is
+  // [jintᵀ (wx + Fxᵀ wn); wu + Fuᵀ wn; jint_nextᵀ jd0ᵀ λ_d], wn = jd1ᵀ λ_d, where
+  // wx = σ Lx + Cxᵀ λ_c and wu = σ Lu + Cuᵀ λ_c do not involve the defect.
+  void CostConstraintGradient(int k, const StageData& sd, double sigma, const double* lambda,
+                              Eigen::VectorXd* wx, Eigen::VectorXd* wu) const;
+  // The whole gradient into out from wx, wu, the propagation Jacobians and jint in `base` and
+  // the defect's Jacobians in `e` (whose scratch vectors it uses; e may be &base).
+  void AddDefectGradient(int k, const StageEval& base, const Eigen::VectorXd& wx,
+                         const Eigen::VectorXd& wu, StageEval* e, const double* lambda,
+                         Eigen::VectorXd* out) const;
   // Which of stage k's variables a finite-difference point perturbs.
   enum class Perturbed { kKnot, kControl, kNextKnot };  // δ_k, u_k, δ_{k+1}
   // That gradient at z (main_'s point perturbed in one variable) from a lean evaluation into
