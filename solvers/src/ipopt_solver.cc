@@ -405,6 +405,13 @@ void SetOptions(const IpoptSettings& settings, const SolverOptions& options, boo
   // Ipopt's default (1e6 s) when there is no limit.
   ok &= o->SetNumericValue("max_cpu_time", options.time_limit_s > 0.0 ? options.time_limit_s : 1e6);
   ok &= o->SetStringValue("mu_strategy", settings.mu_strategy);
+  // Ipopt's default (1000) has MUMPS allocate 11x its workspace estimate at every
+  // factorization; glibc gives that block back to the OS on free and page-faults it in again
+  // next time, which cost a quarter of a solve on the examples. Twice the estimate is MUMPS's
+  // own margin many times over, and Ipopt doubles it and refactorises if MUMPS ever runs out
+  // (error -9). Only the workspace changes, not the factorization. Not checked: an Ipopt
+  // without MUMPS does not know the option.
+  o->SetIntegerValue("mumps_mem_percent", 100);
   ok &= o->SetNumericValue("mu_init", warm_duals ? settings.warm_start_mu : settings.mu_init);
   ok &= o->SetStringValue("hessian_approximation", settings.hessian == HessianMode::kLimitedMemory
                                                        ? "limited-memory"
