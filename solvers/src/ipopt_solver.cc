@@ -14,8 +14,8 @@
 //                relative);  print_level (0..12, overrides verbosity).
 // Common options: constr_viol_tol = constraint_tolerance / 10 (the violation is re-measured on
 // the rollout), dual_inf_tol = stationarity_tolerance, tol and compl_inf_tol a hundredth of
-// it, max_iter = max_iterations, max_cpu_time = time_limit_s. cost_change_tolerance has no
-// Ipopt counterpart and is not used.
+// it, max_iter = max_iterations, max_cpu_time = time_limit_s, mumps_mem_percent = 100 (see
+// SetOptions). cost_change_tolerance has no Ipopt counterpart and is not used.
 //
 // Set-up kept across solves, as an Ipopt user would: one IpoptApplication per solver object,
 // Initialize()d once; while the NLP structure (sizes, sparsity, which bounds are finite, the

@@ -429,7 +429,8 @@ void ExpectFdHessianEqualsFullDifferences(const StagewiseProblem& p) {
   const double scale = reference.cwiseAbs().maxCoeff();
   ASSERT_GT(scale, 0.0);
   const double error = (hess - reference).cwiseAbs().maxCoeff();
-  EXPECT_LE(error, 1e-6 * scale) << "max |H| " << scale;
+  // Rounding of the differences only: observed ≤ 3e-12 on every example.
+  EXPECT_LE(error, 1e-9 * scale) << "max |H| " << scale;
 }
 
 TEST_P(TranscriptionDerivatives, MultipleShootingFdHessianEqualsFullLagrangianDifferences) {
