@@ -14,8 +14,8 @@
 //                relative);  print_level (0..12, overrides verbosity).
 // Common options: constr_viol_tol = constraint_tolerance / 10 (the violation is re-measured on
 // the rollout), dual_inf_tol = stationarity_tolerance, tol and compl_inf_tol a hundredth of
-// it, max_iter = max_iterations, max_cpu_time = time_limit_s. cost_change_tolerance has no
-// Ipopt counterpart and is not used.
+// it, max_iter = max_iterations, max_cpu_time = time_limit_s, mumps_mem_percent = 100 (see
+// SetOptions). cost_change_tolerance has no Ipopt counterpart and is not used.
 //
 // Set-up kept across solves, as an Ipopt user would: one IpoptApplication per solver object,
 // Initialize()d once; while the NLP structure (sizes, sparsity, which bounds are finite, the
@@ -405,6 +405,13 @@ void SetOptions(const IpoptSettings& settings, const SolverOptions& options, boo
   // Ipopt's default (1e6 s) when there is no limit.
   ok &= o->SetNumericValue("max_cpu_time", options.time_limit_s > 0.0 ? options.time_limit_s : 1e6);
   ok &= o->SetStringValue("mu_strategy", settings.mu_strategy);
+  // Ipopt's default (1000) has MUMPS allocate 11x its workspace estimate at every
+  // factorization; glibc gives that block back to the OS on free and page-faults it in again
+  // next time, which cost a quarter of a solve on the examples. Twice the estimate is MUMPS's
+  // own margin many times over, and Ipopt doubles it and refactorises if MUMPS ever runs out
+  // (error -9). Only the workspace changes, not the factorization. Not checked: an Ipopt
+  // without MUMPS does not know the option.
+  o->SetIntegerValue("mumps_mem_percent", 100);
   ok &= o->SetNumericValue("mu_init", warm_duals ? settings.warm_start_mu : settings.mu_init);
   ok &= o->SetStringValue("hessian_approximation", settings.hessian == HessianMode::kLimitedMemory
                                                        ? "limited-memory"

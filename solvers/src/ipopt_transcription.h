@@ -20,6 +20,10 @@
 
 namespace spatialchain::internal {
 
+// What a stage evaluation computes of its residual and scalar costs: values only, also the
+// gradient (all the finite-difference Hessian reads), or also the Gauss-Newton blocks.
+enum class CostLevel { kValues, kGradient, kGaussNewton };
+
 // How the Lagrangian Hessian is provided to the NLP solver.
 enum class HessianMode {
   kGaussNewton,    // σ ∇²J with Gauss-Newton residual curvature; constraint curvature ignored
@@ -135,15 +139,41 @@ class MultipleShootingNlp final : public NlpTranscription {
     Eigen::MatrixXd hdd, hud;    // Gauss-Newton blocks in (δ_k, u_k)
     Eigen::MatrixXd lj;          // scratch Lxx · jint
     Eigen::VectorXd w, wn, wn2;  // scratch for Lagrangian gradients
+    Eigen::VectorXd wx, wu;      // σ Lx + Cxᵀ λ_c, σ Lu + Cuᵀ λ_c
   };
 
  private:
-  // Values (and derivatives) of stage k at z; only δ_k, u_k, δ_{k+1} are read.
+  // Values (and derivatives, Gauss-Newton blocks, Jacobian blocks) of stage k at z; only δ_k,
+  // u_k, δ_{k+1} are read.
   bool EvalStage(int k, const double* z, bool derivatives, StageEval* e) const;
-  // Gradient of σ J_k + λ_dᵀ d_k + λ_cᵀ c_k with respect to stage k's local variables.
-  // Uses e's scratch vectors.
-  void LocalLagrangianGradient(int k, StageEval* e, double sigma, const double* lambda,
-                               Eigen::VectorXd* out) const;
+  // Knot x_k, the stage's costs, constraints and propagation f(x_k, u_k) (with their first
+  // derivatives and jint unless level is kValues): everything that does not read δ_{k+1}.
+  // Without update_knot, e's x_k and jint are taken as z's. Checks values only (cost, c).
+  bool EvalKnotAndModels(int k, const double* z, CostLevel level, bool update_knot,
+                         StageEval* e) const;
+  // Knot x_{k+1} and the defect f_next ⊖ x_{k+1} (with jint_next, jd0, jd1 on derivatives);
+  // without update_next, e's x_{k+1} and jint_next are taken as z's. Checks the defect only.
+  bool EvalDefect(int k, const double* z, const Eigen::VectorXd& f_next, bool derivatives,
+                  bool update_next, StageEval* e) const;
+  // The gradient of σ J_k + λ_dᵀ d_k + λ_cᵀ c_k with respect to stage k's local variables is
+  // [jintᵀ (wx + Fxᵀ wn); wu + Fuᵀ wn; jint_nextᵀ jd0ᵀ λ_d], wn = jd1ᵀ λ_d, where
+  // wx = σ Lx + Cxᵀ λ_c and wu = σ Lu + Cuᵀ λ_c do not involve the defect.
+  void CostConstraintGradient(int k, const StageData& sd, double sigma, const double* lambda,
+                              Eigen::VectorXd* wx, Eigen::VectorXd* wu) const;
+  // The whole gradient into out from wx, wu, the propagation Jacobians and jint in `base` and
+  // the defect's Jacobians in `e` (whose scratch vectors it uses; e may be &base).
+  void AddDefectGradient(int k, const StageEval& base, const Eigen::VectorXd& wx,
+                         const Eigen::VectorXd& wu, StageEval* e, const double* lambda,
+                         Eigen::VectorXd* out) const;
+  // Which of stage k's variables a finite-difference point perturbs.
+  enum class Perturbed { kKnot, kControl, kNextKnot };  // δ_k, u_k, δ_{k+1}
+  // That gradient at z (main_'s point perturbed in one variable) from a lean evaluation into
+  // fd_[k] that recomputes only what depends on the perturbed variable; false if not finite.
+  bool PerturbedLagrangianGradient(int k, const double* z, Perturbed which, double sigma,
+                                   const double* lambda, Eigen::VectorXd* out);
+  // fd_[k]'s knots and their Jacobians back to main_[k]'s (the unperturbed point).
+  void ResetPerturbation(int k);
+  void GaussNewtonBlocks(double sigma, double* values);
   bool Update(const double* z, bool derivatives);
   int LocalFirst(int k) const;  // first variable of stage k's Hessian block
   int LocalSize(int k) const;
