@@ -205,6 +205,10 @@ ProblemData CreateProblemData(const StagewiseProblem& problem) {
     const auto& costs = k < n ? problem.stage(k).costs : problem.terminal().costs;
     const auto& cons = k < n ? problem.stage(k).constraints : problem.terminal().constraints;
     if (k < n) sd.dynamics = problem.stage(k).dynamics->CreateData();
+    // One allocation per list: CreateProblemData runs several times per control tick.
+    sd.residuals.reserve(costs.size());
+    sd.constraints.reserve(cons.size());
+    sd.scalar_costs.reserve(problem.scalar_costs(k).size());
     for (const auto& t : costs) sd.residuals.push_back(t.residual->CreateData());
     for (const auto& c : cons) sd.constraints.push_back(c->CreateData());
     for (const auto& c : problem.scalar_costs(k)) sd.scalar_costs.push_back(c->CreateData());
@@ -220,6 +224,7 @@ ProblemData CreateProblemData(const StagewiseProblem& problem) {
   }
   const int nu_total = problem.nu_total();
   data.constraints = Eigen::VectorXd::Zero(problem.nc_total());
+  data.sensitivity.reserve(n + 1);
   for (int k = 0; k <= n; ++k) {
     data.sensitivity.push_back(Eigen::MatrixXd::Zero(problem.state_space(k).ndx(), nu_total));
   }

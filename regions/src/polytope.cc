@@ -411,16 +411,25 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
 Polytope BoxPolytope(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
                      const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
   Polytope p;
+  BoxPolytope(origin, axes, lo, hi, &p);
+  return p;
+}
+
+void BoxPolytope(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
+                 const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Polytope* out) {
+  Polytope& p = *out;
   p.A.resize(6, 3);
   p.b.resize(6);
-  p.rows = {0, 1, 2, 3, 4, 5};
+  p.rows.resize(6);
+  for (int j = 0; j < 6; ++j) p.rows[j] = j;
   p.vertices.resize(3, 8);
   for (int k = 0; k < 8; ++k) {
     const Eigen::Vector3d y((k & 1) ? hi[0] : lo[0], (k & 2) ? hi[1] : lo[1],
                             (k & 4) ? hi[2] : lo[2]);
     p.vertices.col(k) = origin + axes * y;
   }
-  p.faces.assign(6, {});
+  p.faces.resize(6);
+  for (auto& f : p.faces) f.clear();  // keeps the storage of an earlier box
   for (int i = 0; i < 3; ++i) {
     const Eigen::Vector3d n = axes.col(i);
     p.A.row(2 * i) = n.transpose();
@@ -435,7 +444,6 @@ Polytope BoxPolytope(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
   }
   p.volume = (hi - lo).prod();
   p.center = origin + axes * (0.5 * (lo + hi));
-  return p;
 }
 
 }  // namespace spatialchain

@@ -371,7 +371,17 @@ void BoxWalls(const LocalBox& box, const RegionOptions& options, Scratch* ws, Re
 void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOptions& options,
               Scratch* ws, Region* region) {
   const auto t0 = std::chrono::steady_clock::now();
-  *region = Region();
+  {
+    // A default Region, keeping the storage of the last build's (no allocation per tick when
+    // the sizes repeat); a region that is not usable is emptied in finish().
+    Region last = std::move(*region);
+    *region = Region();
+    region->A = std::move(last.A);
+    region->b = std::move(last.b);
+    region->vertices = std::move(last.vertices);
+    region->faces = std::move(last.faces);
+    region->message = std::move(last.message);
+  }
   region->method = options.method;
   const LocalBox box = MakeLocalBox(seed);
   const double shift = options.PlaneShift();
@@ -379,6 +389,12 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
   auto finish = [&](RegionStatus status, const std::string& message) {
     region->status = status;
     region->message = message;
+    if (!region->usable()) {
+      region->A.resize(0, 3);
+      region->b.resize(0);
+      region->vertices.resize(3, 0);
+      region->faces.clear();
+    }
     region->build_time_us =
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
   };
@@ -436,8 +452,11 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
 
   // H-representation: obstacle planes that can cut the box, the box walls, the bounds.
   int rows = 0;
-  ws->A.resize(static_cast<Eigen::Index>(ws->planes.size()) + 12, 3);
-  ws->b.resize(ws->A.rows());
+  const auto need = static_cast<Eigen::Index>(ws->planes.size()) + 12;
+  if (ws->A.rows() < need) {  // grow only: the links of a tick share the workspace
+    ws->A.resize(need, 3);
+    ws->b.resize(need);
+  }
   auto add = [&](const Eigen::Vector3d& n, double b) {
     ws->A.row(rows) = n.transpose();
     ws->b[rows++] = b;
@@ -459,7 +478,7 @@ void BuildOne(const KdTreeCloud& cloud, const LinkSeed& seed, const RegionOption
   std::string why;
   if (rows == 6) {
     // Only the walls: the region is the box, no hull needed (the common case in sparse scenes).
-    ws->polytope = BoxPolytope(box.center, box.axes, lo, hi);
+    BoxPolytope(box.center, box.axes, lo, hi, &ws->polytope);
   } else if (!IntersectHalfspaces(ws->A.topRows(rows), ws->b.head(rows), box.center, &ws->polytope,
                                   &why)) {
     return finish(RegionStatus::kDegenerate, "polytope: " + why);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
@@ -41,8 +42,17 @@ bool IsBoundedPolyhedron(const Eigen::MatrixX3d& A, std::string* why) {
       const double n = d.norm();
       if (n < 1e-9) continue;
       d /= n;
+      // max and min of N d row by row: no temporary vector per pair (this runs per link and
+      // tick, for every region the controller builds).
+      double most = -std::numeric_limits<double>::infinity();
+      double least = std::numeric_limits<double>::infinity();
+      for (int r = 0; r < m; ++r) {
+        const double v = N.row(r).dot(d);
+        most = std::max(most, v);
+        least = std::min(least, v);
+      }
       for (double sign : {1.0, -1.0}) {
-        if ((sign * (N * d)).maxCoeff() <= kTol) {
+        if ((sign > 0.0 ? most : -least) <= kTol) {
           std::ostringstream os;
           const Eigen::Vector3d dir = sign * d + Eigen::Vector3d::Zero();  // no "-0"
           os << "region is unbounded along direction (" << dir.x() + 0.0 << ", " << dir.y() + 0.0

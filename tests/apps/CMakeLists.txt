@@ -175,3 +175,11 @@ if(TARGET spatialchain)
 endif()
 # Size caps of scenarios and generators (issue 18).
 sc_add_test(test_size_caps SOURCES test_size_caps.cc LIBS sc_apps)
+
+# Allocations of a warmed-up control step (issue #16): sees the controller's private test hooks
+# and wraps malloc.
+sc_add_test(test_step_allocations SOURCES test_step_allocations.cc LIBS sc_apps)
+if(TARGET test_step_allocations)
+  target_include_directories(test_step_allocations PRIVATE ${PROJECT_SOURCE_DIR}/apps/control/src)
+endif()
+sc_count_allocations(test_step_allocations)

@@ -43,24 +43,30 @@ ControlCommand Controller::Stop(const std::string& reason) const {
 }
 
 ControlCommand Controller::Step(const Observation& obs) {
+  ControlCommand cmd;
+  Step(obs, &cmd);
+  return cmd;
+}
+
+void Controller::DoStepInto(const Observation& obs, ControlCommand* cmd) { *cmd = DoStep(obs); }
+
+void Controller::Step(const Observation& obs, ControlCommand* cmd) {
   if (!reset_) throw std::logic_error(id() + ": Step before Reset");
   obs.measured.Validate(robot_);
   if (obs.cloud.rows() != 3) {
     throw std::invalid_argument(id() + ": observation cloud: expected 3 rows, got " +
                                 std::to_string(obs.cloud.rows()));
   }
-  ControlCommand cmd;
   try {
-    cmd = DoStep(obs);
+    DoStepInto(obs, cmd);
   } catch (const std::exception& e) {
-    cmd = Stop(std::string("controller failed: ") + e.what());
+    *cmd = Stop(std::string("controller failed: ") + e.what());
   }
-  if (cmd.u.size() != robot_.num_stages() || !cmd.u.allFinite()) {
-    const std::string got = std::to_string(cmd.u.size());
-    cmd = Stop("controller returned a command of size " + got + " or with non-finite values");
+  if (cmd->u.size() != robot_.num_stages() || !cmd->u.allFinite()) {
+    const std::string got = std::to_string(cmd->u.size());
+    *cmd = Stop("controller returned a command of size " + got + " or with non-finite values");
   }
-  cmd.overrun = cmd.timing.total_us > dt_ * 1e6;
-  return cmd;
+  cmd->overrun = cmd->timing.total_us > dt_ * 1e6;
 }
 
 namespace {

@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "spatial_chain_test_hooks.h"
 #include "spatialchain/control/base_clearance.h"
 #include "spatialchain/control/cloud_memory.h"
 #include "spatialchain/control/local_guide.h"
@@ -23,7 +24,34 @@
 #include "spatialchain/sos/collision_constraint.h"
 
 namespace spatialchain {
+namespace internal {
+SpatialChainTestHooks spatial_chain_test_hooks;
+const char* ToString(StepPhase phase) {
+  static const char* const kNames[] = {"command", "perception", "regions", "guide",
+                                       "problem", "solve",      "safety",  "done"};
+  return kNames[static_cast<int>(phase)];
+}
+}  // namespace internal
+
 namespace {
+
+void EnterPhase(internal::StepPhase phase) {
+  if (internal::spatial_chain_test_hooks.phase) internal::spatial_chain_test_hooks.phase(phase);
+}
+
+// Clears a command of an earlier tick to the defaults with n zero controls, keeping the storage
+// of its controls and strings.
+void ResetCommand(ControlCommand* cmd, int n) {
+  Eigen::VectorXd u = std::move(cmd->u);
+  std::string reason = std::move(cmd->reason), solver_id = std::move(cmd->solver_id);
+  *cmd = ControlCommand{};
+  u.setZero(n);
+  reason.clear();
+  solver_id.clear();
+  cmd->u = std::move(u);
+  cmd->reason = std::move(reason);
+  cmd->solver_id = std::move(solver_id);
+}
 
 using Clock = std::chrono::steady_clock;
 double Us(Clock::time_point a, Clock::time_point b) {
@@ -36,21 +64,29 @@ bool Usable(SolveStatus s) {
          s == SolveStatus::kTimeLimit;
 }
 
-// The largest value of the constraint rows that keep a link in its region (models whose name
-// says "collision"), in the stacked order of ProblemData::constraints. One name per model, not
-// per row: the row names cost ~1 300 string allocations per tick.
-double CollisionViolation(const StagewiseProblem& problem, const ProblemData& data) {
-  double v = 0.0;
+// The rows that keep a link in its region (models whose name says "collision") as (first row,
+// count) in the stacked order of ProblemData::constraints, into *out (its storage reused). One
+// name per model, not per row: the row names cost ~1 300 string allocations per tick.
+void CollisionRows(const StagewiseProblem& problem, std::vector<std::pair<int, int>>* out) {
+  out->clear();
   int row = 0;
   const int n = problem.num_stages();
   for (int k = 0; k <= n; ++k) {
     const auto& models = k < n ? problem.stage(k).constraints : problem.terminal().constraints;
     for (const auto& c : models) {
       if (c->nc() > 0 && c->name().find("collision") != std::string::npos) {
-        v = std::max(v, data.constraints.segment(row, c->nc()).maxCoeff());
+        out->emplace_back(row, c->nc());
       }
       row += c->nc();
     }
+  }
+}
+
+// The largest value of those rows.
+double CollisionViolation(const std::vector<std::pair<int, int>>& rows, const ProblemData& data) {
+  double v = 0.0;
+  for (const auto& [row, count] : rows) {
+    v = std::max(v, data.constraints.segment(row, count).maxCoeff());
   }
   return v;
 }
@@ -129,6 +165,9 @@ struct SpatialChainController::Impl {
   WarmStart warm;
   Eigen::VectorXd last_u;
   std::optional<StagewiseProblem> problem;  // of the last tick
+  std::optional<ProblemData> data;          // of `problem` (the safety check evaluates it)
+  std::vector<std::pair<int, int>> collision_rows;  // of `problem`: CollisionRows
+  Eigen::VectorXd lo, hi, u;                        // the safety check's scratch
   Eigen::VectorXd guess;
   LocalGuideWorkspace guide;
   ToolGuideWorkspace tool_guide;
@@ -296,6 +335,7 @@ void SpatialChainController::DoReset(const Task& task, const ChainConfiguration&
   m.warm = WarmStart{};
   m.last_u.resize(0);
   m.problem.reset();
+  m.data.reset();
   m.guess.resize(0);
   m.seen.clear();
   m.memory.Clear();
@@ -651,7 +691,8 @@ bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measur
   try {
     SpatialChainTask strict = *task;
     problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
-    ProblemData standing = CreateProblemData(*problem);
+    data.emplace(CreateProblemData(*problem));
+    ProblemData& standing = *data;
     Evaluate(*problem, Eigen::VectorXd::Zero(n), &standing, false);
     cmd->relaxed_links = 0;
     for (std::size_t s = 0; s < seeds.size(); ++s) {
@@ -664,9 +705,13 @@ bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measur
                                               collision, (1.0 - recovery) * cd->c.cwiseMax(0.0));
       ++cmd->relaxed_links;
     }
-    if (cmd->relaxed_links > 0) problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
+    if (cmd->relaxed_links > 0) {
+      problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
+      data.emplace(CreateProblemData(*problem));
+    }
   } catch (const std::exception& e) {
     problem.reset();
+    data.reset();
     cmd->reason = std::string("problem rejected: ") + e.what();
     return false;
   }
@@ -677,11 +722,13 @@ bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measur
 // the violation of standing still worse), scaled down if needed, else stop.
 void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, ControlCommand* cmd) {
   const int n = robot.num_stages();
-  ProblemData data = CreateProblemData(*problem);
+  ProblemData& data = *this->data;  // made with the problem (BuildProblem)
   Evaluate(*problem, Eigen::VectorXd::Zero(n), &data, false);
   const double tol = 10 * solver_options.constraint_tolerance;
-  const double standing = CollisionViolation(*problem, data);
-  const Eigen::VectorXd lo = problem->StackedLowerBounds(), hi = problem->StackedUpperBounds();
+  CollisionRows(*problem, &collision_rows);
+  const double standing = CollisionViolation(collision_rows, data);
+  lo = problem->StackedLowerBounds();
+  hi = problem->StackedUpperBounds();
   const bool usable_status = Usable(res.status);
   auto stop = [&](const std::string& reason) { MakeStop(cmd, reason); };
   if (!usable_status || res.us.size() != n || !res.us.allFinite()) {
@@ -690,11 +737,11 @@ void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, Cont
     return;
   }
   for (double scale : {1.0, 0.5, 0.25, 0.125}) {
-    const Eigen::VectorXd u = (scale * res.us)
-                                  .cwiseMax(lo.cwiseMin(Eigen::VectorXd::Zero(n)))
-                                  .cwiseMin(hi.cwiseMax(Eigen::VectorXd::Zero(n)));
+    u = (scale * res.us)
+            .cwiseMax(lo.cwiseMin(Eigen::VectorXd::Zero(n)))
+            .cwiseMin(hi.cwiseMax(Eigen::VectorXd::Zero(n)));
     Evaluate(*problem, u, &data, false);
-    if (CollisionViolation(*problem, data) <= std::max(tol, standing)) {
+    if (CollisionViolation(collision_rows, data) <= std::max(tol, standing)) {
       cmd->u = u;
       cmd->scale = scale;
       if (scale < 1.0) cmd->reason = "command scaled to stay inside the free regions";
@@ -743,23 +790,33 @@ SolveResult SpatialChainController::Solve(std::chrono::steady_clock::time_point 
 }
 
 ControlCommand SpatialChainController::DoStep(const Observation& obs) {
+  ControlCommand cmd;
+  DoStepInto(obs, &cmd);
+  return cmd;
+}
+
+void SpatialChainController::DoStepInto(const Observation& obs, ControlCommand* out) {
+  using internal::StepPhase;
   Impl& m = *impl_;
   const int n = robot().num_stages();
   const auto t0 = Clock::now();
-  ControlCommand cmd;
-  cmd.u = Eigen::VectorXd::Zero(n);
+  EnterPhase(StepPhase::kCommand);
+  ControlCommand& cmd = *out;
+  ResetCommand(&cmd, n);
   cmd.solver_id = m.settings.backend;
   auto stopped = [&](ControlCommand& c) {
     MakeStop(&c, c.reason);
     m.last_moving = false;
     c.timing.total_us = Us(t0, Clock::now());
-    return c;
+    EnterPhase(StepPhase::kDone);
   };
   m.problem.reset();
+  m.data.reset();
   m.guess.resize(0);
 
   // --- perception: this tick's cloud (with perception.memory, and what was seen before) into
   // the k-d tree.
+  EnterPhase(StepPhase::kPerception);
   cmd.cloud_points = static_cast<int>(obs.cloud.cols());
   if (m.perception.track_obstacles) {
     const Eigen::Vector3d origin = obs.sensor_origins.empty()
@@ -771,20 +828,28 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   const auto t1 = Clock::now();
   cmd.timing.perception_us = Us(t0, t1);
 
+  EnterPhase(StepPhase::kRegions);
   if (!m.BuildRegions(obs.measured, &cmd)) return stopped(cmd);
   const auto t2 = Clock::now();
   cmd.timing.regions_us = Us(t1, t2);
 
   // --- the spatial-chain problem of this tick.
+  EnterPhase(StepPhase::kGuide);
   SpatialChainTask task = m.EffortTask(obs);
   m.TrackCarrot(obs, this->task(), &task, &cmd);
+  EnterPhase(StepPhase::kProblem);
   if (!m.AddCollisionConstraints(&task, &cmd)) return stopped(cmd);
   if (!m.BuildProblem(obs.measured, &task, &cmd, m.settings.recovery_fraction)) return stopped(cmd);
   const auto t3 = Clock::now();
   cmd.timing.setup_us = Us(t2, t3);
 
   // --- solve, warm-started from the previous tick, within what is left of the period.
-  m.guess = m.last_u.size() == n ? m.last_u : Eigen::VectorXd::Zero(n);
+  EnterPhase(StepPhase::kSolve);
+  if (m.last_u.size() == n) {
+    m.guess = m.last_u;
+  } else {
+    m.guess.setZero(n);
+  }
   SolveResult res = Solve(t0);
   if (!Usable(res.status) && cmd.relaxed_links > 0 && m.settings.recovery_fraction > 0.0 &&
       !force_failure_) {
@@ -795,6 +860,7 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   }
   const auto t4 = Clock::now();
   cmd.timing.solve_us = Us(t3, t4);
+  EnterPhase(StepPhase::kSafety);
   cmd.solver_id = m.solver->id();
   cmd.status = res.status;
   cmd.iterations = res.iterations;
@@ -804,7 +870,7 @@ ControlCommand SpatialChainController::DoStep(const Observation& obs) {
   m.KeepWarmStart(res);
   m.last_moving = !cmd.stopped;
   cmd.timing.total_us = Us(t0, Clock::now());
-  return cmd;
+  EnterPhase(StepPhase::kDone);
 }
 
 }  // namespace spatialchain

@@ -34,5 +34,8 @@ bool IntersectHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
 // origin + axes·(y_0, y_1, y_2) with y_i = hi_i when bit i of the vertex index is set.
 Polytope BoxPolytope(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
                      const Eigen::Vector3d& lo, const Eigen::Vector3d& hi);
+// The same into `out`, reusing its storage (no allocation once it held a box).
+void BoxPolytope(const Eigen::Vector3d& origin, const Eigen::Matrix3d& axes,
+                 const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, Polytope* out);
 
 }  // namespace spatialchain

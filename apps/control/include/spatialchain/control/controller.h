@@ -88,6 +88,9 @@ class Controller {
   // One control tick. Checks the observation's sizes (std::invalid_argument, expected vs got);
   // a numerical failure or an exception inside the method is a stop, never a throw.
   ControlCommand Step(const Observation& observation);
+  // The same into `cmd`, whose storage (u, strings) a controller may reuse from the last tick:
+  // a warmed-up spatial-chain step then allocates nothing for its command.
+  void Step(const Observation& observation, ControlCommand* cmd);
   const Task& task() const { return task_; }
 
   // Offline controllers get the full map before Reset (the paper's RRT setting). Defaults: no
@@ -101,6 +104,8 @@ class Controller {
   Controller(const RobotModel& robot, double dt);
   virtual void DoReset(const Task& task, const ChainConfiguration& start) = 0;
   virtual ControlCommand DoStep(const Observation& observation) = 0;
+  // Into a command of an earlier tick (any content); default: *cmd = DoStep(observation).
+  virtual void DoStepInto(const Observation& observation, ControlCommand* cmd);
   // A stopped command of the right size with `reason`.
   ControlCommand Stop(const std::string& reason) const;
 

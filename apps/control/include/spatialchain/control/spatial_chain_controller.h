@@ -41,6 +41,7 @@ class SpatialChainController final : public Controller {
  private:
   void DoReset(const Task& task, const ChainConfiguration& start) override;
   ControlCommand DoStep(const Observation& observation) override;
+  void DoStepInto(const Observation& observation, ControlCommand* cmd) override;
   SolveResult Solve(std::chrono::steady_clock::time_point tick_start);
 
   struct Impl;

@@ -1,0 +1,20 @@
+// Test hooks of the spatial-chain controller (private to control/ and its tests; null in normal
+// use). They let a test count what each phase of a control step allocates. Not thread-safe: set
+// them only in single-threaded tests.
+#pragma once
+
+namespace spatialchain::internal {
+
+// The phases of SpatialChainController's step, in order; kDone ends the last one.
+enum class StepPhase { kCommand, kPerception, kRegions, kGuide, kProblem, kSolve, kSafety, kDone };
+constexpr int kNumStepPhases = static_cast<int>(StepPhase::kDone);
+const char* ToString(StepPhase phase);
+
+struct SpatialChainTestHooks {
+  // Called when each phase of a step starts, and with kDone when the step returns.
+  void (*phase)(StepPhase phase) = nullptr;
+};
+
+extern SpatialChainTestHooks spatial_chain_test_hooks;
+
+}  // namespace spatialchain::internal
