@@ -111,24 +111,26 @@ Counts CountSteps(const std::string& scenario, int warmup, int ticks) {
 }
 
 // Not yet allocation-free (issue #16): the problem, its data and the backend's model data are
-// rebuilt every tick (the collision rows change with the regions). What is: the command.
-void ExpectCommandAllocatesNothing(const Counts& c, int warmup) {
+// rebuilt every tick (the collision rows change with the regions). What is: the command and
+// the safety check (with the warm start kept for the next tick).
+void ExpectCommandAndSafetyAllocateNothing(const Counts& c, int warmup) {
   for (int i = 0; i < static_cast<int>(c.per_tick.size()); ++i) {
     EXPECT_EQ(c.per_tick[i][static_cast<int>(StepPhase::kCommand)], 0) << "tick " << warmup + i;
+    EXPECT_EQ(c.per_tick[i][static_cast<int>(StepPhase::kSafety)], 0) << "tick " << warmup + i;
     EXPECT_GT(c.Total(i), 0) << "tick " << warmup + i;  // the counter sees the step
   }
 }
 
-TEST(StepAllocations, ForestCommandReusesItsStorage) {
+TEST(StepAllocations, ForestCommandAndSafetyCheckAllocateNothing) {
   const Counts c = CountSteps("forest_d04.yaml", 100, 60);
   ASSERT_EQ(c.per_tick.size(), 60u) << c.termination;
-  ExpectCommandAllocatesNothing(c, 100);
+  ExpectCommandAndSafetyAllocateNothing(c, 100);
 }
 
-TEST(StepAllocations, MultifacetedCommandReusesItsStorage) {
+TEST(StepAllocations, MultifacetedCommandAndSafetyCheckAllocateNothing) {
   const Counts c = CountSteps("multifaceted.yaml", 100, 60);
   ASSERT_EQ(c.per_tick.size(), 60u) << c.termination;
-  ExpectCommandAllocatesNothing(c, 100);
+  ExpectCommandAndSafetyAllocateNothing(c, 100);
 }
 
 // A region that is the seed's box (no obstacle plane: the common case in a sparse scene) is

@@ -64,21 +64,35 @@ bool Usable(SolveStatus s) {
          s == SolveStatus::kTimeLimit;
 }
 
-// The rows that keep a link in its region (models whose name says "collision") as (first row,
-// count) in the stacked order of ProblemData::constraints, into *out (its storage reused). One
-// name per model, not per row: the row names cost ~1 300 string allocations per tick.
-void CollisionRows(const StagewiseProblem& problem, std::vector<std::pair<int, int>>* out) {
+// The rows of `models` (the collision constraints the controller made) as (first row, count)
+// in the stacked order of ProblemData::constraints, into *out (its storage reused): found by
+// model, not by name, since a name is a string built per call.
+void CollisionRows(const StagewiseProblem& problem,
+                   const std::vector<SpatialChainTask::KnotConstraint>& models,
+                   std::vector<std::pair<int, int>>* out) {
   out->clear();
   int row = 0;
   const int n = problem.num_stages();
+  auto ours = [&](const ConstraintModel* c) {
+    return std::any_of(models.begin(), models.end(),
+                       [&](const auto& m) { return m.constraint.get() == c; });
+  };
   for (int k = 0; k <= n; ++k) {
-    const auto& models = k < n ? problem.stage(k).constraints : problem.terminal().constraints;
-    for (const auto& c : models) {
-      if (c->nc() > 0 && c->name().find("collision") != std::string::npos) {
-        out->emplace_back(row, c->nc());
-      }
+    const auto& stage = k < n ? problem.stage(k).constraints : problem.terminal().constraints;
+    for (const auto& c : stage) {
+      if (c->nc() > 0 && ours(c.get())) out->emplace_back(row, c->nc());
       row += c->nc();
     }
+  }
+}
+
+// The stacked control bounds of `problem` into *lo, *hi (their storage reused).
+void StackedBounds(const StagewiseProblem& problem, Eigen::VectorXd* lo, Eigen::VectorXd* hi) {
+  lo->resize(problem.nu_total());
+  hi->resize(problem.nu_total());
+  for (int k = 0; k < problem.num_stages(); ++k) {
+    lo->segment(problem.control_offset(k), problem.nu(k)) = problem.stage(k).u_lower;
+    hi->segment(problem.control_offset(k), problem.nu(k)) = problem.stage(k).u_upper;
   }
 }
 
@@ -167,7 +181,7 @@ struct SpatialChainController::Impl {
   std::optional<StagewiseProblem> problem;  // of the last tick
   std::optional<ProblemData> data;          // of `problem` (the safety check evaluates it)
   std::vector<std::pair<int, int>> collision_rows;  // of `problem`: CollisionRows
-  Eigen::VectorXd lo, hi, u;                        // the safety check's scratch
+  Eigen::VectorXd lo, hi, u, zero;                  // the safety check's scratch
   Eigen::VectorXd guess;
   LocalGuideWorkspace guide;
   ToolGuideWorkspace tool_guide;
@@ -247,7 +261,7 @@ struct SpatialChainController::Impl {
   bool BuildProblem(const ChainConfiguration& measured, SpatialChainTask* task, ControlCommand* cmd,
                     double recovery);
   void ApplySafeCommand(const SolveResult& res, ControlCommand* cmd);
-  void KeepWarmStart(const SolveResult& res);
+  void KeepWarmStart(SolveResult* res);
 };
 
 SpatialChainController::SpatialChainController(const RobotModel& robot, const ControllerSettings& c,
@@ -709,6 +723,7 @@ bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measur
       problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
       data.emplace(CreateProblemData(*problem));
     }
+    CollisionRows(*problem, strict.constraints, &collision_rows);
   } catch (const std::exception& e) {
     problem.reset();
     data.reset();
@@ -722,13 +737,12 @@ bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measur
 // the violation of standing still worse), scaled down if needed, else stop.
 void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, ControlCommand* cmd) {
   const int n = robot.num_stages();
-  ProblemData& data = *this->data;  // made with the problem (BuildProblem)
-  Evaluate(*problem, Eigen::VectorXd::Zero(n), &data, false);
+  ProblemData& data = *this->data;  // made with the problem (BuildProblem), as collision_rows
+  zero.setZero(n);
+  Evaluate(*problem, zero, &data, false);
   const double tol = 10 * solver_options.constraint_tolerance;
-  CollisionRows(*problem, &collision_rows);
   const double standing = CollisionViolation(collision_rows, data);
-  lo = problem->StackedLowerBounds();
-  hi = problem->StackedUpperBounds();
+  StackedBounds(*problem, &lo, &hi);
   const bool usable_status = Usable(res.status);
   auto stop = [&](const std::string& reason) { MakeStop(cmd, reason); };
   if (!usable_status || res.us.size() != n || !res.us.allFinite()) {
@@ -737,9 +751,7 @@ void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, Cont
     return;
   }
   for (double scale : {1.0, 0.5, 0.25, 0.125}) {
-    u = (scale * res.us)
-            .cwiseMax(lo.cwiseMin(Eigen::VectorXd::Zero(n)))
-            .cwiseMin(hi.cwiseMax(Eigen::VectorXd::Zero(n)));
+    u = (scale * res.us).cwiseMax(lo.cwiseMin(zero)).cwiseMin(hi.cwiseMax(zero));
     Evaluate(*problem, u, &data, false);
     if (CollisionViolation(collision_rows, data) <= std::max(tol, standing)) {
       cmd->u = u;
@@ -751,10 +763,12 @@ void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, Cont
   stop("solver answer violates the collision constraints");
 }
 
-void SpatialChainController::Impl::KeepWarmStart(const SolveResult& res) {
+// Takes the result's warm start (moved: the result is not used after).
+void SpatialChainController::Impl::KeepWarmStart(SolveResult* result) {
+  SolveResult& res = *result;
   const int n = robot.num_stages();
   if (res.status == SolveStatus::kSolved) {
-    warm = res.warm_start;
+    warm = std::move(res.warm_start);
     last_u = res.us;
   } else if (settings.cut_short_resume &&
              (res.status == SolveStatus::kIterationLimit ||
@@ -763,8 +777,8 @@ void SpatialChainController::Impl::KeepWarmStart(const SolveResult& res) {
     // Cut short: the next tick's solve resumes where this one stopped (its problem differs
     // only by this tick's motion). Without it a robot held still by an unfinished solve
     // would meet the same unfinished solve at every tick.
-    warm = res.warm_start;
     last_u = res.warm_start.us;
+    warm = std::move(res.warm_start);
   } else {
     warm = WarmStart{};
     last_u.resize(0);
@@ -867,7 +881,7 @@ void SpatialChainController::DoStepInto(const Observation& obs, ControlCommand* 
   cmd.max_violation = res.max_violation;
   cmd.cost = res.cost;
   m.ApplySafeCommand(res, &cmd);
-  m.KeepWarmStart(res);
+  m.KeepWarmStart(&res);
   m.last_moving = !cmd.stopped;
   cmd.timing.total_us = Us(t0, Clock::now());
   EnterPhase(StepPhase::kDone);

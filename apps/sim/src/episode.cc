@@ -152,6 +152,7 @@ class EpisodeRun {
   EpisodeResult r_;
   std::vector<double> step_ms_, solve_ms_;
   Observation last_obs_;
+  ControlCommand cmd_;  // reused every tick (Controller::Step into it)
 };
 
 void EpisodeRun::StartReplay() {
@@ -335,7 +336,8 @@ EpisodeResult EpisodeRun::Run() {
     }
     if (TaskDone()) break;
     last_obs_ = Observe();
-    const ControlCommand cmd = controller_->Step(last_obs_);
+    controller_->Step(last_obs_, &cmd_);
+    const ControlCommand& cmd = cmd_;
     if (options_.on_step) options_.on_step(step, *controller_, cmd);
     r_.stops += cmd.stopped ? 1 : 0;
     r_.solve_failures += cmd.status != SolveStatus::kSolved ? 1 : 0;
