@@ -42,15 +42,14 @@ void EnterPhase(internal::StepPhase phase) {
 // Clears a command of an earlier tick to the defaults with n zero controls, keeping the storage
 // of its controls and strings.
 void ResetCommand(ControlCommand* cmd, int n) {
-  Eigen::VectorXd u = std::move(cmd->u);
-  std::string reason = std::move(cmd->reason), solver_id = std::move(cmd->solver_id);
-  *cmd = ControlCommand{};
-  u.setZero(n);
-  reason.clear();
-  solver_id.clear();
-  cmd->u = std::move(u);
-  cmd->reason = std::move(reason);
-  cmd->solver_id = std::move(solver_id);
+  ControlCommand fresh;
+  fresh.u.swap(cmd->u);  // swaps the buffers: nothing is freed or allocated
+  fresh.reason.swap(cmd->reason);
+  fresh.solver_id.swap(cmd->solver_id);
+  fresh.u.setZero(n);
+  fresh.reason.clear();
+  fresh.solver_id.clear();
+  std::swap(*cmd, fresh);
 }
 
 using Clock = std::chrono::steady_clock;
