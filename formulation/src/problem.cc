@@ -350,7 +350,7 @@ double Evaluate(const StagewiseProblem& problem, const ConstVectorRef& us, Probl
 }
 
 void AddScalarCosts(const StagewiseProblem& problem, int k, const ConstVectorRef& x,
-                    const ConstVectorRef& u, bool derivatives, StageData* sd) {
+                    const ConstVectorRef& u, bool derivatives, StageData* sd, bool add_hessians) {
   const auto& models = problem.scalar_costs(k);
   for (std::size_t t = 0; t < models.size(); ++t) {
     ScalarCostData* d = sd->scalar_costs[t].get();
@@ -362,11 +362,13 @@ void AddScalarCosts(const StagewiseProblem& problem, int k, const ConstVectorRef
     models[t]->CalcDiff(d, x, u);
     sd->cost += d->value;
     sd->Lx += d->Lx;
-    sd->Lxx += d->Lxx;
+    if (add_hessians) sd->Lxx += d->Lxx;
     if (d->Lu.size() > 0) {
       sd->Lu += d->Lu;
-      sd->Luu += d->Luu;
-      sd->Lux += d->Lux;
+      if (add_hessians) {
+        sd->Luu += d->Luu;
+        sd->Lux += d->Lux;
+      }
     }
   }
 }

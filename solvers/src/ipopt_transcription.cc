@@ -52,24 +52,6 @@ void AccumulateCost(const std::vector<CostTerm>& terms, StageData* sd, CostLevel
   }
 }
 
-// Scalar costs of stage k: AddScalarCosts, but with only the gradient added at kGradient (the
-// models still compute their Hessians; the sums into Lxx, Luu, Lux are skipped).
-void AddStageScalarCosts(const StagewiseProblem& problem, int k, const Eigen::VectorXd& x,
-                         const ConstMap& u, CostLevel level, StageData* sd) {
-  if (level != CostLevel::kGradient) {
-    AddScalarCosts(problem, k, x, u, level == CostLevel::kGaussNewton, sd);
-    return;
-  }
-  const auto& models = problem.scalar_costs(k);
-  for (std::size_t t = 0; t < models.size(); ++t) {
-    ScalarCostData* d = sd->scalar_costs[t].get();
-    models[t]->CalcDiff(d, x, u);
-    sd->cost += d->value;
-    sd->Lx += d->Lx;
-    if (d->Lu.size() > 0) sd->Lu += d->Lu;
-  }
-}
-
 // Lower triangle of 0.5 (H + Hᵀ) added into triplet values through `index`.
 void AddLowerTriangle(const Eigen::MatrixXd& h, const std::vector<int>& index, double* values) {
   int p = 0;
@@ -299,7 +281,8 @@ bool MultipleShootingNlp::EvalKnotAndModels(int k, const double* z, CostLevel le
     if (derivatives) costs[t].residual->CalcDiff(sd.residuals[t].get(), e->x, u);
   }
   AccumulateCost(costs, &sd, level);
-  AddStageScalarCosts(problem_, k, e->x, u, level, &sd);
+  AddScalarCosts(problem_, k, e->x, u, level != CostLevel::kValues, &sd,
+                 level == CostLevel::kGaussNewton);
   int row = 0;
   for (std::size_t c = 0; c < cons.size(); ++c) {
     ConstraintData* cd = sd.constraints[c].get();

@@ -138,10 +138,12 @@ double Evaluate(const StagewiseProblem& problem, const ConstVectorRef& us, Probl
                 bool with_derivatives, bool condensed = false);
 
 // Evaluates the scalar costs of stage k (terminal: k == N) at (x, u) into sd->scalar_costs and
-// adds their values (and, with derivatives, gradients and Hessians) to sd->cost, Lx, ...: for
-// backends that evaluate stages themselves; the functions above already include them.
+// adds their values (and, with derivatives, gradients and, unless add_hessians is false,
+// Hessians) to sd->cost, Lx, ...: for backends that evaluate stages themselves; the functions
+// above already include them.
 void AddScalarCosts(const StagewiseProblem& problem, int k, const ConstVectorRef& x,
-                    const ConstVectorRef& u, bool derivatives, StageData* sd);
+                    const ConstVectorRef& u, bool derivatives, StageData* sd,
+                    bool add_hessians = true);
 
 // Cost of one stage (or the terminal, k == N) from residual values already computed.
 double StageCost(const StagewiseProblem& problem, int k, const ProblemData& data);
