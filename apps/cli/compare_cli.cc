@@ -6,10 +6,10 @@
 
 #include <CLI/CLI.hpp>
 
-#include "spatialchain/compare/closed_loop_problems.h"
 #include "command.h"
-#include "spatialchain/sim/paths.h"
+#include "spatialchain/compare/closed_loop_problems.h"
 #include "spatialchain/formulation/robot_loader.h"
+#include "spatialchain/sim/paths.h"
 
 namespace spatialchain::cli {
 
@@ -48,6 +48,10 @@ void AddCompareOptions(CLI::App* cmd, CompareArgs* a) {
                 "backend reused (steady state)");
   cmd->add_flag("--profile", a->profile,
                 "report the time spent in the problem's evaluations (our callbacks)");
+  cmd->add_option("--verbosity", a->verbosity,
+                  "backends' trace on stderr (0: none; alddp 2: every iteration)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   cmd->add_option("--option", a->options,
                   "backend option BACKEND.NAME=VALUE (repeatable), e.g. ipopt.hessian=gauss-newton")
       ->take_all();
@@ -97,6 +101,7 @@ ComparisonReport RunCompareArgs(const CompareArgs& a) {
   options.solver.max_iterations = a.max_iterations;
   options.cold = a.cold;
   options.solver.profile = a.profile;
+  options.solver.verbosity = a.verbosity;
   for (const std::string& kv : a.options) {
     const std::size_t eq = kv.find('=');
     if (eq == std::string::npos || eq == 0) {

@@ -26,8 +26,9 @@ struct CompareArgs {
   int pair = -1;         // forest start-goal pair (>= 0)
   int every = 20, first = 0, snaps = 20;
   std::string controller;  // whose problems are snapped (empty: the scenario's; mpc: slq-mpc)
-  bool cold = false;                 // a fresh solver object per solve
-  bool profile = false;              // time our callbacks
+  bool cold = false;       // a fresh solver object per solve
+  bool profile = false;    // time our callbacks
+  int verbosity = 0;       // the backends' trace on stderr (SolverOptions::verbosity)
   std::vector<std::string> options;  // "BACKEND.NAME=VALUE"
 };
 

@@ -453,11 +453,17 @@ class Alddp {
           // problem's arithmetic allows.
           return Inner::kConverged;
         }
+        // Along the full step: the merit's curvature m(1) − m(0) − dv1 and ‖ΔU‖².
+        double full_curvature = 0.0, full_step2 = 0.0;
         for (double alpha = 1.0; alpha >= par_.line_search_min_step;
              alpha *= par_.line_search_factor) {
           double merit = ForwardPass(alpha);
           if (!std::isfinite(merit)) continue;
           const double predicted = alpha * w_.dv1 + alpha * alpha * w_.dv2;
+          if (alpha == 1.0) {
+            full_curvature = merit - w_.merit - w_.dv1;
+            full_step2 = (w_.trial->us - w_.nom->us).squaredNorm();
+          }
           if (merit - w_.merit <= par_.armijo * predicted) {
             // A full step that achieved much less than the model predicted overshoots (GN
             // misses curvature, e.g. of curved constraints); try the minimiser of the parabola
@@ -482,7 +488,7 @@ class Alddp {
             w_.merit = merit;
             last_alpha_ = alpha;
             accepted = true;
-            mu_ = std::max(par_.mu_min, mu_ / par_.mu_decrease);
+            UpdateMuAfterStep(alpha, full_curvature - w_.dv2, full_step2);
             if (o_.verbosity >= 2) {
               std::fprintf(stderr, "alddp %3d  merit %.10e  pg %.3e  alpha %.3g  mu %.1e\n",
                            iterations_, merit, stationarity_, alpha, mu_);
@@ -708,6 +714,19 @@ class Alddp {
     return o_.time_limit_s > 0.0 &&
            std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count() >
                o_.time_limit_s;
+  }
+
+  // Levenberg-Marquardt on the step actually taken. The Gauss-Newton model misses the residuals'
+  // curvature (Σ w r ∇²r: large when a target is out of reach in one tick), which made the full
+  // step overshoot many times over and iLQR crawl at α ≈ 1/32 with μ at its floor. A short step
+  // sets μ to the curvature the model missed along the full step, (m(1) − m(0) − dv1 − dv2) per
+  // ½‖ΔU‖², so the next step is about the model's length; only a full step lowers μ again.
+  void UpdateMuAfterStep(double alpha, double missing_curvature, double step2) {
+    if (alpha < 0.5 && missing_curvature > 0.0 && step2 > 0.0) {
+      mu_ = std::min(par_.mu_max, std::max(mu_, 2.0 * missing_curvature / step2));
+    } else if (alpha == 1.0) {
+      mu_ = std::max(par_.mu_min, mu_ / par_.mu_decrease);
+    }
   }
 
   bool IncreaseMu() {
