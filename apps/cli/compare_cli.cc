@@ -25,6 +25,9 @@ void AddCompareOptions(CLI::App* cmd, CompareArgs* a) {
   cmd->add_option("--controller", a->controller,
                   "closed-loop: controller whose problems are snapped: spatial-chain (the "
                   "scenario's default), slq-mpc or coupled-mpc");
+  cmd->add_option("--snap-backend", a->snap_backend,
+                  "closed-loop: backend of the run the problems are snapped from (default: the "
+                  "scenario's), so that the problems do not depend on the backends compared");
   cmd->add_option("--pair", a->pair, "closed-loop, forest scenarios: start-goal pair 0-2");
   cmd->add_option("--every", a->every, "closed-loop: snap every N-th control tick")
       ->capture_default_str()
@@ -79,6 +82,7 @@ ComparisonReport RunCompareArgs(const CompareArgs& a) {
       so.first = a.first;
       so.max_problems = a.snaps;
       so.controller = mpc ? "slq-mpc" : a.controller;
+      so.backend = a.snap_backend;
       problems = SnapClosedLoopProblems(sc, so);
     } catch (const std::invalid_argument& e) {
       throw UsageError("--problems " + a.problems + ": " + e.what());

@@ -25,10 +25,11 @@ struct CompareArgs {
   int seed = -1;         // replaces the scenario's seeds (>= 0)
   int pair = -1;         // forest start-goal pair (>= 0)
   int every = 20, first = 0, snaps = 20;
-  std::string controller;  // whose problems are snapped (empty: the scenario's; mpc: slq-mpc)
-  bool cold = false;       // a fresh solver object per solve
-  bool profile = false;    // time our callbacks
-  int verbosity = 0;       // the backends' trace on stderr (SolverOptions::verbosity)
+  std::string controller;    // whose problems are snapped (empty: the scenario's; mpc: slq-mpc)
+  std::string snap_backend;  // backend of the snapped run (empty: the scenario's)
+  bool cold = false;         // a fresh solver object per solve
+  bool profile = false;      // time our callbacks
+  int verbosity = 0;         // the backends' trace on stderr (SolverOptions::verbosity)
   std::vector<std::string> options;  // "BACKEND.NAME=VALUE"
 };
 

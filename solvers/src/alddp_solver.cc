@@ -618,7 +618,15 @@ class Alddp {
           pw.fixed[worst_control] = 0;
         }
       }
-      if (!solved_qp) break;
+      if (!solved_qp) {
+        if (o_.verbosity >= 2) {
+          std::fprintf(
+              stderr,
+              "alddp polish %d: no step on the working set (%d rows, %d of %d controls free)\n", it,
+              pw.active_row.sum(), nt - pw.fixed.sum(), nt);
+        }
+        break;
+      }
       // Converged at the current point?
       const double violation = MaxConstraintViolation(d);
       double stat = ProjectedNorm(d.us, pw.lagrangian_gradient);
@@ -718,11 +726,12 @@ class Alddp {
 
   // Levenberg-Marquardt on the step actually taken. The Gauss-Newton model misses the residuals'
   // curvature (Σ w r ∇²r: large when a target is out of reach in one tick), which made the full
-  // step overshoot many times over and iLQR crawl at α ≈ 1/32 with μ at its floor. A short step
-  // sets μ to the curvature the model missed along the full step, (m(1) − m(0) − dv1 − dv2) per
-  // ½‖ΔU‖², so the next step is about the model's length; only a full step lowers μ again.
+  // step overshoot many times over and iLQR crawl at α ≈ 1/32 with μ at its floor. A shortened
+  // step raises μ to the curvature the model missed along the full step, (m(1) − m(0) − dv1 −
+  // dv2) per ½‖ΔU‖², so that the next step is about the model's length; only a full step lowers
+  // μ again.
   void UpdateMuAfterStep(double alpha, double missing_curvature, double step2) {
-    if (alpha < 0.5 && missing_curvature > 0.0 && step2 > 0.0) {
+    if (alpha < 1.0 && missing_curvature > 0.0 && step2 > 0.0) {
       mu_ = std::min(par_.mu_max, std::max(mu_, 2.0 * missing_curvature / step2));
     } else if (alpha == 1.0) {
       mu_ = std::max(par_.mu_min, mu_ / par_.mu_decrease);
