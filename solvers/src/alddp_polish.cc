@@ -1,6 +1,7 @@
 #include "alddp_polish.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "alddp_box_qp.h"
 
@@ -25,6 +26,8 @@ PolishWorkspace::PolishWorkspace(const StagewiseProblem& p) : nt_(p.nu_total()),
   hff_ = Eigen::MatrixXd::Zero(nt_, nt_);
   y_ = Eigen::MatrixXd::Zero(nt_, nc_);
   s_ = Eigen::MatrixXd::Zero(nc_, nc_);
+  ls_ = Eigen::MatrixXd::Zero(nc_, nc_);
+  kept_ = Eigen::VectorXi::Zero(nc_);
   vf_ = Eigen::VectorXd::Zero(nt_);
   vm_ = Eigen::VectorXd::Zero(nc_);
   free_ = Eigen::VectorXi::Zero(nt_);
@@ -134,6 +137,8 @@ bool PolishWorkspace::SolveStep(const Eigen::VectorXd& c, double shift) {
   for (int i = 0; i < nc_; ++i) {
     if (active_row[i]) rows_[m++] = i;
   }
+  // The most violated rows first: they are the ones kept when the working set is degenerate.
+  std::sort(rows_.data(), rows_.data() + m, [&](int a, int b) { return c[a] > c[b]; });
   delta.setZero();
   row_multiplier.setZero();
   for (int a = 0; a < nf; ++a) {
@@ -159,6 +164,9 @@ bool PolishWorkspace::SolveStep(const Eigen::VectorXd& c, double shift) {
     for (int a = 0; a < nf; ++a) jv += J_(rows_[r1], free_[a]) * vf_[a];
     vm_[r1] = c[rows_[r1]] - jv;
   }
+  // A degenerate working set (more rows than free controls, or dependent rows) has no step:
+  // solve again on an independent subset of it.
+  if (DropDependentRows(m)) return SolveStep(c, shift);
   if (!CholeskyInPlace(s_, m)) return false;
   CholeskySolveInPlace(s_, m, vm_);
   for (int r = 0; r < m; ++r) row_multiplier[rows_[r]] = vm_[r];
@@ -168,6 +176,30 @@ bool PolishWorkspace::SolveStep(const Eigen::VectorXd& c, double shift) {
     delta[free_[a]] = -v;
   }
   return true;
+}
+
+bool PolishWorkspace::DropDependentRows(int m) {
+  // Row-wise Cholesky of S = J_Af H_ff⁻¹ J_Afᵀ that skips a row whose pivot vanishes, i.e. a row
+  // that depends on the rows before it (e.g. more collision rows at a board than free controls).
+  bool dropped = false;
+  int kept = 0;
+  for (int r = 0; r < m; ++r) {
+    for (int q = 0; q < kept; ++q) {
+      double v = s_(r, kept_[q]);
+      for (int t = 0; t < q; ++t) v -= ls_(kept, t) * ls_(q, t);
+      ls_(kept, q) = v / ls_(q, q);
+    }
+    double d = s_(r, r);
+    for (int t = 0; t < kept; ++t) d -= ls_(kept, t) * ls_(kept, t);
+    if (d > 1e-9 * s_(r, r) && std::isfinite(d)) {
+      ls_(kept, kept) = std::sqrt(d);
+      kept_[kept++] = r;
+    } else {
+      active_row[rows_[r]] = 0;
+      dropped = true;
+    }
+  }
+  return dropped;
 }
 
 void PolishWorkspace::RememberPoint(const Eigen::VectorXd& step) {

@@ -26,8 +26,8 @@ class PolishWorkspace {
 
   // Newton step on the working set: rows with active_row[i] != 0 held at c_i + J_i δ = 0,
   // controls with fixed[j] != 0 held (δ_j = 0); minimises ½δᵀ(H + εI)δ + gᵀδ. Fills delta and
-  // row_multiplier (zero off the working set). False when H_ff or the row Schur complement is
-  // not positive definite (rank-deficient working set).
+  // row_multiplier (zero off the working set). Rows that depend on more violated ones leave the
+  // working set first. False when H_ff is not positive definite.
   bool SolveStep(const Eigen::VectorXd& c, double hessian_shift);
 
   // r = g + Jᵀλ (the Lagrangian gradient with row_multiplier).
@@ -56,15 +56,19 @@ class PolishWorkspace {
   Eigen::VectorXd backup_us;            // per control (state kept by the caller)
 
  private:
+  // Takes the rows of rows_[0..m) that depend on earlier ones (S = J_Af H_ff⁻¹ J_Afᵀ in s_) out
+  // of the working set; true when it took any.
+  bool DropDependentRows(int m);
+
   int nt_, nc_;
   std::vector<Eigen::MatrixXd> sens_;  // dx_k/dU, ndx_k x nt
   Eigen::MatrixXd tmp_;                // ndx_max x nt
   Eigen::MatrixXd H_, J_, B_;
   Eigen::VectorXd gl_old_, step_, y_sharp_;
   Eigen::VectorXd g_;
-  Eigen::MatrixXd hff_, y_, s_;
+  Eigen::MatrixXd hff_, y_, s_, ls_;
   Eigen::VectorXd vf_, vm_;
-  Eigen::VectorXi free_, rows_;
+  Eigen::VectorXi free_, rows_, kept_;
 };
 
 }  // namespace spatialchain::internal
