@@ -292,6 +292,20 @@ class Alddp {
 
   double Merit(const ProblemData& d) const { return d.cost + AlTerm(d.constraints); }
 
+  // The AL terms of the rows the trial activated (λ + ρc > 0 there, not at the nominal): a kink
+  // the model knows nothing of, and no curvature that a regularisation could stand in for.
+  double NewlyActiveAlTerm() const {
+    double s = 0.0;
+    const Eigen::VectorXd& cn = w_.nom->constraints;
+    const Eigen::VectorXd& ct = w_.trial->constraints;
+    for (int i = 0; i < ct.size(); ++i) {
+      const double l = w_.lambda[i], r = w_.rho[i];
+      const double t = l + r * ct[i];
+      if (t > 0.0 && l + r * cn[i] <= 0.0) s += t * t / (2.0 * r);
+    }
+    return s;
+  }
+
   // One problem evaluation: rollout of `us` and the costs and constraints along it.
   void RolloutAndValues(const ConstVectorRef& us, ProblemData* d) const {
     EvalScope scope(true, false);
@@ -461,7 +475,7 @@ class Alddp {
           if (!std::isfinite(merit)) continue;
           const double predicted = alpha * w_.dv1 + alpha * alpha * w_.dv2;
           if (alpha == 1.0) {
-            full_curvature = merit - w_.merit - w_.dv1;
+            full_curvature = merit - NewlyActiveAlTerm() - w_.merit - w_.dv1;
             full_step2 = (w_.trial->us - w_.nom->us).squaredNorm();
           }
           if (merit - w_.merit <= par_.armijo * predicted) {
