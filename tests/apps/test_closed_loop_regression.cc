@@ -48,6 +48,32 @@ TEST(ClosedLoopProblems, SnapsConstrainedProblemsThatAlddpSolves) {
   }
 }
 
+// The first multifaceted ticks: the tool target is out of reach in one tick, no collision row
+// is near, and the residual's curvature that Gauss-Newton lacks made iLQR crawl (77, 86, 91
+// iterations at t = 0, 0.2, 0.3 s, 263 for the four, before alddp set μ from the curvature
+// missed along the full step). Snapped from an nlopt run: the problems do not depend on alddp.
+TEST(ClosedLoopProblems, MultifacetedStartNeedsFewAlddpIterations) {
+  const Scenario sc = LoadScenario(kScenarios + "multifaceted.yaml");
+  SnapOptions o;
+  o.every = 2;
+  o.max_problems = 4;
+  o.backend = "nlopt";
+  const std::vector<NamedProblem> problems = SnapClosedLoopProblems(sc, o);
+  ASSERT_EQ(problems.size(), 4u);
+  const auto solver = MakeSolver("alddp");
+  SolverOptions so;
+  so.max_iterations = 100;
+  int total = 0;
+  for (const NamedProblem& p : problems) {
+    SCOPED_TRACE(p.name);
+    const SolveResult r = solver->Solve(*p.problem, p.initial_guess, so);
+    ASSERT_TRUE(r.solved()) << r.BriefReport();
+    EXPECT_LE(r.iterations, 50);
+    total += r.iterations;
+  }
+  EXPECT_LE(total, 120);
+}
+
 TEST(ClosedLoopProblems, BadOptionsThrow) {
   const Scenario sc = LoadScenario(kScenarios + "demo_forest.yaml");
   for (const auto& edit : std::vector<void (*)(SnapOptions*)>{
