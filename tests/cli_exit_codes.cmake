@@ -65,6 +65,12 @@ if(TARGET spatialchain)
     sc_exit_code_test(${cmd}_bad_file 2 "malformed.urdf: malformed URDF" ${cmd}
                       --robot ${_d}/malformed.urdf)
   endforeach()
+  # --problems all: every named set (default 5 + collision 3), as the help says.
+  set(_ec_stdout "8 problems")
+  sc_exit_code_test(compare_all_sets 0 "" compare --problems all --backends alddp --repeats 1)
+  set(_ec_stdout "")
+  sc_exit_code_test(compare_unknown_set 2 "unknown problem set 'nope' \\(known: default, collision, all\\)"
+                    compare --problems nope)
 
   sc_exit_code_test(demo_bad_value 2 "--max-iterations" demo --max-iterations -3)
   sc_exit_code_test(demo_unknown 2 "--nope" demo --nope)

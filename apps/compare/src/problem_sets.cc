@@ -129,6 +129,14 @@ NamedProblem Make(const RobotModel& robot, const std::string& name, const std::s
 std::vector<std::string> ProblemSetNames() { return {"default", "collision"}; }
 
 std::vector<NamedProblem> MakeProblemSet(const RobotModel& robot, const std::string& set) {
+  if (set == "all") {
+    std::vector<NamedProblem> out;
+    for (const std::string& s : ProblemSetNames()) {
+      std::vector<NamedProblem> part = MakeProblemSet(robot, s);
+      out.insert(out.end(), part.begin(), part.end());
+    }
+    return out;
+  }
   if (set == "collision") {
     const ChainConfiguration c = Start(robot);
     std::vector<NamedProblem> out;
@@ -145,6 +153,7 @@ std::vector<NamedProblem> MakeProblemSet(const RobotModel& robot, const std::str
   if (set != "default") {
     std::string known;
     for (const auto& s : ProblemSetNames()) known += (known.empty() ? "" : ", ") + s;
+    known += ", all";
     throw std::invalid_argument("unknown problem set '" + set + "' (known: " + known + ")");
   }
   const ChainConfiguration c = Start(robot);

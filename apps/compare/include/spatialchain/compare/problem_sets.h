@@ -23,7 +23,8 @@ struct NamedProblem {
 
 // "default": reach, bounds, halfspaces, infeasible_start, out_of_reach; "collision":
 // collision_alpha, collision_faces, collision_vertices — the same box regions on the last two
-// shaped links in each collision form, with active faces (see problem_sets.cc).
+// shaped links in each collision form, with active faces (see problem_sets.cc). "all" (not
+// listed here) is every listed set in this order.
 std::vector<std::string> ProblemSetNames();
 // Throws std::invalid_argument for an unknown set, naming the known ones.
 std::vector<NamedProblem> MakeProblemSet(const RobotModel& robot, const std::string& set);
