@@ -24,6 +24,11 @@ cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL sc_link_examples_into_
 
 sc_add_test(test_example_problems SOURCES test_example_problems.cc LIBS sc_test_examples)
 
+# sc_test_backend_support: reference solves, agreement and KKT checks shared by the backend tests.
+add_library(sc_test_backend_support backend_test_support.cc)
+target_link_libraries(sc_test_backend_support PUBLIC sc_test_examples sc_solvers GTest::gtest
+                      PRIVATE spatialchain_warnings)
+
 
 # Time-domain MPC examples on the default robot (formulation/time_domain_problem.h).
 add_library(sc_test_mpc_examples mpc_examples.cc)

@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <random>
 #include <string>
 #include <thread>
 #include <tuple>
 #include <vector>
 
+#include "common/backend_test_support.h"
 #include "common/example_problems.h"
 #ifdef SC_WITH_CHAIN_EXAMPLES
 #include "common/chain_examples.h"
@@ -27,57 +27,16 @@ using internal::MultipleShootingNlp;
 using internal::NlpTranscription;
 using internal::SingleShootingNlp;
 
-SolverOptions Accurate() {
-  SolverOptions o;
-  o.constraint_tolerance = 1e-10;
-  o.stationarity_tolerance = 1e-10;
-  o.cost_change_tolerance = 1e-14;
-  o.max_iterations = 3000;
-  return o;
-}
+using testing_util::ExpectAgrees;
+using testing_util::ExpectReportedInfeasible;
+using testing_util::KktResidual;
+using testing_util::Name;
+using testing_util::SolveWith;
 
-SolveResult SolveWith(const std::string& id, const ExampleProblem& ex, const SolverOptions& o,
-                      const WarmStart* warm = nullptr) {
-  return MakeSolver(id)->Solve(*ex.problem, ex.initial_guess, o, warm);
-}
-
-// High-accuracy solution of `ex` by the *other* Ipopt transcription (cached).
+// High-accuracy solution of `ex` by the *other* Ipopt transcription (cached; this binary is built
+// only with Ipopt, so the shared helper's availability check never skips it).
 const SolveResult& Reference(const std::string& id, const ExampleProblem& ex) {
-  static std::map<std::string, SolveResult> cache;
-  const std::string other = id == "ipopt" ? "ipopt-ss" : "ipopt";
-  auto it = cache.find(other + "/" + ex.name);
-  if (it == cache.end())
-    it = cache.emplace(other + "/" + ex.name, SolveWith(other, ex, Accurate())).first;
-  return it->second;
-}
-
-// ‖u − Π_box(u − ∇_u(J + λᵀc))‖∞ of the condensed problem.
-double KktResidual(const StagewiseProblem& p, const Eigen::VectorXd& us,
-                   const Eigen::VectorXd& lambda) {
-  ProblemData data = CreateProblemData(p);
-  Evaluate(p, us, &data, true, true);
-  Eigen::VectorXd g = data.gradient;
-  if (p.nc_total() > 0) g += data.constraint_jacobian.transpose() * lambda;
-  const Eigen::VectorXd proj =
-      (us - g).cwiseMax(p.StackedLowerBounds()).cwiseMin(p.StackedUpperBounds());
-  return (us - proj).cwiseAbs().maxCoeff();
-}
-
-void ExpectAgrees(const SolveResult& r, const SolveResult& ref) {
-  ASSERT_EQ(ref.status, SolveStatus::kSolved) << "reference: " << ref.FullReport();
-  ASSERT_EQ(r.status, SolveStatus::kSolved) << r.FullReport();
-  EXPECT_LE(r.max_violation, 1e-6);
-  EXPECT_NEAR(r.cost, ref.cost, 1e-6 * std::abs(ref.cost)) << r.BriefReport();
-  EXPECT_LE((r.us - ref.us).cwiseAbs().maxCoeff(), 1e-4)
-      << "got " << r.us.transpose() << "\nref " << ref.us.transpose();
-}
-
-std::string Name(const std::string& s) {
-  std::string out = s;
-  for (char& c : out) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return out;
+  return testing_util::Reference(ex, {id == "ipopt" ? "ipopt-ss" : "ipopt"});
 }
 
 // ------------------------------------------------------------------------- every example
@@ -93,8 +52,7 @@ TEST_P(IpoptExamples, ReachesTheReferenceSolution) {
   if (hessian == "limited-memory") o.max_iterations = 1000;
   const SolveResult r = SolveWith(id, ex, o);
   if (!ex.expect_feasible) {
-    EXPECT_EQ(r.status, SolveStatus::kInfeasible) << r.FullReport();
-    EXPECT_GT(r.max_violation, 1e-3);
+    ExpectReportedInfeasible(r);
     return;
   }
   if (id == "ipopt" && hessian == "gauss-newton" && ex.name == "chain9_out_of_reach") {

@@ -2,11 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <map>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "common/backend_test_support.h"
 #include "common/example_problems.h"
 #include "common/finite_differences.h"
 #include "nlopt_problem.h"
@@ -16,52 +16,15 @@ namespace spatialchain {
 namespace {
 
 using examples::ExampleProblem;
-
-SolverOptions Accurate() {
-  SolverOptions o;
-  o.constraint_tolerance = 1e-10;
-  o.stationarity_tolerance = 1e-10;
-  o.cost_change_tolerance = 1e-14;
-  o.max_iterations = 3000;
-  return o;
-}
-
-SolveResult SolveWith(const std::string& id, const ExampleProblem& ex, const SolverOptions& o,
-                      const WarmStart* warm = nullptr) {
-  return MakeSolver(id)->Solve(*ex.problem, ex.initial_guess, o, warm);
-}
+using testing_util::ExpectAgrees;
+using testing_util::ExpectReportedInfeasible;
+using testing_util::KktResidual;
+using testing_util::Name;
+using testing_util::SolveWith;
 
 // High-accuracy solution by another backend: the first available of ipopt-ss, ipopt, ceres.
 const SolveResult& Reference(const ExampleProblem& ex) {
-  static std::map<std::string, SolveResult> cache;
-  auto it = cache.find(ex.name);
-  if (it != cache.end()) return it->second;
-  SolveResult ref;
-  for (const std::string id : {"ipopt-ss", "ipopt", "ceres"}) {
-    if (!MakeSolver(id)->available()) continue;
-    ref = SolveWith(id, ex, Accurate());
-    if (ref.solved()) break;
-  }
-  return cache.emplace(ex.name, ref).first->second;
-}
-
-double KktResidual(const StagewiseProblem& p, const Eigen::VectorXd& us,
-                   const Eigen::VectorXd& lambda) {
-  ProblemData data = CreateProblemData(p);
-  Evaluate(p, us, &data, true, true);
-  Eigen::VectorXd g = data.gradient;
-  if (p.nc_total() > 0) g += data.constraint_jacobian.transpose() * lambda;
-  const Eigen::VectorXd proj =
-      (us - g).cwiseMax(p.StackedLowerBounds()).cwiseMin(p.StackedUpperBounds());
-  return (us - proj).cwiseAbs().maxCoeff();
-}
-
-std::string Name(const std::string& s) {
-  std::string out = s;
-  for (char& c : out) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return out;
+  return testing_util::Reference(ex, {"ipopt-ss", "ipopt", "ceres"});
 }
 
 class NloptExamples : public ::testing::TestWithParam<ExampleProblem> {};
@@ -70,17 +33,10 @@ TEST_P(NloptExamples, ReachesTheReferenceSolution) {
   const ExampleProblem& ex = GetParam();
   const SolveResult r = SolveWith("nlopt", ex, SolverOptions());
   if (!ex.expect_feasible) {
-    EXPECT_EQ(r.status, SolveStatus::kInfeasible) << r.FullReport();
-    EXPECT_GT(r.max_violation, 1e-3);
+    ExpectReportedInfeasible(r);
     return;
   }
-  const SolveResult& ref = Reference(ex);
-  ASSERT_TRUE(ref.solved()) << "reference: " << ref.FullReport();
-  ASSERT_EQ(r.status, SolveStatus::kSolved) << r.FullReport();
-  EXPECT_LE(r.max_violation, 1e-6);
-  EXPECT_NEAR(r.cost, ref.cost, 1e-6 * std::abs(ref.cost)) << r.BriefReport();
-  EXPECT_LE((r.us - ref.us).cwiseAbs().maxCoeff(), 1e-4)
-      << "got " << r.us.transpose() << "\nref " << ref.us.transpose();
+  ASSERT_NO_FATAL_FAILURE(ExpectAgrees(r, Reference(ex)));
   // The least-squares multiplier estimate is consistent with the reported stationarity and
   // makes the controls a KKT point.
   const double kkt = KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers);
