@@ -1,7 +1,7 @@
 # sc_solvers: backends of the generic stage-wise problem. Sees sc_ocp only (no robots, no
 # regions). Each backend is compiled in when its source exists and its library is found;
 # otherwise MakeSolver() returns a stand-in whose available() is false.
-add_library(sc_solvers src/solver.cc)
+add_library(sc_solvers src/solver.cc src/backend_options.cc)
 target_include_directories(sc_solvers PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                       PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(sc_solvers PUBLIC sc_ocp PRIVATE spatialchain_warnings)

@@ -23,13 +23,13 @@
 #include <iterator>
 #include <limits>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <ceres/ceres.h>
 
+#include "backend_options.h"
 #include "backends.h"
 #include "ceres_residuals.h"
 #include "eval_profile.h"
@@ -49,19 +49,8 @@ struct CeresSettings {
 };
 
 CeresSettings ParseSettings(const SolverOptions& options) {
-  const std::string id = "ceres", prefix = "ceres.";
-  std::string known;
-  for (const char* name : kKnownOptions) known += (known.empty() ? "" : ", ") + prefix + name;
-  for (const auto& [key, value] : options.backend) {
-    if (key.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string name = key.substr(prefix.size());
-    bool found = false;
-    for (const char* k : kKnownOptions) found = found || name == k;
-    if (!found) {
-      throw std::invalid_argument("unknown option '" + key +
-                                  "' for backend 'ceres' (known: " + known + ")");
-    }
-  }
+  const std::string id = "ceres";
+  RejectUnknownOptions(options, id, kKnownOptions);
   CeresSettings s;
   const std::string ls = options.BackendOption(id, "linear_solver", std::string("dense_qr"));
   if (ls == "dense_qr") {
@@ -75,14 +64,7 @@ CeresSettings ParseSettings(const SolverOptions& options) {
         ls + "'");
   }
   auto number = [&](const char* name, double fallback, double min_exclusive) {
-    const double v = options.BackendOption(id, name, fallback);
-    if (!(v > min_exclusive) || !std::isfinite(v)) {
-      std::ostringstream os;
-      os << "option 'ceres." << name << "': expected a finite number > " << min_exclusive
-         << ", got " << v;
-      throw std::invalid_argument(os.str());
-    }
-    return v;
+    return FiniteNumberOption(options, id, name, fallback, min_exclusive, false);
   };
   s.penalty_initial = number("penalty_initial", s.penalty_initial, 0.0);
   s.penalty_factor = number("penalty_factor", s.penalty_factor, 1.0);

@@ -42,6 +42,7 @@
 #include <IpSolveStatistics.hpp>
 #include <IpTNLP.hpp>
 
+#include "backend_options.h"
 #include "backends.h"
 #include "ipopt_transcription.h"
 
@@ -69,18 +70,7 @@ struct IpoptSettings {
 
 IpoptSettings ParseSettings(const std::string& id, const SolverOptions& options) {
   const std::string prefix = id + ".";
-  std::string known;
-  for (const char* name : kKnownOptions) known += (known.empty() ? "" : ", ") + prefix + name;
-  for (const auto& [key, value] : options.backend) {
-    if (key.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string name = key.substr(prefix.size());
-    bool found = false;
-    for (const char* k : kKnownOptions) found = found || name == k;
-    if (!found) {
-      throw std::invalid_argument("unknown option '" + key + "' for backend '" + id +
-                                  "' (known: " + known + ")");
-    }
-  }
+  RejectUnknownOptions(options, id, kKnownOptions);
   IpoptSettings s;
   s.print_level = options.verbosity == 0 ? 0 : (options.verbosity == 1 ? 3 : 5);
   // Default for multiple shooting: the finite-difference Lagrangian Hessian. There
@@ -109,13 +99,7 @@ IpoptSettings ParseSettings(const std::string& id, const SolverOptions& options)
                                 "adaptive, got '" + s.mu_strategy + "'");
   }
   auto positive = [&](const char* name, double fallback) {
-    const double v = options.BackendOption(id, name, fallback);
-    if (!(v > 0.0) || !std::isfinite(v)) {
-      std::ostringstream os;
-      os << "option '" << prefix << name << "': expected a finite number > 0, got " << v;
-      throw std::invalid_argument(os.str());
-    }
-    return v;
+    return FiniteNumberOption(options, id, name, fallback, 0.0, false);
   };
   s.mu_init = positive("mu_init", s.mu_init);
   s.warm_start_mu = positive("warm_start_mu", s.warm_start_mu);

@@ -23,6 +23,7 @@
 #include <Eigen/QR>
 #include <nlopt.hpp>
 
+#include "backend_options.h"
 #include "backends.h"
 #include "eval_profile.h"
 #include "nlopt_problem.h"
@@ -39,28 +40,10 @@ struct NloptSettings {
 };
 
 NloptSettings ParseSettings(const SolverOptions& options) {
-  const std::string prefix = "nlopt.";
-  std::string known;
-  for (const char* name : kKnownOptions) known += (known.empty() ? "" : ", ") + prefix + name;
-  for (const auto& [key, value] : options.backend) {
-    if (key.compare(0, prefix.size(), prefix) != 0) continue;
-    const std::string name = key.substr(prefix.size());
-    bool found = false;
-    for (const char* k : kKnownOptions) found = found || name == k;
-    if (!found) {
-      throw std::invalid_argument("unknown option '" + key +
-                                  "' for backend 'nlopt' (known: " + known + ")");
-    }
-  }
+  RejectUnknownOptions(options, "nlopt", kKnownOptions);
   NloptSettings s;
   auto non_negative = [&](const char* name, double fallback) {
-    const double v = options.BackendOption("nlopt", name, fallback);
-    if (!(v >= 0.0) || !std::isfinite(v)) {
-      std::ostringstream os;
-      os << "option 'nlopt." << name << "': expected a finite number >= 0, got " << v;
-      throw std::invalid_argument(os.str());
-    }
-    return v;
+    return FiniteNumberOption(options, "nlopt", name, fallback, 0.0, true);
   };
   s.xtol_rel = non_negative("xtol_rel", s.xtol_rel);
   s.ftol_abs = non_negative("ftol_abs", s.ftol_abs);
