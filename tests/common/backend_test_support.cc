@@ -8,14 +8,16 @@
 
 namespace spatialchain::testing_util {
 
-SolverOptions Accurate() {
+SolverOptions TightOptions(double tolerance, int max_iterations) {
   SolverOptions o;
-  o.constraint_tolerance = 1e-10;
-  o.stationarity_tolerance = 1e-10;
+  o.constraint_tolerance = tolerance;
+  o.stationarity_tolerance = tolerance;
   o.cost_change_tolerance = 1e-14;
-  o.max_iterations = 3000;
+  o.max_iterations = max_iterations;
   return o;
 }
+
+SolverOptions Accurate() { return TightOptions(1e-10, 3000); }
 
 SolveResult SolveWith(const std::string& id, const examples::ExampleProblem& ex,
                       const SolverOptions& o, const WarmStart* warm) {
@@ -62,6 +64,18 @@ void ExpectAgrees(const SolveResult& r, const SolveResult& ref) {
   EXPECT_NEAR(r.cost, ref.cost, 1e-6 * std::abs(ref.cost)) << r.BriefReport();
   EXPECT_LE((r.us - ref.us).cwiseAbs().maxCoeff(), 1e-4)
       << "got " << r.us.transpose() << "\nref " << ref.us.transpose();
+}
+
+void ExpectRejectedOption(const std::string& id, const examples::ExampleProblem& ex,
+                          const std::string& key, const std::string& value,
+                          const std::vector<std::string>& also) {
+  SCOPED_TRACE(id + ": " + key + " = " + value);
+  SolverOptions o;
+  o.backend[key] = value;
+  const SolveResult r = SolveWith(id, ex, o);
+  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
+  EXPECT_NE(r.message.find(key), std::string::npos) << r.message;
+  for (const std::string& s : also) EXPECT_NE(r.message.find(s), std::string::npos) << r.message;
 }
 
 std::string Name(const std::string& s) {

@@ -14,6 +14,10 @@
 
 namespace spatialchain::testing_util {
 
+// Constraint and stationarity tolerance `tolerance`, cost change 1e-14 and `max_iterations`:
+// options asking a backend for more than a comparison needs.
+SolverOptions TightOptions(double tolerance, int max_iterations);
+
 // Tolerances well below what the tests compare at: the reference solves.
 SolverOptions Accurate();
 
@@ -37,6 +41,12 @@ void ExpectReportedInfeasible(const SolveResult& r);
 // 1e-4 of `ref`. Fatal failures (either not solved) end this function only: callers that must
 // stop wrap it in ASSERT_NO_FATAL_FAILURE.
 void ExpectAgrees(const SolveResult& r, const SolveResult& ref);
+
+// Backend `id` given only the option `key` = `value` on `ex`: kInvalidInput, with a message that
+// names `key` and every string of `also` (the known names, the bad value, ...).
+void ExpectRejectedOption(const std::string& id, const examples::ExampleProblem& ex,
+                          const std::string& key, const std::string& value,
+                          const std::vector<std::string>& also = {});
 
 // `s` with every character other than [A-Za-z0-9] replaced by '_': a valid GoogleTest name.
 std::string Name(const std::string& s);

@@ -2,7 +2,8 @@
 sc_add_test(test_solver_interface SOURCES test_solver_interface.cc LIBS sc_solvers sc_test_examples)
 sc_add_test(test_alddp SOURCES test_alddp.cc LIBS sc_solvers sc_test_examples)
 sc_add_test(test_solver_reuse SOURCES test_solver_reuse.cc LIBS sc_solvers sc_test_examples)
-set(_sc_all_backends_libs sc_solvers sc_test_examples sc_test_mpc_examples)
+set(_sc_all_backends_libs sc_solvers sc_test_examples sc_test_backend_support
+                           sc_test_mpc_examples)
 if(TARGET sc_test_chain_examples)
   list(APPEND _sc_all_backends_libs sc_test_chain_examples)
 endif()

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "common/backend_test_support.h"
 #include "common/example_problems.h"
 #ifdef SC_WITH_CHAIN_EXAMPLES
 #include "common/chain_examples.h"
@@ -59,14 +60,7 @@ Tolerance ToleranceFor(const std::string& /*id*/) { return Tolerance(); }
 
 // Tight common options: every backend is asked for more than the agreement needs, so that its
 // own stopping rule does not decide the comparison.
-SolverOptions AgreementOptions() {
-  SolverOptions o;
-  o.constraint_tolerance = 1e-8;
-  o.stationarity_tolerance = 1e-8;
-  o.cost_change_tolerance = 1e-14;
-  o.max_iterations = 1000;
-  return o;
-}
+SolverOptions AgreementOptions() { return testing_util::TightOptions(1e-8, 1000); }
 
 class AllBackends : public ::testing::TestWithParam<ExampleProblem> {};
 

@@ -20,9 +20,6 @@ namespace spatialchain {
 namespace {
 
 using examples::ExampleProblem;
-using testing_util::ExpectAgrees;
-using testing_util::ExpectReportedInfeasible;
-using testing_util::KktResidual;
 using testing_util::Name;
 using testing_util::SolveWith;
 
@@ -42,12 +39,13 @@ TEST_P(CeresExamples, ReachesTheReferenceSolution) {
   o.backend["ceres.linear_solver"] = linear_solver;
   const SolveResult r = SolveWith("ceres", ex, o);
   if (!ex.expect_feasible) {
-    ExpectReportedInfeasible(r);
+    testing_util::ExpectReportedInfeasible(r);
     return;
   }
-  ASSERT_NO_FATAL_FAILURE(ExpectAgrees(r, Reference(ex)));
+  ASSERT_NO_FATAL_FAILURE(testing_util::ExpectAgrees(r, Reference(ex)));
   // The AL multipliers make the controls a KKT point.
-  EXPECT_LE(KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers), 1e-4);
+  EXPECT_LE(testing_util::KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers),
+            1e-4);
   EXPECT_GE(r.stationarity, 0.0);
   EXPECT_GE(r.details.at("outer_iterations"), 1.0);
 }
@@ -114,35 +112,16 @@ TEST(CeresBackend, WarmStartReducesIterations) {
 
 TEST(CeresBackend, BadOptionsAreRejectedNamingTheKey) {
   const ExampleProblem ex = examples::GenericExampleProblem("chain9_reach");
+  testing_util::ExpectRejectedOption("ceres", ex, "ceres.trust_region", "dogleg",
+                                     {"ceres.linear_solver"});
+  testing_util::ExpectRejectedOption("ceres", ex, "ceres.linear_solver", "sparse_schur",
+                                     {"sparse_schur"});
+  testing_util::ExpectRejectedOption("ceres", ex, "ceres.penalty_factor", "0.5");
+  testing_util::ExpectRejectedOption("ceres", ex, "ceres.max_outer_iterations", "2.5");
+
   SolverOptions o;
-  o.backend["ceres.trust_region"] = "dogleg";
-  SolveResult r = SolveWith("ceres", ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("ceres.trust_region"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("ceres.linear_solver"), std::string::npos) << r.message;
-
-  o.backend.clear();
-  o.backend["ceres.linear_solver"] = "sparse_schur";
-  r = SolveWith("ceres", ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("ceres.linear_solver"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("sparse_schur"), std::string::npos) << r.message;
-
-  o.backend.clear();
-  o.backend["ceres.penalty_factor"] = "0.5";
-  r = SolveWith("ceres", ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("ceres.penalty_factor"), std::string::npos) << r.message;
-
-  o.backend.clear();
-  o.backend["ceres.max_outer_iterations"] = "2.5";
-  r = SolveWith("ceres", ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("ceres.max_outer_iterations"), std::string::npos) << r.message;
-
-  o.backend.clear();
   o.backend["ipopt.hessian"] = "whatever";  // not ours to judge
-  r = SolveWith("ceres", ex, o);
+  const SolveResult r = SolveWith("ceres", ex, o);
   EXPECT_EQ(r.status, SolveStatus::kSolved) << r.FullReport();
 }
 

@@ -27,9 +27,6 @@ using internal::MultipleShootingNlp;
 using internal::NlpTranscription;
 using internal::SingleShootingNlp;
 
-using testing_util::ExpectAgrees;
-using testing_util::ExpectReportedInfeasible;
-using testing_util::KktResidual;
 using testing_util::Name;
 using testing_util::SolveWith;
 
@@ -52,7 +49,7 @@ TEST_P(IpoptExamples, ReachesTheReferenceSolution) {
   if (hessian == "limited-memory") o.max_iterations = 1000;
   const SolveResult r = SolveWith(id, ex, o);
   if (!ex.expect_feasible) {
-    ExpectReportedInfeasible(r);
+    testing_util::ExpectReportedInfeasible(r);
     return;
   }
   if (id == "ipopt" && hessian == "gauss-newton" && ex.name == "chain9_out_of_reach") {
@@ -64,9 +61,10 @@ TEST_P(IpoptExamples, ReachesTheReferenceSolution) {
       return;
     }
   }
-  ExpectAgrees(r, Reference(id, ex));
+  testing_util::ExpectAgrees(r, Reference(id, ex));
   // Ipopt's multipliers make the returned controls a KKT point of the condensed problem.
-  EXPECT_LE(KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers), 1e-5);
+  EXPECT_LE(testing_util::KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers),
+            1e-5);
   EXPECT_GT(r.iterations, 0);
   EXPECT_GE(r.stationarity, 0.0);
 }
@@ -148,36 +146,16 @@ TEST_P(IpoptBackend, PrimalOnlyWarmStartStillSolves) {
 TEST_P(IpoptBackend, UnknownOptionIsRejectedNamingTheKey) {
   const ExampleProblem ex = examples::GenericExampleProblem("chain9_reach");
   const std::string id = GetParam();
-  SolverOptions o;
-  o.backend[id + ".no_such_option"] = "1";
-  SolveResult r = SolveWith(id, ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find(id + ".no_such_option"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find(id + ".hessian"), std::string::npos) << r.message;  // lists known
-
-  o.backend.clear();
-  o.backend[id + ".hessian"] = "newton";
-  r = SolveWith(id, ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find(id + ".hessian"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("newton"), std::string::npos) << r.message;
-
-  o.backend.clear();
-  o.backend[id + ".mu_init"] = "fast";
-  r = SolveWith(id, ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find(id + ".mu_init"), std::string::npos) << r.message;
-
-  o.backend.clear();
-  o.backend[id + ".mu_init"] = "-1";
-  r = SolveWith(id, ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find(id + ".mu_init"), std::string::npos) << r.message;
+  testing_util::ExpectRejectedOption(id, ex, id + ".no_such_option", "1",
+                                     {id + ".hessian"});  // lists known
+  testing_util::ExpectRejectedOption(id, ex, id + ".hessian", "newton", {"newton"});
+  testing_util::ExpectRejectedOption(id, ex, id + ".mu_init", "fast");
+  testing_util::ExpectRejectedOption(id, ex, id + ".mu_init", "-1");
 
   // Other backends' options are theirs to check.
-  o.backend.clear();
+  SolverOptions o;
   o.backend["ceres.whatever"] = "1";
-  r = SolveWith(id, ex, o);
+  const SolveResult r = SolveWith(id, ex, o);
   EXPECT_EQ(r.status, SolveStatus::kSolved) << r.FullReport();
 }
 

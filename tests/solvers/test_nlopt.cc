@@ -16,9 +16,6 @@ namespace spatialchain {
 namespace {
 
 using examples::ExampleProblem;
-using testing_util::ExpectAgrees;
-using testing_util::ExpectReportedInfeasible;
-using testing_util::KktResidual;
 using testing_util::Name;
 using testing_util::SolveWith;
 
@@ -33,13 +30,14 @@ TEST_P(NloptExamples, ReachesTheReferenceSolution) {
   const ExampleProblem& ex = GetParam();
   const SolveResult r = SolveWith("nlopt", ex, SolverOptions());
   if (!ex.expect_feasible) {
-    ExpectReportedInfeasible(r);
+    testing_util::ExpectReportedInfeasible(r);
     return;
   }
-  ASSERT_NO_FATAL_FAILURE(ExpectAgrees(r, Reference(ex)));
+  ASSERT_NO_FATAL_FAILURE(testing_util::ExpectAgrees(r, Reference(ex)));
   // The least-squares multiplier estimate is consistent with the reported stationarity and
   // makes the controls a KKT point.
-  const double kkt = KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers);
+  const double kkt =
+      testing_util::KktResidual(*ex.problem, r.us, r.warm_start.constraint_multipliers);
   EXPECT_NEAR(kkt, r.stationarity, 1e-9 + 1e-6 * kkt);
   EXPECT_LE(kkt, 1e-4);
   EXPECT_GT(r.iterations, 0);
@@ -82,25 +80,9 @@ TEST(NloptBackend, WarmStartReducesEvaluations) {
 
 TEST(NloptBackend, BadOptionsAreRejectedNamingTheKey) {
   const ExampleProblem ex = examples::GenericExampleProblem("chain9_reach");
-  SolverOptions o;
-  o.backend["nlopt.algorithm"] = "cobyla";
-  SolveResult r = SolveWith("nlopt", ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("nlopt.algorithm"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("nlopt.xtol_rel"), std::string::npos) << r.message;
-
-  o.backend.clear();
-  o.backend["nlopt.xtol_rel"] = "-1";
-  r = SolveWith("nlopt", ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("nlopt.xtol_rel"), std::string::npos) << r.message;
-
-  o.backend.clear();
-  o.backend["nlopt.scaling"] = "diagonal";
-  r = SolveWith("nlopt", ex, o);
-  EXPECT_EQ(r.status, SolveStatus::kInvalidInput);
-  EXPECT_NE(r.message.find("nlopt.scaling"), std::string::npos) << r.message;
-  EXPECT_NE(r.message.find("diagonal"), std::string::npos) << r.message;
+  testing_util::ExpectRejectedOption("nlopt", ex, "nlopt.algorithm", "cobyla", {"nlopt.xtol_rel"});
+  testing_util::ExpectRejectedOption("nlopt", ex, "nlopt.xtol_rel", "-1");
+  testing_util::ExpectRejectedOption("nlopt", ex, "nlopt.scaling", "diagonal", {"diagonal"});
 }
 
 TEST(NloptBackend, IterationLimitIsReported) {
