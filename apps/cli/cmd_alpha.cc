@@ -2,7 +2,6 @@
 // and gradient, by the closed form and/or the SOS programs (CSDP, DSDP), with timings.
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -16,6 +15,7 @@
 
 #include "command.h"
 #include "json_io.h"
+#include "number_list.h"
 #include "region_json.h"
 #include "spatialchain/sos/alpha.h"
 #include "spatialchain/sos/region.h"
@@ -33,30 +33,9 @@ struct AlphaArgs {
   bool json = false;
 };
 
-std::vector<double> ParseNumbers(const std::string& text, std::size_t n, const std::string& option,
-                                 const std::string& form) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v)) {
-      throw UsageError(option + ": expected " + std::to_string(n) + " comma-separated numbers " +
-                       form + ", got '" + text + "'");
-    }
-    out.push_back(v);
-  }
-  if (out.size() != n) {
-    throw UsageError(option + ": expected " + std::to_string(n) + " comma-separated numbers " +
-                     form + ", got " + std::to_string(out.size()) + " in '" + text + "'");
-  }
-  return out;
-}
-
 // x,y,z,qx,qy,qz,qw → pose coordinates (quaternion normalised; must be nearly unit).
 Eigen::VectorXd ParsePose(const std::string& text, const std::string& option) {
-  const auto v = ParseNumbers(text, 7, option, "x,y,z,qx,qy,qz,qw");
+  const auto v = ParseNumberList(text, 7, option, "x,y,z,qx,qy,qz,qw");
   Eigen::VectorXd x = Eigen::Map<const Eigen::VectorXd>(v.data(), 7);
   const double n = x.tail<4>().norm();
   if (std::abs(n - 1.0) > 1e-3) {

@@ -1,11 +1,8 @@
 // spatialchain region: the convex free region around one skeleton segment, from a point cloud
 // file (PCD / XYZ) or from box obstacles sampled on their surfaces.
 #include <chrono>
-#include <cmath>
-#include <cstdlib>
 #include <iostream>
 #include <memory>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -15,6 +12,7 @@
 
 #include "command.h"
 #include "json_io.h"
+#include "number_list.h"
 #include "spatialchain/regions/kdtree_cloud.h"
 #include "spatialchain/regions/link_seed.h"
 #include "spatialchain/regions/obstacle_box.h"
@@ -36,28 +34,6 @@ struct RegionArgs {
   int max_planes = RegionOptions{}.max_planes;
   bool json = false;
 };
-
-// "a,b,c" → exactly `n` finite numbers, else a UsageError naming the option.
-std::vector<double> ParseList(const std::string& text, std::size_t n, const std::string& option,
-                              const std::string& shape) {
-  std::vector<double> out;
-  std::stringstream ss(text);
-  std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || *end != '\0' || !std::isfinite(v)) {
-      throw UsageError(option + ": expected " + std::to_string(n) + " comma-separated numbers " +
-                       shape + ", got '" + text + "'");
-    }
-    out.push_back(v);
-  }
-  if (out.size() != n) {
-    throw UsageError(option + ": expected " + std::to_string(n) + " comma-separated numbers " +
-                     shape + ", got " + std::to_string(out.size()) + " in '" + text + "'");
-  }
-  return out;
-}
 
 // [{"center": [x, y, z], "size": [sx, sy, sz] | "half_extents": [hx, hy, hz], "yaw": θ}, …]
 // (or {"boxes": [...]}).
@@ -107,8 +83,8 @@ std::vector<ObstacleBox> ReadObstacles(const std::string& path) {
 }
 
 LinkSeed SeedFromArgs(const RegionArgs& a) {
-  const std::vector<double> seg = ParseList(a.segment, 6, "--segment", "x1,y1,z1,x2,y2,z2");
-  const std::vector<double> abc = ParseList(a.box, 3, "--box", "a,b,c");
+  const std::vector<double> seg = ParseNumberList(a.segment, 6, "--segment", "x1,y1,z1,x2,y2,z2");
+  const std::vector<double> abc = ParseNumberList(a.box, 3, "--box", "a,b,c");
   LinkSeed seed;
   seed.p1 = Eigen::Vector3d(seg[0], seg[1], seg[2]);
   seed.p2 = Eigen::Vector3d(seg[3], seg[4], seg[5]);
@@ -129,7 +105,7 @@ RegionOptions OptionsFromArgs(const RegionArgs& a) {
   options.resolution = a.resolution;
   options.max_planes = a.max_planes;
   if (!a.bounds.empty()) {
-    const auto v = ParseList(a.bounds, 6, "--bounds", "xmin,ymin,zmin,xmax,ymax,zmax");
+    const auto v = ParseNumberList(a.bounds, 6, "--bounds", "xmin,ymin,zmin,xmax,ymax,zmax");
     options.use_bounds = true;
     options.bounds =
         Eigen::AlignedBox3d(Eigen::Vector3d(v[0], v[1], v[2]), Eigen::Vector3d(v[3], v[4], v[5]));
