@@ -120,20 +120,29 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
   for (int k = 0; k < static_cast<int>(local.size()); ++k) {
     if (local[k].squaredNorm() < ball2) ws->candidates.push_back(k);
   }
-
-  // Pass 1: a spheroid (both short axes equal), shrunk until no point is strictly inside; the
-  // roll follows the last point that shrank it.
-  ws->inside.clear();
-  for (int k : ws->candidates) {
-    if (metric.Rho2(local[k]) < 1.0 - kInside) ws->inside.push_back(k);
-  }
-  while (!ws->inside.empty()) {
+  // The points of `from` but `skip` strictly inside the current metric, into *to.
+  const auto collect_inside = [&](const std::vector<int>& from, int skip, std::vector<int>* to) {
+    to->clear();
+    for (int k : from) {
+      if (k != skip && metric.Rho2(local[k]) < 1.0 - kInside) to->push_back(k);
+    }
+  };
+  // The point of ws->inside (non-empty) deepest inside the metric: it shrinks the axes next.
+  const auto nearest_inside = [&] {
     int best = ws->inside[0];
     double best_rho2 = metric.Rho2(local[best]);
     for (int k : ws->inside) {
       const double r2 = metric.Rho2(local[k]);
       if (r2 < best_rho2 || (r2 == best_rho2 && id[k] < id[best])) best = k, best_rho2 = r2;
     }
+    return best;
+  };
+
+  // Pass 1: a spheroid (both short axes equal), shrunk until no point is strictly inside; the
+  // roll follows the last point that shrank it.
+  collect_inside(ws->candidates, -1, &ws->inside);
+  while (!ws->inside.empty()) {
+    const int best = nearest_inside();
     const Eigen::Vector3d& l = local[best];
     const double radial = std::hypot(l.y(), l.z());  // > seed_tolerance: checked by the caller
     const double along = 1.0 - (l.x() / f) * (l.x() / f);
@@ -141,37 +150,23 @@ Metric GrowEllipsoid(const LocalBox& box, Scratch* ws) {
     metric.s.y() = metric.s.z() = std::min(sigma, metric.s.y());
     metric.cos_t = l.y() / radial;
     metric.sin_t = l.z() / radial;
-    ws->inside_next.clear();
-    for (int k : ws->inside) {
-      if (k != best && metric.Rho2(local[k]) < 1.0 - kInside) ws->inside_next.push_back(k);
-    }
+    collect_inside(ws->inside, best, &ws->inside_next);
     ws->inside.swap(ws->inside_next);
   }
 
   // Pass 2: the axis across the roll direction grows back to f and shrinks to the points.
   const double s1 = metric.s.y();
   metric.s.z() = f;
-  ws->inside.clear();
-  for (int k : ws->candidates) {
-    if (metric.Rho2(local[k]) < 1.0 - kInside) ws->inside.push_back(k);
-  }
+  collect_inside(ws->candidates, -1, &ws->inside);
   while (!ws->inside.empty()) {
-    int best = ws->inside[0];
-    double best_rho2 = metric.Rho2(local[best]);
-    for (int k : ws->inside) {
-      const double r2 = metric.Rho2(local[k]);
-      if (r2 < best_rho2 || (r2 == best_rho2 && id[k] < id[best])) best = k, best_rho2 = r2;
-    }
+    const int best = nearest_inside();
     const Eigen::Vector3d e = metric.ToEllipse(local[best]);
     const double dd = 1.0 - (e.x() / f) * (e.x() / f) - (e.y() / s1) * (e.y() / s1);
     if (dd > kInside) {
       // Outside the pass-1 spheroid, so |e_z|/√dd ≥ s1 up to rounding.
       metric.s.z() = std::clamp(std::abs(e.z()) / std::sqrt(dd), s1, metric.s.z());
     }
-    ws->inside_next.clear();
-    for (int k : ws->inside) {
-      if (k != best && metric.Rho2(local[k]) < 1.0 - kInside) ws->inside_next.push_back(k);
-    }
+    collect_inside(ws->inside, best, &ws->inside_next);
     ws->inside.swap(ws->inside_next);
   }
   return metric;
