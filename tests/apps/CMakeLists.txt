@@ -167,6 +167,13 @@ if(TARGET spatialchain)
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli_ablate_shipped_design_runs PROPERTIES LABELS unit
                        PASS_REGULAR_EXPRESSION "70 runs, 0 already in .* 70 ran \\(0 refused episodes\\)")
+  # The Coupled-MPC protocol grid (issue #13, sharded runs): both cells start their episodes.
+  add_test(NAME cli_ablate_shipped_coupled_mpc_runs
+           COMMAND bash -c "rm -rf \"$1\" && \"$0\" ablate --grid data/ablations/coupled_mpc.yaml --reps 1 --max-steps 2 --no-timing --out \"$1\""
+                   $<TARGET_FILE:spatialchain> ${CMAKE_CURRENT_BINARY_DIR}/ablate_coupled_mpc
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(cli_ablate_shipped_coupled_mpc_runs PROPERTIES LABELS unit
+                       PASS_REGULAR_EXPRESSION "14 runs, 0 already in .* 14 ran \\(0 refused episodes\\)")
   add_test(NAME cli_ablate_shards_merge_slurm
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/ablate_cli_test.sh $<TARGET_FILE:spatialchain>
                    ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ablate_cli)
