@@ -90,6 +90,14 @@ void ControlResidual::Calc(ResidualData* data, const ConstVectorRef&,
   data->r = u - u_ref_;
 }
 
+void ControlResidual::set_reference(const ConstVectorRef& u_ref) {
+  if (u_ref.size() != u_ref_.size()) {
+    throw std::invalid_argument("ControlResidual::set_reference: expected " +
+                                std::to_string(u_ref_.size()) + " values");
+  }
+  u_ref_ = u_ref;
+}
+
 void ControlResidual::CalcDiff(ResidualData* data, const ConstVectorRef&,
                                const ConstVectorRef&) const {
   data->Rx.setZero();

@@ -14,7 +14,8 @@ std::string StageLabel(int k, int n) {
 }
 
 void CheckTerm(const CostTerm& t, const StateSpace& space, int nu, const std::string& where) {
-  if (!t.residual) throw std::invalid_argument(where + ": cost term '" + t.name + "' has no residual");
+  if (!t.residual)
+    throw std::invalid_argument(where + ": cost term '" + t.name + "' has no residual");
   if (t.residual->nu() != nu || t.residual->state().ndx() != space.ndx() ||
       t.residual->state().nx() != space.nx()) {
     std::ostringstream os;
@@ -82,8 +83,8 @@ void CheckScalarCost(const ScalarCostModel* c, const StateSpace& space, int nu,
   if (!c) throw std::invalid_argument(where + ": null scalar cost");
   if (c->nu() != nu || c->state().ndx() != space.ndx() || c->state().nx() != space.nx()) {
     std::ostringstream os;
-    os << where << ": scalar cost '" << c->name() << "' expects (nx " << c->state().nx()
-       << ", nu " << c->nu() << "), the knot has (nx " << space.nx() << ", nu " << nu << ")";
+    os << where << ": scalar cost '" << c->name() << "' expects (nx " << c->state().nx() << ", nu "
+       << c->nu() << "), the knot has (nx " << space.nx() << ", nu " << nu << ")";
     throw std::invalid_argument(os.str());
   }
 }
@@ -100,8 +101,8 @@ StagewiseProblem::StagewiseProblem(Eigen::VectorXd x0, std::vector<StageModel> s
   c_offset_.assign(1, 0);
   for (int k = 0; k < n; ++k) {
     const StageModel& s = stages_[k];
-    const std::string where = "StagewiseProblem " + StageLabel(k, n) +
-                              (s.name.empty() ? "" : " (" + s.name + ")");
+    const std::string where =
+        "StagewiseProblem " + StageLabel(k, n) + (s.name.empty() ? "" : " (" + s.name + ")");
     if (!s.dynamics) throw std::invalid_argument(where + ": no propagation model");
     if (k > 0 && (s.dynamics->state().nx() != spaces_[k]->nx() ||
                   s.dynamics->state().ndx() != spaces_[k]->ndx())) {
@@ -172,6 +173,55 @@ Eigen::VectorXd StagewiseProblem::StackedUpperBounds() const {
   Eigen::VectorXd hi(nu_total());
   for (int k = 0; k < num_stages(); ++k) hi.segment(u_offset_[k], nu(k)) = stages_[k].u_upper;
   return hi;
+}
+
+void StagewiseProblem::StackedBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const {
+  lo->resize(nu_total());
+  hi->resize(nu_total());
+  for (int k = 0; k < num_stages(); ++k) {
+    lo->segment(u_offset_[k], nu(k)) = stages_[k].u_lower;
+    hi->segment(u_offset_[k], nu(k)) = stages_[k].u_upper;
+  }
+}
+
+void StagewiseProblem::set_x0(const ConstVectorRef& x0) {
+  std::string why;
+  if (x0.size() != x0_.size() || !spaces_[0]->IsValidPoint(x0, &why)) {
+    throw std::invalid_argument("StagewiseProblem: initial state x0: " +
+                                (why.empty() ? "expected the size of the present one" : why));
+  }
+  x0_ = x0;
+}
+
+void StagewiseProblem::SetControlBounds(int k, const ConstVectorRef& lower,
+                                        const ConstVectorRef& upper) {
+  if (k < 0 || k >= num_stages() || lower.size() != nu(k) || upper.size() != nu(k)) {
+    throw std::invalid_argument("StagewiseProblem::SetControlBounds: no stage " +
+                                std::to_string(k) + " with bounds of these sizes");
+  }
+  for (int i = 0; i < nu(k); ++i) {
+    if (std::isnan(lower[i]) || std::isnan(upper[i]) || lower[i] > upper[i]) {
+      throw std::invalid_argument("StagewiseProblem::SetControlBounds: stage " + std::to_string(k) +
+                                  " bound " + std::to_string(i) + ": expected lower <= upper");
+    }
+  }
+  stages_[k].u_lower = lower;
+  stages_[k].u_upper = upper;
+}
+
+void StagewiseProblem::SetCostWeights(int k, int term, const ConstVectorRef& weights) {
+  const int n = num_stages();
+  std::vector<CostTerm>* costs = k >= 0 && k < n ? &stages_[k].costs
+                                 : k == n        ? &terminal_.costs
+                                                 : nullptr;
+  if (!costs || term < 0 || term >= static_cast<int>(costs->size()) ||
+      weights.size() != (*costs)[term].weights.size() || !weights.allFinite() ||
+      (weights.array() < 0.0).any()) {
+    throw std::invalid_argument("StagewiseProblem::SetCostWeights: stage " + std::to_string(k) +
+                                " term " + std::to_string(term) +
+                                ": expected finite weights >= 0 of the present size");
+  }
+  (*costs)[term].weights = weights;
 }
 
 std::vector<std::string> StagewiseProblem::ConstraintRowNames() const {
@@ -258,8 +308,9 @@ double CalcCostsAndConstraints(const StagewiseProblem& problem, const ConstVecto
     StageData& sd = data->stages[k];
     const auto& costs = k < n ? problem.stage(k).costs : problem.terminal().costs;
     const auto& cons = k < n ? problem.stage(k).constraints : problem.terminal().constraints;
-    const ConstVectorRef u = k < n ? ConstVectorRef(us.segment(problem.control_offset(k), problem.nu(k)))
-                                   : ConstVectorRef(empty);
+    const ConstVectorRef u =
+        k < n ? ConstVectorRef(us.segment(problem.control_offset(k), problem.nu(k)))
+              : ConstVectorRef(empty);
     for (std::size_t t = 0; t < costs.size(); ++t) {
       costs[t].residual->Calc(sd.residuals[t].get(), data->xs[k], u);
     }
@@ -287,8 +338,9 @@ void CalcStageDerivatives(const StagewiseProblem& problem, const ConstVectorRef&
     StageData& sd = data->stages[k];
     const auto& costs = k < n ? problem.stage(k).costs : problem.terminal().costs;
     const auto& cons = k < n ? problem.stage(k).constraints : problem.terminal().constraints;
-    const ConstVectorRef u = k < n ? ConstVectorRef(us.segment(problem.control_offset(k), problem.nu(k)))
-                                   : ConstVectorRef(empty);
+    const ConstVectorRef u =
+        k < n ? ConstVectorRef(us.segment(problem.control_offset(k), problem.nu(k)))
+              : ConstVectorRef(empty);
     if (k < n) problem.stage(k).dynamics->CalcDiff(sd.dynamics.get(), data->xs[k], u);
     for (std::size_t t = 0; t < costs.size(); ++t) {
       costs[t].residual->CalcDiff(sd.residuals[t].get(), data->xs[k], u);

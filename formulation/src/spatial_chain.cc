@@ -24,6 +24,14 @@ JointPropagation::JointPropagation(const Eigen::Isometry3d& fixed, const Eigen::
   }
 }
 
+void JointPropagation::Set(const Eigen::Isometry3d& fixed, double dt) {
+  if (!(dt > 0.0) || !std::isfinite(dt)) {
+    throw std::invalid_argument("JointPropagation: dt must be finite and > 0");
+  }
+  fixed_ = fixed;
+  dt_ = dt;
+}
+
 void JointPropagation::Calc(DynamicsData* data, const ConstVectorRef& x,
                             const ConstVectorRef& u) const {
   const Eigen::Quaterniond q(x[6], x[3], x[4], x[5]);
@@ -42,7 +50,8 @@ void JointPropagation::Calc(DynamicsData* data, const ConstVectorRef& x,
 
 void JointPropagation::CalcDiff(DynamicsData* data, const ConstVectorRef& x,
                                 const ConstVectorRef& u) const {
-  const Eigen::Matrix3d R = Eigen::Quaterniond(x[6], x[3], x[4], x[5]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond(x[6], x[3], x[4], x[5]).normalized().toRotationMatrix();
   const double s = u[0] * dt_;
   Eigen::Vector3d c = fixed_.translation();
   Eigen::Matrix3d Rm = fixed_.linear();
@@ -66,9 +75,12 @@ void JointPropagation::CalcDiff(DynamicsData* data, const ConstVectorRef& x,
 // ------------------------------------------------------------------------------ pose residual
 const char* PoseComponentsName(PoseComponents c) {
   switch (c) {
-    case PoseComponents::kPosition: return "position";
-    case PoseComponents::kOrientation: return "orientation";
-    case PoseComponents::kBoth: return "pose";
+    case PoseComponents::kPosition:
+      return "position";
+    case PoseComponents::kOrientation:
+      return "orientation";
+    case PoseComponents::kBoth:
+      return "pose";
   }
   return "?";
 }
@@ -85,6 +97,12 @@ PoseResidual::PoseResidual(const Eigen::Isometry3d& target, PoseComponents compo
       components_(components),
       offset_(offset) {
   if (!target.matrix().allFinite()) throw std::invalid_argument("PoseResidual: target not finite");
+}
+
+void PoseResidual::set_target(const Eigen::Isometry3d& target) {
+  if (!target.matrix().allFinite()) throw std::invalid_argument("PoseResidual: target not finite");
+  target_p_ = target.translation();
+  target_q_ = Eigen::Quaterniond(target.rotation()).normalized();
 }
 
 std::string PoseResidual::name() const { return PoseComponentsName(components_); }
@@ -119,8 +137,7 @@ void PoseResidual::CalcDiff(ResidualData* data, const ConstVectorRef& x,
     const Eigen::Quaterniond r = q * Eigen::Quaterniond(offset_.linear());
     const Eigen::Quaterniond d = r.conjugate() * target_q_;
     // d e_r / d δθ_r = −½ (d_w I − [d_v]×); δθ_r = R_offsetᵀ δθ.
-    const Eigen::Matrix3d de =
-        -0.5 * (d.w() * Eigen::Matrix3d::Identity() - so3::Skew(d.vec()));
+    const Eigen::Matrix3d de = -0.5 * (d.w() * Eigen::Matrix3d::Identity() - so3::Skew(d.vec()));
     data->Rx.block<3, 3>(row, 3) = de * offset_.linear().transpose();
   }
 }
@@ -147,7 +164,8 @@ void HalfSpaceConstraint::Calc(ConstraintData* data, const ConstVectorRef& x,
 
 void HalfSpaceConstraint::CalcDiff(ConstraintData* data, const ConstVectorRef& x,
                                    const ConstVectorRef&) const {
-  const Eigen::Matrix3d R = Eigen::Quaterniond(x[6], x[3], x[4], x[5]).normalized().toRotationMatrix();
+  const Eigen::Matrix3d R =
+      Eigen::Quaterniond(x[6], x[3], x[4], x[5]).normalized().toRotationMatrix();
   data->Cx.block<1, 3>(0, 0) = normal_.transpose();
   data->Cx.block<1, 3>(0, 3) = -normal_.transpose() * R * so3::Skew(point_);
   data->Cu.setZero();
@@ -247,9 +265,39 @@ bool SpatialChainTask::IsValid(const RobotModel& robot, std::string* why) const 
   return true;
 }
 
-StagewiseProblem BuildSpatialChainProblem(const RobotModel& robot,
-                                          const ChainConfiguration& measured,
-                                          const SpatialChainTask& task) {
+struct SpatialChainProblem::Models {
+  std::vector<std::shared_ptr<JointPropagation>> propagation;  // per stage
+  std::vector<std::shared_ptr<ControlResidual>> control;       // per stage: its cost term 0
+  // Per knot 0 … N (null: no target): cost term 1 of stage k, or the terminal's term 0.
+  std::vector<std::shared_ptr<PoseResidual>> knot;
+  std::shared_ptr<PoseResidual> tool;                               // the terminal's last term
+  std::vector<std::pair<int, const ConstraintModel*>> constraints;  // task.constraints
+};
+
+namespace {
+
+Eigen::Isometry3d StageFixed(const RobotModel& robot, const ChainConfiguration& measured, int k) {
+  const ChainJoint& j = robot.joints[k - 3];
+  return j.origin * JointMotion(j, measured.q[k - 3]);
+}
+
+std::shared_ptr<JointPropagation> MakePropagation(const RobotModel& robot,
+                                                  const ChainConfiguration& measured, int k,
+                                                  double dt) {
+  if (k < 3) {
+    const Eigen::Vector3d axis = k == 0   ? Eigen::Vector3d::UnitX()
+                                 : k == 1 ? Eigen::Vector3d::UnitY()
+                                          : Eigen::Vector3d::UnitZ();
+    return std::make_shared<JointPropagation>(Eigen::Isometry3d::Identity(), axis, k < 2, dt);
+  }
+  const ChainJoint& j = robot.joints[k - 3];
+  return std::make_shared<JointPropagation>(StageFixed(robot, measured, k), j.axis,
+                                            j.type == JointType::kPrismatic, dt);
+}
+
+// The problem of one tick; *models (optional) gets the models an update writes into.
+StagewiseProblem BuildChainProblem(const RobotModel& robot, const ChainConfiguration& measured,
+                                   const SpatialChainTask& task, SpatialChainProblem::Models* m) {
   measured.Validate(robot);
   std::string why;
   if (!task.IsValid(robot, &why)) throw std::invalid_argument("SpatialChainTask: " + why);
@@ -258,33 +306,24 @@ StagewiseProblem BuildSpatialChainProblem(const RobotModel& robot,
   Eigen::VectorXd lo, hi;
   ChainControlBounds(robot, measured, task.dt, &lo, &hi);
   const std::vector<std::string> names = robot.StageNames();
+  SpatialChainProblem::Models models;
+  models.knot.resize(n + 1);
 
-  auto target_weights = [](const PoseTarget& t) { return t.weights; };
   std::vector<StageModel> stages(n);
   for (int k = 0; k < n; ++k) {
     StageModel& s = stages[k];
     s.name = names[k];
-    if (k < 3) {
-      const Eigen::Vector3d axis = k == 0   ? Eigen::Vector3d::UnitX()
-                                   : k == 1 ? Eigen::Vector3d::UnitY()
-                                            : Eigen::Vector3d::UnitZ();
-      s.dynamics = std::make_shared<JointPropagation>(Eigen::Isometry3d::Identity(), axis, k < 2,
-                                                      task.dt);
-    } else {
-      const ChainJoint& j = robot.joints[k - 3];
-      const Eigen::Isometry3d fixed = j.origin * JointMotion(j, measured.q[k - 3]);
-      s.dynamics = std::make_shared<JointPropagation>(
-          fixed, j.axis, j.type == JointType::kPrismatic, task.dt);
-    }
+    models.propagation.push_back(MakePropagation(robot, measured, k, task.dt));
+    s.dynamics = models.propagation.back();
     const double uref = task.control_reference.size() ? task.control_reference[k] : 0.0;
     const double w = task.control_weights.size() ? task.control_weights[k] : 1e-3;
-    s.costs.push_back({"control", std::make_shared<ControlResidual>(space, Eigen::VectorXd::Constant(1, uref)),
-                       Eigen::VectorXd::Constant(1, w)});
+    models.control.push_back(
+        std::make_shared<ControlResidual>(space, Eigen::VectorXd::Constant(1, uref)));
+    s.costs.push_back({"control", models.control.back(), Eigen::VectorXd::Constant(1, w)});
     if (k >= 1 && k < static_cast<int>(task.knot_targets.size()) && task.knot_targets[k]) {
       const PoseTarget& t = *task.knot_targets[k];
-      s.costs.push_back({"track_" + names[k - 1],
-                         std::make_shared<PoseResidual>(t.pose, t.components, 1),
-                         target_weights(t)});
+      models.knot[k] = std::make_shared<PoseResidual>(t.pose, t.components, 1);
+      s.costs.push_back({"track_" + names[k - 1], models.knot[k], t.weights});
     }
     s.u_lower = lo.segment(k, 1);
     s.u_upper = hi.segment(k, 1);
@@ -292,14 +331,13 @@ StagewiseProblem BuildSpatialChainProblem(const RobotModel& robot,
   TerminalModel terminal;
   if (n < static_cast<int>(task.knot_targets.size()) && task.knot_targets[n]) {
     const PoseTarget& t = *task.knot_targets[n];
-    terminal.costs.push_back({"track_" + names[n - 1],
-                              std::make_shared<PoseResidual>(t.pose, t.components, 0),
-                              target_weights(t)});
+    models.knot[n] = std::make_shared<PoseResidual>(t.pose, t.components, 0);
+    terminal.costs.push_back({"track_" + names[n - 1], models.knot[n], t.weights});
   }
   if (task.tool_target) {
     const PoseTarget& t = *task.tool_target;
-    terminal.costs.push_back({"tool", std::make_shared<PoseResidual>(t.pose, t.components, 0, robot.tool),
-                              target_weights(t)});
+    models.tool = std::make_shared<PoseResidual>(t.pose, t.components, 0, robot.tool);
+    terminal.costs.push_back({"tool", models.tool, t.weights});
   }
   for (const auto& c : task.constraints) {
     if (c.knot < n) {
@@ -307,8 +345,94 @@ StagewiseProblem BuildSpatialChainProblem(const RobotModel& robot,
     } else {
       terminal.constraints.push_back(c.constraint);
     }
+    models.constraints.emplace_back(c.knot, c.constraint.get());
   }
-  return StagewiseProblem(ChainInitialKnot(robot, measured), std::move(stages), std::move(terminal));
+  if (m) *m = std::move(models);
+  return StagewiseProblem(ChainInitialKnot(robot, measured), std::move(stages),
+                          std::move(terminal));
+}
+
+// The target's residual exists exactly when the target does, with its components.
+bool SameTarget(const std::optional<PoseTarget>& t, const std::shared_ptr<PoseResidual>& r) {
+  return t ? r && r->components() == t->components : !r;
+}
+
+}  // namespace
+
+StagewiseProblem BuildSpatialChainProblem(const RobotModel& robot,
+                                          const ChainConfiguration& measured,
+                                          const SpatialChainTask& task) {
+  return BuildChainProblem(robot, measured, task, nullptr);
+}
+
+SpatialChainProblem::SpatialChainProblem(const RobotModel& robot,
+                                         const ChainConfiguration& measured,
+                                         const SpatialChainTask& task)
+    : SpatialChainProblem(robot, measured, task, std::make_shared<Models>()) {}
+
+SpatialChainProblem::SpatialChainProblem(const RobotModel& robot,
+                                         const ChainConfiguration& measured,
+                                         const SpatialChainTask& task,
+                                         std::shared_ptr<Models> models)
+    : robot_(robot),
+      models_(std::move(models)),
+      problem_(BuildChainProblem(robot, measured, task, models_.get())) {}
+
+bool SpatialChainProblem::Fits(const SpatialChainTask& task) const {
+  const Models& m = *models_;
+  const int n = robot_.num_stages();
+  if (static_cast<int>(task.knot_targets.size()) > n + 1) return false;
+  static const std::optional<PoseTarget> kNone;
+  for (int k = 0; k <= n; ++k) {
+    const bool has = k < static_cast<int>(task.knot_targets.size());
+    if (!SameTarget(has ? task.knot_targets[k] : kNone, m.knot[k])) return false;
+  }
+  if (!SameTarget(task.tool_target, m.tool)) return false;
+  if (task.constraints.size() != m.constraints.size()) return false;
+  for (std::size_t i = 0; i < task.constraints.size(); ++i) {
+    if (task.constraints[i].knot != m.constraints[i].first ||
+        task.constraints[i].constraint.get() != m.constraints[i].second) {
+      return false;
+    }
+  }
+  return true;
+}
+
+void SpatialChainProblem::Update(const ChainConfiguration& measured, const SpatialChainTask& task) {
+  measured.Validate(robot_);
+  std::string why;
+  if (!task.IsValid(robot_, &why)) throw std::invalid_argument("SpatialChainTask: " + why);
+  if (!Fits(task)) {
+    throw std::invalid_argument("SpatialChainProblem::Update: the task's structure differs");
+  }
+  const Models& m = *models_;
+  const int n = robot_.num_stages();
+  ChainControlBounds(robot_, measured, task.dt, &lo_, &hi_);
+  for (int k = 0; k < n; ++k) {
+    m.propagation[k]->Set(k < 3 ? Eigen::Isometry3d::Identity() : StageFixed(robot_, measured, k),
+                          task.dt);
+    const Eigen::Matrix<double, 1, 1> uref(task.control_reference.size() ? task.control_reference[k]
+                                                                         : 0.0);
+    const Eigen::Matrix<double, 1, 1> w(task.control_weights.size() ? task.control_weights[k]
+                                                                    : 1e-3);
+    m.control[k]->set_reference(uref);
+    problem_.SetCostWeights(k, 0, w);
+    if (m.knot[k]) {
+      m.knot[k]->set_target(task.knot_targets[k]->pose);
+      problem_.SetCostWeights(k, 1, task.knot_targets[k]->weights);
+    }
+    problem_.SetControlBounds(k, lo_.segment(k, 1), hi_.segment(k, 1));
+  }
+  int term = 0;
+  if (m.knot[n]) {
+    m.knot[n]->set_target(task.knot_targets[n]->pose);
+    problem_.SetCostWeights(n, term++, task.knot_targets[n]->weights);
+  }
+  if (m.tool) {
+    m.tool->set_target(task.tool_target->pose);
+    problem_.SetCostWeights(n, term, task.tool_target->weights);
+  }
+  problem_.set_x0(ChainInitialKnot(robot_, measured));
 }
 
 }  // namespace spatialchain

@@ -96,11 +96,26 @@ std::string Num(double v) {
   return os.str();
 }
 
-void Require(bool ok, const std::string& name, const std::string& expected, double got) {
+// C strings: the checks run at every solve, and a std::string argument would be built each time.
+void Require(bool ok, const char* name, const char* expected, double got) {
   if (!ok) {
-    throw std::invalid_argument("option alddp." + name + ": expected " + expected + ", got " +
-                                Num(got));
+    throw std::invalid_argument(std::string("option alddp.") + name + ": expected " + expected +
+                                ", got " + Num(got));
   }
+}
+
+// The keys of SolveResult::details, made once: a key longer than the short-string buffer would
+// allocate at every solve (and a static in the Finish template once per instantiation).
+struct DetailKeys {
+  const std::string outer = "outer_iterations", inner = "inner_iterations",
+                    polish = "polish_iterations", penalty = "penalty_max", mu = "regularization",
+                    merit = "merit", step = "last_step", best = "best_feasible_iterate",
+                    created = "workspaces_created", refreshed = "workspaces_refreshed",
+                    hits = "workspace_hits";
+};
+const DetailKeys& Keys() {
+  static const DetailKeys keys;
+  return keys;
 }
 
 Params ParseParams(const SolverOptions& o) {
@@ -115,8 +130,8 @@ Params ParseParams(const SolverOptions& o) {
     }
   }
   Params p;
-  auto get = [&](const char* name, double fallback) {
-    return o.BackendOption(kId, name, fallback);
+  auto get = [&](const char* name, double fallback) {  // no key built without options
+    return o.backend.empty() ? fallback : o.BackendOption(kId, name, fallback);
   };
   p.mu_init = get("mu_init", p.mu_init);
   p.mu_min = get("mu_min", p.mu_min);
@@ -230,6 +245,7 @@ struct Workspace {
     rho = Eigen::VectorXd::Zero(nc);
     prev_violation = Eigen::VectorXd::Zero(nc);
     best_us = Eigen::VectorXd::Zero(p.nu_total());
+    us0 = lo_all = hi_all = Eigen::VectorXd::Zero(p.nu_total());
     col = Eigen::VectorXd::Zero(qp.n_max);
     nom = &a;
     trial = &b;
@@ -264,6 +280,7 @@ struct Workspace {
   // The feasible iterate of least cost seen so far: what an iteration or time limit returns
   // when the last iterate is worse (an AL iterate may be infeasible until convergence).
   Eigen::VectorXd best_us;
+  Eigen::VectorXd us0, lo_all, hi_all;  // the first iterate, the stacked bounds (DoSolve)
   double best_cost = 0.0;
   bool have_best = false;
   double merit = 0.0;
@@ -806,16 +823,17 @@ class Alddp {
       const double v = MaxConstraintViolation(*w_.nom);
       if (in == Inner::kFailure) {
         Finish(
-            SolveStatus::kNumericalFailure, [&] { return std::string(why); }, outer + 1, result);
+            SolveStatus::kNumericalFailure, [&] { return why; }, outer + 1, result);
         return;
       }
       if (in == Inner::kIterationLimit || in == Inner::kTimeLimit) {
         const bool time = in == Inner::kTimeLimit;
         Finish(
             time ? SolveStatus::kTimeLimit : SolveStatus::kIterationLimit,
-            [&] {
-              return std::string(time ? "time limit" : "iteration limit") + " reached: violation " +
-                     Num(v) + ", stationarity " + Num(stationarity_);
+            [&] {  // written into kept storage: a cut-short solve is common in a closed loop
+              std::snprintf(message_, sizeof message_, "%s reached: violation %g, stationarity %g",
+                            time ? "time limit" : "iteration limit", v, stationarity_);
+              return message_;
             },
             outer + 1, result);
         return;
@@ -846,7 +864,9 @@ class Alddp {
         Finish(
             SolveStatus::kIterationLimit,
             [&] {
-              return "max_outer reached with violation " + Num(v) + ", complementarity " + Num(kkt);
+              std::snprintf(message_, sizeof message_,
+                            "max_outer reached with violation %g, complementarity %g", v, kkt);
+              return message_;
             },
             outer + 1, result);
         return;
@@ -927,14 +947,15 @@ class Alddp {
     const bool restored = limit && RestoreBest();
     if (restored) r->message += "; returned the best feasible iterate";
     r->us = w_.nom->us;
-    r->details["outer_iterations"] = outer;
-    r->details["inner_iterations"] = iterations_;
-    r->details["polish_iterations"] = polish_iterations_;
-    r->details["penalty_max"] = rho_max;
-    r->details["regularization"] = mu_;
-    r->details["merit"] = w_.merit;
-    r->details["last_step"] = last_alpha_;
-    r->details["best_feasible_iterate"] = restored ? 1.0 : 0.0;
+    const DetailKeys& k = Keys();
+    r->details[k.outer] = outer;
+    r->details[k.inner] = iterations_;
+    r->details[k.polish] = polish_iterations_;
+    r->details[k.penalty] = rho_max;
+    r->details[k.mu] = mu_;
+    r->details[k.merit] = w_.merit;
+    r->details[k.step] = last_alpha_;
+    r->details[k.best] = restored ? 1.0 : 0.0;
     if (o_.verbosity >= 1) {
       std::fprintf(stderr, "alddp: %s after %d inner / %d outer iterations, merit %.10e, pg %.3e\n",
                    ToString(status), iterations_, outer, w_.merit, stationarity_);
@@ -947,6 +968,7 @@ class Alddp {
   const Params& par_;
   Workspace& w_;
   const int n_;
+  char message_[160] = {};  // the message of a cut-short solve (Num's "%g" format)
   double mu_ = 0.0;
   double stationarity_ = -1.0;
   double last_alpha_ = 0.0;
@@ -1105,17 +1127,20 @@ class AlddpSolver final : public Solver {
     const Params params = ParseParams(options);
     Workspace& ws = cache_.Get(problem);
     ws.Reset(problem);
-    Eigen::VectorXd us0 = initial_us;
+    ws.us0 = initial_us;
     if (warm_start && warm_start->us.allFinite()) {
-      us0 = warm_start->us.cwiseMax(problem.StackedLowerBounds())
-                .cwiseMin(problem.StackedUpperBounds());
+      problem.StackedBounds(&ws.lo_all, &ws.hi_all);
+      ws.us0 = warm_start->us.cwiseMax(ws.lo_all).cwiseMin(ws.hi_all);
     }
-    Alddp(problem, options, params, &ws).Solve(us0, warm_start, result);
+    Alddp(problem, options, params, &ws).Solve(ws.us0, warm_start, result);
     const WorkspaceCache::Stats& st = cache_.stats();
-    result->details["workspaces_created"] = st.created;
-    result->details["workspaces_refreshed"] = st.refreshed;
-    result->details["workspace_hits"] = st.hits;
+    const DetailKeys& k = Keys();
+    result->details[k.created] = st.created;
+    result->details[k.refreshed] = st.refreshed;
+    result->details[k.hits] = st.hits;
   }
+  // Finish writes every field it reports on every return (the reused-result contract).
+  bool RewritesResult() const override { return true; }
 
  private:
   mutable WorkspaceCache cache_;  // Solve() holds the object's mutex

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 #include <stdexcept>
 
@@ -61,12 +62,14 @@ bool SolverOptions::IsValid(std::string* why) const {
 
 std::string SolverOptions::BackendOption(const std::string& id, const std::string& name,
                                          const std::string& fallback) const {
+  if (backend.empty()) return fallback;  // no key to build (a control tick asks for many)
   auto it = backend.find(id + "." + name);
   return it == backend.end() ? fallback : it->second;
 }
 
 double SolverOptions::BackendOption(const std::string& id, const std::string& name,
                                     double fallback) const {
+  if (backend.empty()) return fallback;  // no key to build (a control tick asks for many)
   auto it = backend.find(id + "." + name);
   if (it == backend.end()) return fallback;
   try {
@@ -106,46 +109,120 @@ std::string SolveResult::FullReport() const {
   return os.str();
 }
 
+// The metrics' evaluation buffers: kept while the problem has the very same models (held, so
+// that no other model can take an address meanwhile), since model data may be model-specific.
+struct Solver::Metrics {
+  std::vector<std::shared_ptr<const void>> models;
+  std::optional<ProblemData> data;
+  Eigen::VectorXd lo, hi, guess;
+
+  ProblemData& For(const StagewiseProblem& p) {
+    std::size_t i = 0;
+    bool same = data.has_value();
+    ForEachModel(p, [&](const std::shared_ptr<const void>& m) {
+      same = same && i < models.size() && models[i].get() == m.get();
+      ++i;
+    });
+    if (same && i == models.size()) return *data;
+    models.clear();
+    ForEachModel(p, [&](const std::shared_ptr<const void>& m) { models.push_back(m); });
+    data.emplace(CreateProblemData(p));
+    return *data;
+  }
+  // Every model in stage order, with a null after each group so that the same models grouped
+  // differently do not match.
+  template <class F>
+  static void ForEachModel(const StagewiseProblem& p, F f) {
+    const int n = p.num_stages();
+    for (int k = 0; k <= n; ++k) {
+      const auto& costs = k < n ? p.stage(k).costs : p.terminal().costs;
+      const auto& cons = k < n ? p.stage(k).constraints : p.terminal().constraints;
+      if (k < n) f(p.stage(k).dynamics);
+      for (const auto& t : costs) f(t.residual);
+      f(nullptr);
+      for (const auto& c : cons) f(c);
+      f(nullptr);
+      for (const auto& c : p.scalar_costs(k)) f(c);
+      f(nullptr);
+    }
+  }
+};
+
+Solver::Solver() : metrics_(std::make_unique<Metrics>()) {}
+Solver::~Solver() = default;
+
 SolveResult Solver::Solve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
                           const SolverOptions& options, const WarmStart* warm_start) const {
   SolveResult result;
-  result.solver_id = id();
+  Solve(problem, initial_us, options, warm_start, &result);
+  return result;
+}
+
+namespace {
+
+// The checks before a backend runs; false with *result set (afresh) when one fails.
+bool CheckSolveInputs(const Solver& solver, const StagewiseProblem& problem,
+                      const Eigen::VectorXd& initial_us, const SolverOptions& options,
+                      SolveResult* result) {
   std::string why;
-  if (!available()) {
-    result.status = SolveStatus::kUnavailable;
-    result.message = "backend '" + id() + "' is not available in this build";
-    return result;
+  auto fail = [&](SolveStatus status, std::string message) {
+    *result = SolveResult{};
+    result->solver_id = solver.id();
+    result->status = status;
+    result->message = std::move(message);
+    return false;
+  };
+  if (!solver.available()) {
+    return fail(SolveStatus::kUnavailable,
+                "backend '" + solver.id() + "' is not available in this build");
   }
-  if (!options.IsValid(&why)) {
-    result.status = SolveStatus::kInvalidInput;
-    result.message = "options: " + why;
-    return result;
-  }
+  if (!options.IsValid(&why)) return fail(SolveStatus::kInvalidInput, "options: " + why);
   if (initial_us.size() != problem.nu_total()) {
-    result.status = SolveStatus::kInvalidInput;
-    result.message = "initial guess has " + std::to_string(initial_us.size()) +
-                     " controls, expected " + std::to_string(problem.nu_total());
-    return result;
+    return fail(SolveStatus::kInvalidInput,
+                "initial guess has " + std::to_string(initial_us.size()) + " controls, expected " +
+                    std::to_string(problem.nu_total()));
   }
   if (!initial_us.allFinite()) {
-    result.status = SolveStatus::kInvalidInput;
-    result.message = "initial guess contains NaN or infinity";
-    return result;
+    return fail(SolveStatus::kInvalidInput, "initial guess contains NaN or infinity");
   }
-  if (!Supports(problem, &why)) {
-    result.status = SolveStatus::kUnsupported;
-    result.message = why;
-    return result;
+  if (!solver.Supports(problem, &why)) return fail(SolveStatus::kUnsupported, why);
+  return true;
+}
+
+// A reused result back to the defaults, keeping the storage of what the backend rewrites.
+void ResetKeepingStorage(SolveResult* r) {
+  r->status = SolveStatus::kNumericalFailure;
+  r->message.clear();
+  r->cost = r->max_violation = 0.0;
+  r->stationarity = -1.0;
+  r->iterations = 0;
+  r->solve_time_s = 0.0;
+  r->function_evaluations = r->derivative_evaluations = 0;
+  r->callback_time_s = -1.0;
+}
+
+}  // namespace
+
+void Solver::Solve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
+                   const SolverOptions& options, const WarmStart* warm_start,
+                   SolveResult* out) const {
+  if (!CheckSolveInputs(*this, problem, initial_us, options, out)) return;
+  SolveResult& result = *out;
+  if (RewritesResult()) {
+    ResetKeepingStorage(&result);
+  } else {
+    result = SolveResult{};
   }
-  const Eigen::VectorXd lo = problem.StackedLowerBounds();
-  const Eigen::VectorXd hi = problem.StackedUpperBounds();
-  const Eigen::VectorXd guess = initial_us.cwiseMax(lo).cwiseMin(hi);
+  result.solver_id = id();
   const WarmStart* warm = nullptr;
   if (options.warm_start && warm_start && warm_start->us.size() == problem.nu_total()) {
     warm = warm_start;
   }
 
-  std::unique_lock<std::mutex> lock(mutex_);
+  std::lock_guard<std::mutex> lock(mutex_);  // the metrics' buffers too
+  Metrics& m = *metrics_;
+  problem.StackedBounds(&m.lo, &m.hi);
+  m.guess = initial_us.cwiseMax(m.lo).cwiseMin(m.hi);
   internal::EvalProfile profile;
   profile.timed = options.profile;
   internal::EvalProfile*& active = internal::ActiveEvalProfile();
@@ -153,36 +230,43 @@ SolveResult Solver::Solve(const StagewiseProblem& problem, const Eigen::VectorXd
   active = &profile;
   const auto t0 = std::chrono::steady_clock::now();
   try {
-    DoSolve(problem, guess, options, warm, &result);
-  } catch (const std::invalid_argument& e) {
-    result.status = SolveStatus::kInvalidInput;
-    result.message = e.what();
+    DoSolve(problem, m.guess, options, warm, &result);
   } catch (const std::exception& e) {
-    result.status = SolveStatus::kNumericalFailure;
-    result.message = std::string("backend threw: ") + e.what();
+    const bool invalid = dynamic_cast<const std::invalid_argument*>(&e) != nullptr;
+    if (RewritesResult()) {  // nothing of an earlier solve stays in a reused result
+      result.us.resize(0);
+      result.warm_start = WarmStart{};
+      result.details.clear();
+    }
+    result.status = invalid ? SolveStatus::kInvalidInput : SolveStatus::kNumericalFailure;
+    result.message = invalid ? std::string(e.what()) : std::string("backend threw: ") + e.what();
   }
   const auto t1 = std::chrono::steady_clock::now();
   active = outer;
-  lock.unlock();
   result.solve_time_s = std::chrono::duration<double>(t1 - t0).count();
   result.function_evaluations = profile.function_evaluations;
   result.derivative_evaluations = profile.derivative_evaluations;
   if (options.profile)
     result.callback_time_s = std::min(profile.callback_time_s, result.solve_time_s);
+  Measure(problem, options, m, &result);
+}
 
-  // Same metrics for every backend: roll the returned controls out through the problem.
+// Same metrics for every backend: the returned controls rolled out through the problem.
+void Solver::Measure(const StagewiseProblem& problem, const SolverOptions& options, Metrics& m,
+                     SolveResult* out) const {
+  SolveResult& result = *out;
   if (result.us.size() != problem.nu_total() || !result.us.allFinite()) {
     if (result.status == SolveStatus::kSolved) {
       result.status = SolveStatus::kNumericalFailure;
       result.message = "backend returned no finite controls";
     }
-    result.us = guess;
+    result.us = m.guess;
   }
-  ProblemData data = CreateProblemData(problem);
+  ProblemData& data = m.For(problem);
   result.cost = Evaluate(problem, result.us, &data, false);
   result.xs = data.xs;
   const double bound_violation =
-      std::max(0.0, std::max((lo - result.us).maxCoeff(), (result.us - hi).maxCoeff()));
+      std::max(0.0, std::max((m.lo - result.us).maxCoeff(), (result.us - m.hi).maxCoeff()));
   result.max_violation = std::max(MaxConstraintViolation(data), bound_violation);
   if (!std::isfinite(result.cost) && result.status == SolveStatus::kSolved) {
     result.status = SolveStatus::kNumericalFailure;
@@ -195,7 +279,6 @@ SolveResult Solver::Solve(const StagewiseProblem& problem, const Eigen::VectorXd
                      std::to_string(result.max_violation);
   }
   if (result.warm_start.us.size() == 0) result.warm_start.us = result.us;
-  return result;
 }
 
 std::vector<std::string> SolverIds() { return {"alddp", "ipopt", "ipopt-ss", "ceres", "nlopt"}; }

@@ -1,5 +1,6 @@
 #include "spatialchain/sos/collision_constraint.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -36,6 +37,10 @@ bool CollisionConstraintOptions::IsValid(std::string* why) const {
     if (why) *why = "collision smoothing: expected >= 0, got " + std::to_string(smoothing);
     return false;
   }
+  if (face_capacity < 0) {
+    if (why) *why = "collision face capacity: expected >= 0, got " + std::to_string(face_capacity);
+    return false;
+  }
   return true;
 }
 
@@ -57,7 +62,23 @@ Eigen::VectorXd CheckRelaxation(Eigen::VectorXd r, int nc, const char* who) {
   return r;
 }
 
-// Rows of the faces / vertices forms for a model and a region of nf faces.
+// Checks an in-place relaxation: nc values, finite, ≥ 0.
+void CheckRelaxationValues(const Eigen::Ref<const Eigen::VectorXd>& r, int nc, const char* who) {
+  if (r.size() != nc) {
+    throw std::invalid_argument(std::string(who) + ": relaxation: expected " + std::to_string(nc) +
+                                " values (one per row), got " + std::to_string(r.size()));
+  }
+  if (!r.allFinite() || (r.array() < 0.0).any()) {
+    throw std::invalid_argument(std::string(who) + ": relaxation: expected finite values >= 0");
+  }
+}
+
+// Face slots of the faces forms: the capacity asked for, at least the region's faces.
+int FaceSlots(const ConvexRegion& region, const CollisionConstraintOptions& options) {
+  return std::max(static_cast<int>(region.A.rows()), options.face_capacity);
+}
+
+// Rows of the faces / vertices forms for a model and nf face slots.
 int CountFaceRows(const std::shared_ptr<const AlphaModel>& model, int nf, bool split) {
   int rows = 0;
   Eigen::Matrix3Xd points;
@@ -84,8 +105,17 @@ void Pose(const ConstVectorRef& x, Eigen::Matrix3d* R, Eigen::Vector3d* p) {
   PoseToRotationTranslation(x, R, p);
 }
 
-bool SameX(const CollisionData& d, const ConstVectorRef& x) {
-  return d.has_calc && (d.x_calc - x).cwiseAbs().maxCoeff() == 0.0;
+// The data holds an evaluation at x of the model's present region and relaxation.
+bool SameX(const CollisionData& d, const ConstVectorRef& x, long revision) {
+  return d.has_calc && d.revision_calc == revision && (d.x_calc - x).cwiseAbs().maxCoeff() == 0.0;
+}
+
+void ValidateRegion(const Eigen::Ref<const Eigen::MatrixX3d>& A,
+                    const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::Vector3d& center,
+                    const char* who) {
+  std::string why;
+  if (!IsValidRegion(A, b, center, &why))
+    throw std::invalid_argument(std::string(who) + ": " + why);
 }
 
 }  // namespace
@@ -94,7 +124,7 @@ bool SameX(const CollisionData& d, const ConstVectorRef& x) {
 AlphaCollisionConstraint::AlphaCollisionConstraint(std::shared_ptr<const AlphaModel> model,
                                                    ConvexRegion region, int nu, double margin,
                                                    Eigen::VectorXd relaxation)
-    : ConstraintModel(PoseSpaceInstance(), 1, nu),
+    : CollisionConstraint(PoseSpaceInstance(), 1, nu),
       model_(RequireModel(std::move(model), "AlphaCollisionConstraint")),
       region_(std::move(region)),
       margin_(margin),
@@ -126,6 +156,7 @@ void AlphaCollisionConstraint::Calc(ConstraintData* data_base, const ConstVector
   data->c[0] = data->last.alpha - (1.0 - margin_) - relaxation_[0];
   data->x_calc = x;
   data->has_calc = true;
+  data->revision_calc = revision_;
 }
 
 void AlphaCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVectorRef& x,
@@ -136,11 +167,32 @@ void AlphaCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVe
     Eigen::Vector3d p;
     Pose(x, &R, &p);
     data->last = model_->Evaluate(region_, R, p);
-  } else if (!SameX(*data, x)) {
+  } else if (!SameX(*data, x, revision_)) {
     Calc(data, x, u);
   }
   data->Cx.row(0) = data->last.gradient.transpose();
   data->Cu.setZero();
+}
+
+bool AlphaCollisionConstraint::SetRegion(const Eigen::Ref<const Eigen::MatrixX3d>& A,
+                                         const Eigen::Ref<const Eigen::VectorXd>& b,
+                                         const Eigen::Vector3d& center) {
+  ValidateRegion(A, b, center, "AlphaCollisionConstraint");
+  region_.A = A;
+  region_.b = b;
+  region_.center = center;
+  ++revision_;
+  return true;
+}
+
+std::shared_ptr<CollisionConstraint> AlphaCollisionConstraint::Unpadded() const {
+  return std::make_shared<AlphaCollisionConstraint>(model_, region_, nu(), margin_, relaxation_);
+}
+
+void AlphaCollisionConstraint::SetRelaxation(const Eigen::Ref<const Eigen::VectorXd>& r) {
+  CheckRelaxationValues(r, nc(), "AlphaCollisionConstraint");
+  relaxation_ = r;
+  ++revision_;
 }
 
 // ------------------------------------------------------------------------------- faces form
@@ -148,30 +200,32 @@ FacesCollisionConstraint::FacesCollisionConstraint(std::shared_ptr<const AlphaMo
                                                    ConvexRegion region, int nu,
                                                    const CollisionConstraintOptions& options,
                                                    Eigen::VectorXd relaxation)
-    : ConstraintModel(PoseSpaceInstance(),
-                      CountFaceRows(RequireModel(model, "FacesCollisionConstraint"),
-                                    static_cast<int>(region.A.rows()),
-                                    options.form == CollisionForm::kVertices),
-                      nu),
+    : CollisionConstraint(
+          PoseSpaceInstance(),
+          CountFaceRows(RequireModel(model, "FacesCollisionConstraint"), FaceSlots(region, options),
+                        options.form == CollisionForm::kVertices),
+          nu),
       model_(std::move(model)),
-      region_(std::move(region)),
       options_(options),
       split_(options.form == CollisionForm::kVertices),
       relaxation_(CheckRelaxation(std::move(relaxation), nc(), "FacesCollisionConstraint")) {
+  const int slots = FaceSlots(region, options_);
+  options_.face_capacity = slots;  // a copy made from options() has the same rows
+  int first = 0;
   for (const PlacedShape& placed : model_->shapes()) {
     ShapeRows rows;
     Eigen::Matrix3Xd points;
     if (split_ && placed.shape.Generators(&points, &rows.radius)) {
       rows.split = true;
       rows.points = placed.origin * points;  // into the body frame
+      rows.per_face = static_cast<int>(rows.points.cols());
     }
+    rows.first = first;
+    first += slots * rows.per_face;
     layout_.push_back(std::move(rows));
   }
-  ValidateRegion(region_, "FacesCollisionConstraint");
-  // Per face, once: the rows need its norm (the ball of a split shape) and the row scale.
-  face_norm_ = region_.A.rowwise().norm();
-  face_scale_ = options_.normalize_faces ? face_norm_.cwiseInverse().eval()
-                                         : Eigen::VectorXd::Ones(face_norm_.size()).eval();
+  A_ = Eigen::MatrixX3d::Zero(slots, 3);
+  b_ = g_ = face_norm_ = face_scale_ = Eigen::VectorXd::Zero(slots);
   std::string why;
   if (!options_.IsValid(&why)) throw std::invalid_argument("FacesCollisionConstraint: " + why);
   if (options_.smoothing > 0.0 && model_->options().method != AlphaMethod::kClosedForm) {
@@ -179,6 +233,57 @@ FacesCollisionConstraint::FacesCollisionConstraint(std::shared_ptr<const AlphaMo
         "FacesCollisionConstraint: smoothing applies to the closed form only, got method " +
         AlphaMethodName(model_->options()));
   }
+  SetRegion(region.A, region.b, region.center);
+  revision_ = 0;
+}
+
+bool FacesCollisionConstraint::SetRegion(const Eigen::Ref<const Eigen::MatrixX3d>& A,
+                                         const Eigen::Ref<const Eigen::VectorXd>& b,
+                                         const Eigen::Vector3d& center) {
+  ValidateRegion(A, b, center, "FacesCollisionConstraint");
+  const int nf = static_cast<int>(A.rows());
+  if (nf > face_capacity()) return false;
+  nf_ = nf;
+  A_.topRows(nf) = A;
+  b_.head(nf) = b;
+  center_ = center;
+  // Per face, once: the rows need its norm (the ball of a split shape) and the row scale.
+  for (int j = 0; j < nf; ++j) {
+    g_[j] = b[j] - A.row(j).dot(center);
+    face_norm_[j] = A.row(j).norm();
+    face_scale_[j] = options_.normalize_faces ? 1.0 / face_norm_[j] : 1.0;
+  }
+  ++revision_;
+  return true;
+}
+
+void FacesCollisionConstraint::SetRelaxation(const Eigen::Ref<const Eigen::VectorXd>& r) {
+  CheckRelaxationValues(r, nc(), "FacesCollisionConstraint");
+  relaxation_ = r;
+  ++revision_;
+}
+
+ConvexRegion FacesCollisionConstraint::region() const {
+  return ConvexRegion{A_.topRows(nf_), b_.head(nf_), center_};
+}
+
+bool FacesCollisionConstraint::RowActive(int row) const {
+  for (auto s = layout_.rbegin(); s != layout_.rend(); ++s) {
+    if (row >= s->first) return (row - s->first) / s->per_face < nf_;
+  }
+  return false;
+}
+
+std::shared_ptr<CollisionConstraint> FacesCollisionConstraint::Unpadded() const {
+  CollisionConstraintOptions o = options_;
+  o.face_capacity = 0;
+  int active = 0;
+  for (int i = 0; i < nc(); ++i) active += RowActive(i);
+  Eigen::VectorXd relaxation(active);
+  for (int i = 0, j = 0; i < nc(); ++i) {
+    if (RowActive(i)) relaxation[j++] = relaxation_[i];
+  }
+  return std::make_shared<FacesCollisionConstraint>(model_, region(), nu(), o, relaxation);
 }
 
 std::unique_ptr<ConstraintData> FacesCollisionConstraint::CreateData() const {
@@ -190,17 +295,17 @@ bool FacesCollisionConstraint::Rows(const Eigen::Matrix3d& R, const Eigen::Vecto
                                     bool boxes) const {
   const bool closed = boxes || model_->options().method == AlphaMethod::kClosedForm;
   const std::vector<PlacedShape>& shapes = boxes ? model_->bounding_boxes() : model_->shapes();
-  const int nf = region_.num_faces();
-  const Eigen::Vector3d d = p - region_.center;
+  const Eigen::Vector3d d = p - center_;
   const double keep = 1.0 - options_.margin;
-  int row = 0;
+  const int slots = face_capacity();
   for (int s = 0; s < model_->num_shapes(); ++s) {
     const ShapeRows& layout = layout_[static_cast<std::size_t>(s)];
-    for (int j = 0; j < nf; ++j) {
-      const Eigen::Vector3d f = region_.A.row(j).transpose();
+    int row = layout.first;
+    for (int j = 0; j < nf_; ++j) {
+      const Eigen::Vector3d f = A_.row(j).transpose();
       const double scale = face_scale_[j];
       const Eigen::Vector3d u = R.transpose() * f;
-      const double base = f.dot(d) - keep * region_.g(j);
+      const double base = f.dot(d) - keep * g_[j];
       if (layout.split) {
         // Exact and smooth: no SDP, no smoothing needed. ‖u‖ = ‖f‖ (R is a rotation).
         const double ball = layout.radius * face_norm_[j];
@@ -233,6 +338,10 @@ bool FacesCollisionConstraint::Rows(const Eigen::Matrix3d& R, const Eigen::Vecto
       }
       ++row;
     }
+    // The unused face slots: neutral rows.
+    const int unused = (slots - nf_) * layout.per_face;
+    c.segment(row, unused).setConstant(kNeutralRow);
+    if (grad) grad->middleRows(row, unused).setZero();
   }
   return true;
 }
@@ -253,20 +362,20 @@ void FacesCollisionConstraint::Calc(ConstraintData* data_base, const ConstVector
   }
   data->x_calc = x;
   data->has_calc = true;
+  data->revision_calc = revision_;
 }
 
 void FacesCollisionConstraint::CalcDiff(ConstraintData* data_base, const ConstVectorRef& x,
                                         const ConstVectorRef& u) const {
   auto* data = static_cast<CollisionData*>(data_base);
-  if (!SameX(*data, x)) Calc(data, x, u);
+  if (!SameX(*data, x, revision_)) Calc(data, x, u);
   data->Cx = data->rows_grad;
   data->Cu.setZero();
 }
 
-std::shared_ptr<ConstraintModel> MakeCollisionConstraint(std::shared_ptr<const AlphaModel> model,
-                                                         ConvexRegion region, int nu,
-                                                         const CollisionConstraintOptions& options,
-                                                         Eigen::VectorXd relaxation) {
+std::shared_ptr<CollisionConstraint> MakeCollisionConstraint(
+    std::shared_ptr<const AlphaModel> model, ConvexRegion region, int nu,
+    const CollisionConstraintOptions& options, Eigen::VectorXd relaxation) {
   std::string why;
   if (!options.IsValid(&why)) throw std::invalid_argument("MakeCollisionConstraint: " + why);
   if (options.form == CollisionForm::kAlpha) {

@@ -99,18 +99,18 @@ void Touch(const ConstraintModel& model, const Eigen::VectorXd& u, std::mt19937&
 std::vector<std::pair<std::string, std::shared_ptr<const ConstraintModel>>> SosVariants(
     const ConstraintModel& c) {
   const AlphaModel* alpha = nullptr;
-  const ConvexRegion* region = nullptr;
+  ConvexRegion region;
   CollisionConstraintOptions o;
   Eigen::VectorXd relax;
   if (const auto* a = dynamic_cast<const AlphaCollisionConstraint*>(&c)) {
     alpha = &a->model();
-    region = &a->region();
+    region = a->region();
     o.form = CollisionForm::kAlpha;
     o.margin = a->margin();
     relax = a->relaxation();
   } else if (const auto* f = dynamic_cast<const FacesCollisionConstraint*>(&c)) {
     alpha = &f->model();
-    region = &f->region();
+    region = f->region();
     o = f->options();
     relax = f->relaxation();
   }
@@ -123,7 +123,7 @@ std::vector<std::pair<std::string, std::shared_ptr<const ConstraintModel>>> SosV
   for (const char* method : {"sos-csdp", "sos-dsdp"}) {
     auto model = std::make_shared<const AlphaModel>(alpha->shapes(), ParseAlphaMethod(method));
     out.emplace_back(c.name() + "[" + method + "]",
-                     MakeCollisionConstraint(model, *region, c.nu(), o, relax));
+                     MakeCollisionConstraint(model, region, c.nu(), o, relax));
   }
   return out;
 }

@@ -19,15 +19,20 @@ bool Fail(std::string* why, const std::string& m) {
 
 }  // namespace
 
-bool IsBoundedPolyhedron(const Eigen::MatrixX3d& A, std::string* why) {
+namespace {
+
+// IsBoundedPolyhedron with the unit normals in an `Normals` matrix (a fixed-capacity type keeps
+// the check of a usual region, tens of faces, off the heap: it runs per link and tick).
+template <class Normals, class LuMatrix>
+bool BoundedWithNormals(const Eigen::Ref<const Eigen::MatrixX3d>& A, std::string* why) {
   const int m = static_cast<int>(A.rows());
-  Eigen::MatrixX3d N(m, 3);
+  Normals N(m, 3);
   for (int i = 0; i < m; ++i) {
     const double n = A.row(i).norm();
     if (!(n > 0.0)) return Fail(why, "region: face " + std::to_string(i) + " has a zero normal");
     N.row(i) = A.row(i) / n;
   }
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(N);
+  Eigen::FullPivLU<LuMatrix> lu(N);
   lu.setThreshold(1e-10);
   if (lu.rank() < 3) {
     return Fail(why, "region is unbounded: the face normals span only " +
@@ -42,8 +47,7 @@ bool IsBoundedPolyhedron(const Eigen::MatrixX3d& A, std::string* why) {
       const double n = d.norm();
       if (n < 1e-9) continue;
       d /= n;
-      // max and min of N d row by row: no temporary vector per pair (this runs per link and
-      // tick, for every region the controller builds).
+      // max and min of N d row by row: no temporary vector per pair.
       double most = -std::numeric_limits<double>::infinity();
       double least = std::numeric_limits<double>::infinity();
       for (int r = 0; r < m; ++r) {
@@ -65,7 +69,19 @@ bool IsBoundedPolyhedron(const Eigen::MatrixX3d& A, std::string* why) {
   return true;
 }
 
-bool ConvexRegion::IsValid(std::string* why) const {
+constexpr int kInlineFaces = 64;  // regions up to this many faces are checked without the heap
+
+}  // namespace
+
+bool IsBoundedPolyhedron(const Eigen::Ref<const Eigen::MatrixX3d>& A, std::string* why) {
+  using Inline = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::ColMajor, kInlineFaces, 3>;
+  if (A.rows() <= kInlineFaces) return BoundedWithNormals<Inline, Inline>(A, why);
+  return BoundedWithNormals<Eigen::MatrixX3d, Eigen::MatrixXd>(A, why);
+}
+
+bool IsValidRegion(const Eigen::Ref<const Eigen::MatrixX3d>& A,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::Vector3d& center,
+                   std::string* why) {
   if (A.rows() != b.size()) {
     return Fail(why, "region: expected as many b entries as rows of A (" +
                          std::to_string(A.rows()) + "), got " + std::to_string(b.size()));
@@ -77,8 +93,8 @@ bool ConvexRegion::IsValid(std::string* why) const {
   if (!A.allFinite() || !b.allFinite() || !center.allFinite()) {
     return Fail(why, "region: expected finite A, b and center");
   }
-  for (int j = 0; j < num_faces(); ++j) {
-    const double gj = g(j);
+  for (int j = 0; j < A.rows(); ++j) {
+    const double gj = b[j] - A.row(j).dot(center);
     if (!(gj > 0.0)) {
       std::ostringstream os;
       os << "region does not contain its centre (" << center.x() << ", " << center.y() << ", "
@@ -88,6 +104,8 @@ bool ConvexRegion::IsValid(std::string* why) const {
   }
   return IsBoundedPolyhedron(A, why);
 }
+
+bool ConvexRegion::IsValid(std::string* why) const { return IsValidRegion(A, b, center, why); }
 
 ConvexRegion ConvexRegion::FromHalfspaces(const Eigen::MatrixX3d& A, const Eigen::VectorXd& b,
                                           const Eigen::Vector3d& center) {

@@ -48,7 +48,8 @@ TEST(JointPropagation, JacobiansMatchFiniteDifferences) {
   for (int i = 0; i < kPoints; ++i) {
     const Eigen::Vector3d axis(u(rng), u(rng), u(rng));
     const bool prismatic = i % 2 == 0;
-    const JointPropagation model(RandomIsometry(rng, i), axis, prismatic, 0.05 + 0.1 * std::abs(u(rng)));
+    const JointPropagation model(RandomIsometry(rng, i), axis, prismatic,
+                                 0.05 + 0.1 * std::abs(u(rng)));
     const Eigen::VectorXd x = RandomPose(rng, i);
     Eigen::VectorXd uu(1);
     uu << 3 * u(rng);
@@ -129,7 +130,8 @@ ChainCase MakeCase(const std::string& path, std::mt19937& rng, int i) {
     } else if (i % 5 == 0) {  // joints exactly at their limits
       cc.config.q[j] = j % 2 ? joint.upper : joint.lower;
     } else {
-      cc.config.q[j] = 0.5 * (joint.lower + joint.upper) + 0.45 * (joint.upper - joint.lower) * u(rng);
+      cc.config.q[j] =
+          0.5 * (joint.lower + joint.upper) + 0.45 * (joint.upper - joint.lower) * u(rng);
     }
   }
   const int n = robot.num_stages();
@@ -209,13 +211,15 @@ TEST(SpatialChainProblem, StageDerivativesMatchFiniteDifferences) {
   std::mt19937 rng(43);
   const PoseSpace space;
   for (int i = 0; i < kPoints; ++i) {
-    const ChainCase cc = MakeCase(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", rng, i);
+    const ChainCase cc =
+        MakeCase(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", rng, i);
     const StagewiseProblem problem = BuildSpatialChainProblem(cc.robot, cc.config, cc.task);
     ProblemData data = CreateProblemData(problem);
     const Eigen::VectorXd us = RandomControls(problem, rng, i);
     Evaluate(problem, us, &data, true);
     const int k = 1 + i % problem.num_stages();  // a knot with a target
-    const auto& costs = k < problem.num_stages() ? problem.stage(k).costs : problem.terminal().costs;
+    const auto& costs =
+        k < problem.num_stages() ? problem.stage(k).costs : problem.terminal().costs;
     const Eigen::VectorXd uk = k < problem.num_stages() ? us.segment(k, 1) : Eigen::VectorXd();
     const NumDiffOptions o = Tolerance(kTol);
     const FiniteDifferences fd = NumDiff(
@@ -236,7 +240,8 @@ TEST(SpatialChainProblem, StageDerivativesMatchFiniteDifferences) {
 }
 
 TEST(SpatialChainProblem, ControlBoundsFollowVelocityAndPositionLimits) {
-  const RobotModel robot = LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
+  const RobotModel robot =
+      LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
   ChainConfiguration c = ChainConfiguration::Neutral(robot);
   const double dt = 0.05;
   c.q[1] = 2.24 - 0.01;  // joint_2 near its upper limit: at most 0.01 rad in one step
@@ -256,7 +261,8 @@ TEST(SpatialChainProblem, ControlBoundsFollowVelocityAndPositionLimits) {
 }
 
 TEST(SpatialChainProblem, InvalidInputsAreRejectedWithReasons) {
-  const RobotModel robot = LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
+  const RobotModel robot =
+      LoadRobotModel(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf");
   ChainConfiguration c = ChainConfiguration::Neutral(robot);
   SpatialChainTask task;
   c.q[3] = std::nan("");
@@ -282,7 +288,8 @@ TEST(SpatialChainProblem, InvalidInputsAreRejectedWithReasons) {
 
 TEST(SpatialChainProblem, EvaluationDoesNotAllocateOnceDataExists) {
   std::mt19937 rng(44);
-  const ChainCase cc = MakeCase(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", rng, 1);
+  const ChainCase cc =
+      MakeCase(std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf", rng, 1);
   const StagewiseProblem problem = BuildSpatialChainProblem(cc.robot, cc.config, cc.task);
   ProblemData data = CreateProblemData(problem);
   const Eigen::VectorXd us = RandomControls(problem, rng, 1);
@@ -292,6 +299,61 @@ TEST(SpatialChainProblem, EvaluationDoesNotAllocateOnceDataExists) {
   for (int i = 0; i < 10; ++i) Evaluate(problem, us, &data, true, true);
   g_count_allocations = false;
   EXPECT_EQ(g_allocations.load(), 0);
+}
+
+// Issue #16: a problem kept across ticks and updated in place (new measured state, targets,
+// weights, dt; the same constraint models) is the problem built afresh, value for value and
+// derivative for derivative, and its derivatives match finite differences. Update allocates
+// nothing.
+TEST(SpatialChainProblem, UpdatedInPlaceEqualsAFreshBuild) {
+  std::mt19937 rng(45);
+  const std::string path = std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf";
+  const ChainCase first = MakeCase(path, rng, 1);
+  SpatialChainProblem kept(first.robot, first.config, first.task);
+  ProblemData kept_data = CreateProblemData(kept.problem());
+  for (int i = 0; i < kPoints; ++i) {
+    ChainCase cc = MakeCase(path, rng, i);
+    cc.task.constraints = first.task.constraints;  // the caller's models, kept
+    cc.task.dt = 0.04 + 0.01 * (i % 3);
+    ASSERT_TRUE(kept.Fits(cc.task));
+    g_allocations = 0;
+    g_count_allocations = true;
+    kept.Update(cc.config, cc.task);
+    g_count_allocations = false;
+    EXPECT_EQ(g_allocations.load(), 0) << "point " << i;
+    const StagewiseProblem fresh = BuildSpatialChainProblem(first.robot, cc.config, cc.task);
+    const StagewiseProblem& p = kept.problem();
+    EXPECT_EQ(p.x0(), fresh.x0());
+    EXPECT_EQ(p.StackedLowerBounds(), fresh.StackedLowerBounds());
+    EXPECT_EQ(p.StackedUpperBounds(), fresh.StackedUpperBounds());
+    ProblemData fresh_data = CreateProblemData(fresh);
+    const Eigen::VectorXd us = RandomControls(fresh, rng, i);
+    EXPECT_EQ(Evaluate(p, us, &kept_data, true, true),
+              Evaluate(fresh, us, &fresh_data, true, true));
+    for (int k = 0; k <= p.num_stages(); ++k) EXPECT_EQ(kept_data.xs[k], fresh_data.xs[k]);
+    EXPECT_EQ(kept_data.constraints, fresh_data.constraints);
+    EXPECT_EQ(kept_data.gradient, fresh_data.gradient);
+    EXPECT_EQ(kept_data.hessian_gn, fresh_data.hessian_gn);
+    EXPECT_EQ(kept_data.constraint_jacobian, fresh_data.constraint_jacobian);
+    const CondensedCheck check = CheckCondensed(p, us, Tolerance(kTol));
+    EXPECT_TRUE(Matches(check.gradient)) << "point " << i;
+    EXPECT_TRUE(Matches(check.hessian_gn)) << i;
+    EXPECT_TRUE(Matches(check.constraint_jacobian)) << i;
+  }
+  // Another structure does not fit: a target fewer, another constraint model.
+  SpatialChainTask other = first.task;
+  other.tool_target.reset();
+  EXPECT_FALSE(kept.Fits(other));
+  EXPECT_THROW(kept.Update(first.config, other), std::invalid_argument);
+  other = first.task;
+  other.knot_targets[1]->components = PoseComponents::kBoth;
+  other.knot_targets[1]->weights = Eigen::VectorXd::Ones(6);
+  EXPECT_FALSE(kept.Fits(other));
+  other = first.task;
+  other.constraints[0].constraint = std::make_shared<HalfSpaceConstraint>(
+      Eigen::Vector3d::UnitZ(), 1.0, Eigen::Vector3d::Zero(), ChainConstraintNu(first.robot, 3));
+  EXPECT_FALSE(kept.Fits(other));
+  EXPECT_TRUE(kept.Fits(first.task));
 }
 
 }  // namespace

@@ -140,7 +140,8 @@ TEST(CollisionConstraint, FacesAndAlphaAgreeOnFeasibility) {
 TEST(CollisionConstraint, VertexRowsSplitTheFaceRowsExactly) {
   std::mt19937 rng(64);
   std::vector<PlacedShape> shapes = LinkShapes(rng);  // box (8), capsule (2), polytope (6)
-  PlacedShape ell{"link", "test", Shape::Ellipsoid({0.05, 0.08, 0.1}), Eigen::Isometry3d::Identity()};
+  PlacedShape ell{"link", "test", Shape::Ellipsoid({0.05, 0.08, 0.1}),
+                  Eigen::Isometry3d::Identity()};
   ell.origin.translation() = Eigen::Vector3d(0.02, -0.03, 0.04);
   shapes.push_back(ell);  // no generators: one row per face
   const auto model = std::make_shared<const AlphaModel>(shapes, AlphaOptions{});
@@ -182,7 +183,8 @@ TEST(CollisionConstraint, RelaxationShiftsEveryRow) {
   const auto model = std::make_shared<const AlphaModel>(LinkShapes(rng), AlphaOptions{});
   const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 3);
   const Eigen::VectorXd x = RandomPose(rng, region.center, 0.3);
-  for (CollisionForm form : {CollisionForm::kAlpha, CollisionForm::kFaces, CollisionForm::kVertices}) {
+  for (CollisionForm form :
+       {CollisionForm::kAlpha, CollisionForm::kFaces, CollisionForm::kVertices}) {
     CollisionConstraintOptions o;
     o.form = form;
     const auto plain = MakeCollisionConstraint(model, region, 0, o);
@@ -199,9 +201,83 @@ TEST(CollisionConstraint, RelaxationShiftsEveryRow) {
     relaxed->CalcDiff(dr.get(), x, u);
     EXPECT_LT((dr->c - (dp->c - relax)).cwiseAbs().maxCoeff(), 1e-14) << CollisionFormName(form);
     EXPECT_EQ(dr->Cx, dp->Cx);
-    EXPECT_THROW(MakeCollisionConstraint(model, region, 0, o, Eigen::VectorXd::Ones(plain->nc() + 1)),
-                 std::invalid_argument);
+    EXPECT_THROW(
+        MakeCollisionConstraint(model, region, 0, o, Eigen::VectorXd::Ones(plain->nc() + 1)),
+        std::invalid_argument);
     EXPECT_THROW(MakeCollisionConstraint(model, region, 0, o, -relax), std::invalid_argument);
+  }
+}
+
+// Issue #16: a constraint updated in place (SetRegion, SetRelaxation) is, value for value and
+// derivative for derivative, the constraint built afresh for that region with the same face
+// slots; its rows for the region's faces are those of the unpadded build, the others neutral.
+TEST(CollisionConstraint, InPlaceUpdateMatchesAFreshBuild) {
+  std::mt19937 rng(66);
+  const auto model = std::make_shared<const AlphaModel>(LinkShapes(rng), AlphaOptions{});
+  for (CollisionForm form :
+       {CollisionForm::kFaces, CollisionForm::kVertices, CollisionForm::kAlpha}) {
+    CollisionConstraintOptions o;
+    o.form = form;
+    o.margin = 0.03;
+    o.face_capacity = 12;
+    const auto kept =
+        MakeCollisionConstraint(model, test::RandomRegion(rng, Eigen::Vector3d::Zero(), 2), 1, o);
+    auto kept_data = kept->CreateData();
+    const int nc = kept->nc();
+    const Eigen::VectorXd u = Eigen::VectorXd::Zero(1);
+    for (int t = 0; t < 8; ++t) {
+      const ConvexRegion region = test::RandomRegion(rng, Eigen::Vector3d(0.1, 0.0, 0.5), t % 5);
+      const Eigen::VectorXd x = RandomPose(rng, region.center, 0.2);
+      // The last evaluation at x was of the previous region: CalcDiff must not reuse it.
+      kept->Calc(kept_data.get(), x, u);
+      ASSERT_TRUE(kept->SetRegion(region.A, region.b, region.center));
+      ASSERT_EQ(kept->nc(), nc);
+      const auto fresh = MakeCollisionConstraint(model, region, 1, o);
+      ASSERT_EQ(fresh->nc(), nc) << CollisionFormName(form);
+      Eigen::VectorXd relax = Eigen::VectorXd::Zero(nc);
+      if (t % 2) {
+        std::uniform_real_distribution<double> uni(0.0, 0.05);
+        for (int i = 0; i < nc; ++i) relax[i] = uni(rng);
+      }
+      kept->SetRelaxation(relax);
+      const auto fresh_relaxed = MakeCollisionConstraint(model, region, 1, o, relax);
+      auto fd = fresh_relaxed->CreateData();
+      kept->CalcDiff(kept_data.get(), x, u);
+      fresh_relaxed->Calc(fd.get(), x, u);
+      fresh_relaxed->CalcDiff(fd.get(), x, u);
+      EXPECT_EQ(kept_data->c, fd->c) << CollisionFormName(form) << " tick " << t;
+      EXPECT_EQ(kept_data->Cx, fd->Cx) << CollisionFormName(form) << " tick " << t;
+      // Against the unpadded build: the active rows in order, the others neutral.
+      const auto unpadded = kept->Unpadded();
+      auto ud = unpadded->CreateData();
+      unpadded->Calc(ud.get(), x, u);
+      unpadded->CalcDiff(ud.get(), x, u);
+      int j = 0;
+      for (int i = 0; i < nc; ++i) {
+        if (kept->RowActive(i)) {
+          EXPECT_EQ(kept_data->c[i], ud->c[j]) << i;
+          EXPECT_EQ(kept_data->Cx.row(i), ud->Cx.row(j)) << i;
+          ++j;
+        } else {
+          EXPECT_EQ(kept_data->c[i], CollisionConstraint::kNeutralRow) << i;
+          EXPECT_EQ(kept_data->Cx.row(i).norm(), 0.0) << i;
+        }
+      }
+      EXPECT_EQ(j, unpadded->nc());
+      // The finite-difference twin of the updated model.
+      if (form != CollisionForm::kAlpha) CheckJacobian(*kept, x, 1e-6, 1e-5);
+    }
+    // Too many faces: refused, the model unchanged.
+    if (form != CollisionForm::kAlpha) {
+      const ConvexRegion big = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 7);
+      const ConvexRegion before = static_cast<const FacesCollisionConstraint&>(*kept).region();
+      EXPECT_FALSE(kept->SetRegion(big.A, big.b, big.center));
+      EXPECT_EQ(static_cast<const FacesCollisionConstraint&>(*kept).region().A, before.A);
+    }
+    const ConvexRegion outside = test::RandomRegion(rng, Eigen::Vector3d::Zero(), 1);
+    EXPECT_THROW(kept->SetRegion(outside.A, outside.b, Eigen::Vector3d(9.0, 0.0, 0.0)),
+                 std::invalid_argument);
+    EXPECT_THROW(kept->SetRelaxation(-Eigen::VectorXd::Ones(nc)), std::invalid_argument);
   }
 }
 

@@ -25,7 +25,7 @@ bool LastProblem(const Controller& controller, std::shared_ptr<const StagewisePr
     return p ? std::make_shared<const StagewiseProblem>(*p) : nullptr;
   };
   if (const auto* c = dynamic_cast<const SpatialChainController*>(&controller)) {
-    *problem = copy(c->last_problem());
+    *problem = c->SnapshotProblem();  // its live problem is updated in place by the next tick
     *guess = &c->last_guess();
   } else if (const auto* c = dynamic_cast<const CoupledMpcController*>(&controller)) {
     *problem = copy(c->last_problem());
@@ -58,11 +58,14 @@ bool SnapOptions::IsValid(std::string* why) const {
   };
   if (every < 1) return fail("every must be >= 1, got " + std::to_string(every));
   if (first < 0) return fail("first must be >= 0, got " + std::to_string(first));
-  if (max_problems < 1) return fail("max_problems must be >= 1, got " + std::to_string(max_problems));
+  if (max_problems < 1)
+    return fail("max_problems must be >= 1, got " + std::to_string(max_problems));
   const auto ids = SnappableControllerIds();
   if (!controller.empty() && std::find(ids.begin(), ids.end(), controller) == ids.end()) {
-    return fail("controller must be one of spatial-chain, slq-mpc, coupled-mpc (a stage-wise "
-                "problem per tick), got '" + controller + "'");
+    return fail(
+        "controller must be one of spatial-chain, slq-mpc, coupled-mpc (a stage-wise "
+        "problem per tick), got '" +
+        controller + "'");
   }
   return true;
 }

@@ -7,11 +7,16 @@ namespace spatialchain::internal {
 
 BasePlane ClosestBasePlane(const Eigen::AlignedBox3d& base_box, const Eigen::Isometry3d& base_pose,
                            const Eigen::Matrix3Xd& points, const Eigen::VectorXd& radii,
-                           double margin) {
+                           double margin, Eigen::Matrix3Xd* scratch) {
   // Faces in the base frame: outward normal (axis, sign) and its offset along it.
   constexpr int kAxis[5] = {0, 0, 1, 1, 2};
   constexpr double kSign[5] = {1.0, -1.0, 1.0, -1.0, 1.0};
-  const Eigen::Matrix3Xd local = base_pose.inverse() * points;  // base frame
+  // base_pose⁻¹ * points (base frame) as Eigen's Transform product computes it, in `scratch`.
+  Eigen::Matrix3Xd own;
+  Eigen::Matrix3Xd& local = scratch ? *scratch : own;
+  const Eigen::Isometry3d inverse = base_pose.inverse();
+  local = inverse.translation().replicate(1, points.cols());
+  local.noalias() += inverse.linear() * points;
   BasePlane best;
   best.separation = -std::numeric_limits<double>::infinity();
   for (int f = 0; f < 5; ++f) {

@@ -94,7 +94,7 @@ const StencilCells& Stencil(double w, double res, LocalGuideWorkspace* ws) {
 // back out the way it came by a cliff in the cost. The points are binned into cells first (the
 // cloud samples surfaces finer than the grid), keeping the widest inflation each cell needs,
 // then each occupied cell is inflated once.
-void Rasterise(const PointCloud& cloud, const Grid& g, const LocalGuideOptions& o,
+void Rasterise(const Eigen::Ref<const PointCloud>& cloud, const Grid& g, const LocalGuideOptions& o,
                LocalGuideWorkspace* ws) {
   ws->blocked.assign(g.cells(), 0.0f);
   ws->cost.assign(g.cells(), 0.0);  // here: inflation radius per occupied cell
@@ -180,9 +180,10 @@ double PreviousPlanCost(const Grid& g, const Eigen::Vector2d& base, const LocalG
 
 }  // namespace
 
-LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& base,
-                                const Eigen::Vector2d& goal, double lookahead,
-                                const LocalGuideOptions& o, LocalGuideWorkspace* ws) {
+LocalGuideResult PlanLocalGuide(const Eigen::Ref<const PointCloud>& cloud,
+                                const Eigen::Vector2d& base, const Eigen::Vector2d& goal,
+                                double lookahead, const LocalGuideOptions& o,
+                                LocalGuideWorkspace* ws) {
   LocalGuideResult out;
   out.carrot = goal;
   const Grid g(base, o);

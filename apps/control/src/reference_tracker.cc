@@ -51,10 +51,12 @@ std::vector<double> TargetArcs(const std::vector<Eigen::Vector3d>& reference,
 
 }  // namespace
 
-Eigen::Vector3d CarrotOnPolyline(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p,
-                                 double lookahead, double max_arc, double* progress) {
-  if (path.empty()) throw std::invalid_argument("CarrotOnPolyline: empty path");
-  const auto s = ArcLengths(path);
+namespace {
+
+// CarrotOnPolyline with the path's arc lengths s (ArcLengths) given.
+Eigen::Vector3d CarrotOnArcs(const std::vector<Eigen::Vector3d>& path, const std::vector<double>& s,
+                             const Eigen::Vector3d& p, double lookahead, double max_arc,
+                             double* progress) {
   double best_arc = *progress, best_d = std::numeric_limits<double>::infinity();
   for (std::size_t i = 1; i < path.size(); ++i) {
     if (s[i] < *progress - 0.5) continue;
@@ -71,6 +73,14 @@ Eigen::Vector3d CarrotOnPolyline(const std::vector<Eigen::Vector3d>& path, const
   }
   *progress = std::min(std::max(*progress, best_arc), max_arc);
   return PointOn(path, s, std::min(*progress + lookahead, max_arc));
+}
+
+}  // namespace
+
+Eigen::Vector3d CarrotOnPolyline(const std::vector<Eigen::Vector3d>& path, const Eigen::Vector3d& p,
+                                 double lookahead, double max_arc, double* progress) {
+  if (path.empty()) throw std::invalid_argument("CarrotOnPolyline: empty path");
+  return CarrotOnArcs(path, ArcLengths(path), p, lookahead, max_arc, progress);
 }
 
 ReferenceTracker::ReferenceTracker(const Task& task, const Eigen::Vector3d& start_point)
@@ -95,7 +105,8 @@ Eigen::Vector3d ReferenceTracker::PointAt(double s) const { return PointOn(refer
 TrackingTarget ReferenceTracker::Next(const Eigen::Vector3d& p, int stage, double guide_ahead) {
   TrackingTarget target;
   const double end = StageEnd(stage);
-  const Eigen::Vector3d c = CarrotOnPolyline(reference_, p, task_.lookahead, end, &progress_);
+  // The reference's arc lengths are kept (arcs_): a tick does not allocate them again.
+  const Eigen::Vector3d c = CarrotOnArcs(reference_, arcs_, p, task_.lookahead, end, &progress_);
   const Eigen::Vector3d ahead = PointAt(std::min(progress_ + guide_ahead, end));
   if (task_.base_task()) {
     target.base_xy = c.head<2>();

@@ -85,16 +85,6 @@ void CollisionRows(const StagewiseProblem& problem,
   }
 }
 
-// The stacked control bounds of `problem` into *lo, *hi (their storage reused).
-void StackedBounds(const StagewiseProblem& problem, Eigen::VectorXd* lo, Eigen::VectorXd* hi) {
-  lo->resize(problem.nu_total());
-  hi->resize(problem.nu_total());
-  for (int k = 0; k < problem.num_stages(); ++k) {
-    lo->segment(problem.control_offset(k), problem.nu(k)) = problem.stage(k).u_lower;
-    hi->segment(problem.control_offset(k), problem.nu(k)) = problem.stage(k).u_upper;
-  }
-}
-
 // The largest value of those rows.
 double CollisionViolation(const std::vector<std::pair<int, int>>& rows, const ProblemData& data) {
   double v = 0.0;
@@ -174,13 +164,37 @@ struct SpatialChainController::Impl {
   std::vector<LinkSeed> seeds;
   std::vector<int> seed_body;
   std::vector<Region> regions;
-  std::vector<ConvexRegion> link_regions;
+  // Per seed: its link's collision constraint, kept across ticks and updated in place (issue
+  // #16) with the planes of its region and its relaxation; a data for the standing check.
+  struct LinkConstraint {
+    std::shared_ptr<CollisionConstraint> model;
+    std::unique_ptr<ConstraintData> data;
+    Eigen::MatrixX3d A;  // the region's planes in the first `rows` rows (storage kept)
+    Eigen::VectorXd b;
+    Eigen::Vector3d center = Eigen::Vector3d::Zero();
+    int rows = 0;
+    Eigen::Matrix3Xd points, local;  // LinkRegion's scratch: the keep balls' centres
+    Eigen::VectorXd relaxation;      // model->nc() values
+    bool relaxed = false;
+  };
+  std::vector<LinkConstraint> links;
+  SpatialChainTask task;  // this tick's (kept for its storage and for SnapshotProblem)
+  ChainConfiguration measured;
   WarmStart warm;
+  bool has_warm = false;
   Eigen::VectorXd last_u;
-  std::optional<StagewiseProblem> problem;  // of the last tick
-  std::optional<ProblemData> data;          // of `problem` (the safety check evaluates it)
-  std::vector<std::pair<int, int>> collision_rows;  // of `problem`: CollisionRows
-  Eigen::VectorXd lo, hi, u, zero;                  // the safety check's scratch
+  bool has_last_u = false;
+  // The problem, updated in place while its structure stays (SpatialChainProblem), and its data
+  // (the safety check evaluates it); has_problem: built for this tick.
+  std::optional<SpatialChainProblem> chain;
+  std::optional<ProblemData> data;
+  bool has_problem = false;
+  std::vector<std::pair<int, int>> collision_rows;  // of the problem: CollisionRows
+  // RowActive per stacked row: of the problem, and of the rows of warm.constraint_multipliers.
+  std::vector<char> active_rows, warm_rows;
+  Eigen::VectorXd parked;  // multipliers set aside for a solve they do not fit (MapWarmStart)
+  SolveResult result;      // of the last solve (its storage reused)
+  Eigen::VectorXd lo, hi, u, zero;  // the safety check's scratch
   Eigen::VectorXd guess;
   LocalGuideWorkspace guide;
   ToolGuideWorkspace tool_guide;
@@ -251,14 +265,17 @@ struct SpatialChainController::Impl {
                  const Eigen::Vector2d& guide_goal);
   void GuideTool(const Observation& obs, Eigen::Isometry3d* pose, ControlCommand* cmd,
                  const Eigen::Vector3d& guide_goal);
-  SpatialChainTask EffortTask(const Observation& obs);
-  void TrackCarrot(const Observation& obs, const Task& goal, SpatialChainTask* task,
-                   ControlCommand* cmd);
-  bool AddCollisionConstraints(SpatialChainTask* task, ControlCommand* cmd);
+  void EffortTask(const Observation& obs);
+  void TrackCarrot(const Observation& obs, const Task& goal, ControlCommand* cmd);
+  bool AddCollisionConstraints(ControlCommand* cmd);
   void ChooseClearOfBase();
-  ConvexRegion LinkRegion(const Region& r, int body) const;
-  bool BuildProblem(const ChainConfiguration& measured, SpatialChainTask* task, ControlCommand* cmd,
-                    double recovery);
+  void LinkRegion(const Region& r, int body, LinkConstraint* out) const;
+  void UpdateLinkConstraint(int body, int knot, LinkConstraint* link) const;
+  void BuildOrUpdateProblem();
+  void RelaxCrossedLinks(double recovery, ControlCommand* cmd);
+  void ActiveRows();
+  bool BuildProblem(ControlCommand* cmd, double recovery);
+  void MapWarmStart();
   void ApplySafeCommand(const SolveResult& res, ControlCommand* cmd);
   void KeepWarmStart(SolveResult* res);
 };
@@ -329,9 +346,23 @@ void SpatialChainController::Impl::ChooseClearOfBase() {
 SpatialChainController::~SpatialChainController() = default;
 
 const StagewiseProblem* SpatialChainController::last_problem() const {
-  return impl_->problem ? &*impl_->problem : nullptr;
+  return impl_->has_problem ? &impl_->chain->problem() : nullptr;
 }
-const Eigen::VectorXd& SpatialChainController::last_guess() const { return impl_->guess; }
+const Eigen::VectorXd& SpatialChainController::last_guess() const {
+  static const Eigen::VectorXd kNone;
+  return impl_->has_problem ? impl_->guess : kNone;
+}
+
+std::shared_ptr<const StagewiseProblem> SpatialChainController::SnapshotProblem() const {
+  const Impl& m = *impl_;
+  if (!m.has_problem) return nullptr;
+  SpatialChainTask task = m.task;
+  for (std::size_t s = 0; s < task.constraints.size(); ++s) {
+    task.constraints[s].constraint = m.links[s].model->Unpadded();
+  }
+  return std::make_shared<const StagewiseProblem>(
+      BuildSpatialChainProblem(robot(), m.measured, task));
+}
 const std::vector<Region>& SpatialChainController::last_regions() const { return impl_->regions; }
 const std::vector<int>& SpatialChainController::last_region_bodies() const {
   return impl_->seed_body;
@@ -346,10 +377,10 @@ void SpatialChainController::DoReset(const Task& task, const ChainConfiguration&
       task, task.base_task() ? Eigen::Vector3d(start.x, start.y, 0.0) : tool.translation());
   m.posture = start.q;
   m.warm = WarmStart{};
-  m.last_u.resize(0);
-  m.problem.reset();
-  m.data.reset();
-  m.guess.resize(0);
+  m.has_warm = false;
+  m.has_last_u = false;
+  m.has_problem = false;
+  m.warm_rows.clear();
   m.seen.clear();
   m.memory.Clear();
   m.guide = LocalGuideWorkspace{};
@@ -462,12 +493,17 @@ const PointCloud& SpatialChainController::Impl::Perceive(const Observation& obs)
 bool SpatialChainController::Impl::BuildRegions(const ChainConfiguration& measured,
                                                 ControlCommand* cmd) {
   ForwardKinematics(robot, measured, &bodies, &tool);
-  seeds.clear();
-  seed_body.clear();
+  // The seeds are filled in place: the same shaped bodies every tick, their storage kept.
+  std::size_t count = 0;
   for (std::size_t b = 0; b < robot.bodies.size(); ++b) {
     if (!alpha_models[b]) continue;
     const Body& body = robot.bodies[b];
-    LinkSeed seed;
+    if (seeds.size() <= count) {
+      seeds.emplace_back();
+      seed_body.push_back(0);
+    }
+    LinkSeed& seed = seeds[count];
+    seed_body[count++] = static_cast<int>(b);
     seed.p1 = bodies[b] * body.segment_start;
     seed.p2 = bodies[b] * body.segment_end;
     seed.box = (body.region_box.array() > 0).all() ? body.region_box
@@ -475,12 +511,14 @@ bool SpatialChainController::Impl::BuildRegions(const ChainConfiguration& measur
                                                    : ArmRegionBox();
     if ((seed.p2 - seed.p1).norm() < kPointSeedLength) seed.box.x() = std::max(seed.box.x(), 0.05);
     if (settings.keep_link_inside) {
-      seed.keep_points = bodies[b] * keep_points[b];
+      // bodies[b] * keep_points[b] as Eigen's Transform product computes it, in kept storage.
+      seed.keep_points = bodies[b].translation().replicate(1, keep_points[b].cols());
+      seed.keep_points.noalias() += bodies[b].linear() * keep_points[b];
       seed.keep_radii = keep_radii[b];
     }
-    seeds.push_back(seed);
-    seed_body.push_back(static_cast<int>(b));
   }
+  seeds.resize(count);
+  seed_body.resize(count);
   try {
     builder.BuildAll(tree, seeds, &regions);
   } catch (const std::exception& e) {
@@ -526,7 +564,9 @@ void SpatialChainController::Impl::GuideBase(const Observation& obs, Eigen::Vect
     (z <= g.low_top ? cell.low : cell.high) = obs.time;
   }
   const double since = obs.time - settings.guide_memory;
-  guide_cloud.resize(3, static_cast<Eigen::Index>(2 * seen.size()));
+  // guide_cloud's columns are its capacity (kept across ticks); the first `count` are used.
+  const auto needed = static_cast<Eigen::Index>(2 * seen.size());
+  if (guide_cloud.cols() < needed) guide_cloud.resize(3, 2 * needed);
   int count = 0;
   for (const auto& [k, cell] : seen) {
     const double x = (static_cast<double>(k >> 32) + 0.5) * res;
@@ -538,8 +578,8 @@ void SpatialChainController::Impl::GuideBase(const Observation& obs, Eigen::Vect
   }
   AddPockets(obs.time, res, g.low_top - 1e-3, g.high_top - 1e-3, &count);
   if (perception.track_obstacles) AddMovingObstacles(res, g.low_top, g.high_top, &count);
-  guide_cloud.conservativeResize(3, count);
-  const LocalGuideResult plan = PlanLocalGuide(guide_cloud, base, guide_goal, lookahead, g, &guide);
+  const LocalGuideResult plan =
+      PlanLocalGuide(guide_cloud.leftCols(count), base, guide_goal, lookahead, g, &guide);
   if (plan.ok && (plan.carrot - base).norm() > 1e-6 && lookahead > 1e-6) {
     const Eigen::Vector2d a = (*carrot - base).normalized(), b = (plan.carrot - base).normalized();
     cmd->detour_deg = std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b)) * 180.0 / M_PI;
@@ -563,14 +603,14 @@ void SpatialChainController::Impl::GuideTool(const Observation& obs, Eigen::Isom
   }
 }
 
-// The costs of this tick without the carrot: control effort and posture.
-SpatialChainTask SpatialChainController::Impl::EffortTask(const Observation& obs) {
+// The costs of this tick without the carrot (control effort and posture) into `task`, whose
+// storage is kept: its targets are TrackCarrot's, its constraints AddCollisionConstraints'.
+void SpatialChainController::Impl::EffortTask(const Observation& obs) {
   const int n = robot.num_stages();
   const ChainConfiguration& measured = obs.measured;
-  SpatialChainTask task;
   task.dt = settings.dt;
-  task.control_weights = Eigen::VectorXd::Constant(n, settings.control_weight);
-  task.control_reference = Eigen::VectorXd::Zero(n);
+  task.control_weights.setConstant(n, settings.control_weight);
+  task.control_reference.setZero(n);
   if (posture.size() == robot.num_joints() && settings.posture_weight > 0) {
     for (int i = 0; i < robot.num_joints(); ++i) {
       const double v = robot.joints[i].velocity;
@@ -580,12 +620,17 @@ SpatialChainTask SpatialChainController::Impl::EffortTask(const Observation& obs
     }
   }
   task.knot_targets.resize(n + 1);
-  return task;
+  task.constraints.clear();
 }
+
+namespace {
+// The target in `slot`, engaged (its storage kept from an earlier tick).
+PoseTarget& Engaged(std::optional<PoseTarget>* slot) { return *slot ? **slot : slot->emplace(); }
+}  // namespace
 
 // The carrot on the reference (after the guides) as the base or tool target of this tick.
 void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Task& goal,
-                                               SpatialChainTask* task, ControlCommand* cmd) {
+                                               ControlCommand* cmd) {
   if (goal.base_task()) {
     const TrackingTarget target = tracker.Next(Eigen::Vector3d(obs.measured.x, obs.measured.y, 0.0),
                                                obs.stage, settings.guide_distance);
@@ -603,19 +648,22 @@ void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Tas
       has_heading = true;
     }
     cmd->carrot = carrot;
-    PoseTarget t;
+    task.tool_target.reset();
+    PoseTarget& t = Engaged(&task.knot_targets[3]);
     t.pose = Eigen::Isometry3d::Identity();
     t.pose.translation() = Eigen::Vector3d(carrot.x(), carrot.y(), robot.base_height);
     t.components = PoseComponents::kPosition;
-    t.weights = Eigen::Vector3d(settings.base_weight, settings.base_weight, 0.0);
-    task->knot_targets[3] = t;
+    t.weights.resize(3);
+    t.weights << settings.base_weight, settings.base_weight, 0.0;
   } else {
     const double ahead =
         settings.tool_guide ? std::max(settings.guide_distance, goal.lookahead) : 0.0;
     const TrackingTarget target = tracker.Next(tool.translation(), obs.stage, ahead);
     WatchProgress(obs, tool.translation().head<2>(), tool.translation().head<2>(), cmd);
-    PoseTarget t;
+    task.knot_targets[3].reset();
+    PoseTarget& t = Engaged(&task.tool_target);
     t.pose = *target.tool_pose;
+    t.components = PoseComponents::kBoth;
     if (settings.tool_guide && target.tool_guide_goal) {
       GuideTool(obs, &t.pose, cmd, *target.tool_guide_goal);
     }
@@ -623,22 +671,39 @@ void SpatialChainController::Impl::TrackCarrot(const Observation& obs, const Tas
     t.weights.resize(6);
     t.weights << Eigen::Vector3d::Constant(settings.tool_position_weight),
         Eigen::Vector3d::Constant(settings.tool_orientation_weight);
-    task->tool_target = t;
   }
 }
 
-// A link's region for its collision rows: the free region, for arm links cut by the floor
-// (z ≥ floor_margin) and, for those clear of the base at home, by the base plane.
-ConvexRegion SpatialChainController::Impl::LinkRegion(const Region& r, int b) const {
-  if (b == 0) return ConvexRegion::FromHalfspaces(r.A, r.b, r.center);
-  const bool floor = settings.floor_margin >= 0.0;
-  const bool base = settings.base_clearance >= 0.0 && clear_of_base[b];
-  if (!floor && !base) return ConvexRegion::FromHalfspaces(r.A, r.b, r.center);
-  Eigen::MatrixX3d A(r.A.rows() + floor + base, 3);
-  Eigen::VectorXd rhs(A.rows());
+namespace {
+
+// Room for `rows` planes in *A, *b, grown to twice that when short (kept across ticks).
+void ReservePlanes(int rows, Eigen::MatrixX3d* A, Eigen::VectorXd* b) {
+  if (A->rows() >= rows) return;
+  A->resize(2 * rows, 3);
+  b->resize(2 * rows);
+}
+
+// Face slots of a link's new collision constraint: its region's faces with room to spare, so
+// that the next ticks' regions fit in place.
+int FaceCapacity(int rows) { return rows + std::max(8, rows / 2); }
+
+}  // namespace
+
+// A link's region for its collision rows into out->A, b, center, rows: the free region, for arm
+// links cut by the floor (z ≥ floor_margin) and, for those clear of the base at home, by the
+// base plane. Validated as ConvexRegion::FromHalfspaces (throws its reason).
+void SpatialChainController::Impl::LinkRegion(const Region& r, int b, LinkConstraint* out) const {
+  const bool floor = b != 0 && settings.floor_margin >= 0.0;
+  const bool base = b != 0 && settings.base_clearance >= 0.0 && clear_of_base[b];
+  const int rows = static_cast<int>(r.A.rows()) + floor + base;
+  ReservePlanes(rows, &out->A, &out->b);
+  auto A = out->A.topRows(rows);
+  auto rhs = out->b.head(rows);
   A.topRows(r.A.rows()) = r.A;
   rhs.head(r.b.size()) = r.b;
-  Eigen::Vector3d center = r.center;
+  out->rows = rows;
+  Eigen::Vector3d& center = out->center;
+  center = r.center;
   int row = static_cast<int>(r.A.rows());
   if (floor) {
     A.row(row) = Eigen::RowVector3d(0.0, 0.0, -1.0);
@@ -646,7 +711,10 @@ ConvexRegion SpatialChainController::Impl::LinkRegion(const Region& r, int b) co
     center.z() = std::max(center.z(), settings.floor_margin + 1e-3);  // strictly inside
   }
   if (base) {
-    const Eigen::Matrix3Xd points = bodies[b] * keep_points[b];
+    // bodies[b] * keep_points[b] as Eigen's Transform product computes it, into kept storage.
+    Eigen::Matrix3Xd& points = out->points;
+    points = bodies[b].translation().replicate(1, keep_points[b].cols());
+    points.noalias() += bodies[b].linear() * keep_points[b];
     // What the base can move, relative to the link, until the next command takes effect.
     double reach = 0.0;
     for (int i = 0; i < points.cols(); ++i) {
@@ -656,19 +724,41 @@ ConvexRegion SpatialChainController::Impl::LinkRegion(const Region& r, int b) co
     const double sweep =
         settings.dt * (1 + settings.command_delay_steps) * (std::hypot(l.vx, l.vy) + l.wz * reach);
     const internal::BasePlane p = internal::ClosestBasePlane(
-        base_box, bodies[0], points, keep_radii[b], settings.base_clearance + sweep);
+        base_box, bodies[0], points, keep_radii[b], settings.base_clearance + sweep, &out->local);
     A.row(row) = -p.normal.transpose();
     rhs[row] = -p.offset;
     if (p.normal.dot(center) <= p.offset + 1e-3) {
-      return ConvexRegion::FromHalfspaces(A, rhs);  // the centre is cut off: the centroid
+      // The centre is cut off: the centroid (allocates; rare).
+      center = ConvexRegion::FromHalfspaces(A, rhs).center;
+      return;
     }
   }
-  return ConvexRegion::FromHalfspaces(A, rhs, center);
+  std::string why;
+  if (!IsValidRegion(A, rhs, center, &why)) throw std::invalid_argument(why);
 }
 
-bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* task,
-                                                           ControlCommand* cmd) {
-  link_regions.clear();
+// The link's region into its constraint in place, or (none yet, or more faces than it has
+// slots for) into a new one, which makes the next problem a new build.
+void SpatialChainController::Impl::UpdateLinkConstraint(int b, int knot,
+                                                        LinkConstraint* link) const {
+  const auto A = link->A.topRows(link->rows);
+  const auto rhs = link->b.head(link->rows);
+  if (link->relaxed) {
+    link->relaxation.setZero();
+    link->model->SetRelaxation(link->relaxation);
+    link->relaxed = false;
+  }
+  if (link->model && link->model->SetRegion(A, rhs, link->center)) return;
+  CollisionConstraintOptions o = collision;
+  o.face_capacity = FaceCapacity(link->rows);
+  link->model = MakeCollisionConstraint(alpha_models[b], ConvexRegion{A, rhs, link->center},
+                                        ChainConstraintNu(robot, knot), o);
+  link->data = link->model->CreateData();
+  link->relaxation = Eigen::VectorXd::Zero(link->model->nc());
+}
+
+bool SpatialChainController::Impl::AddCollisionConstraints(ControlCommand* cmd) {
+  links.resize(seeds.size());
   for (std::size_t s = 0; s < seeds.size(); ++s) {
     const Region& r = regions[s];
     const int b = seed_body[s];
@@ -680,10 +770,9 @@ bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* tas
     }
     const int knot = RobotModel::BodyKnot(b);
     try {
-      link_regions.push_back(LinkRegion(r, b));
-      task->constraints.push_back(
-          {knot, MakeCollisionConstraint(alpha_models[b], link_regions.back(),
-                                         ChainConstraintNu(robot, knot), collision)});
+      LinkRegion(r, b, &links[s]);
+      UpdateLinkConstraint(b, knot, &links[s]);
+      task.constraints.push_back({knot, links[s].model});
     } catch (const std::exception& e) {
       cmd->reason = "region of " + robot.bodies[b].name + " rejected: " + e.what();
       return false;
@@ -692,44 +781,108 @@ bool SpatialChainController::Impl::AddCollisionConstraints(SpatialChainTask* tas
   return true;
 }
 
+// The problem of this tick's task: the last one updated in place when its structure fits,
+// else a new build (and new data; a backend then meets a new structure).
+void SpatialChainController::Impl::BuildOrUpdateProblem() {
+  if (chain && chain->Fits(task)) {
+    chain->Update(measured, task);
+    return;
+  }
+  chain.reset();
+  data.reset();
+  chain.emplace(robot, measured, task);
+  data.emplace(CreateProblemData(chain->problem()));
+  if (internal::spatial_chain_test_hooks.problem_built) {
+    internal::spatial_chain_test_hooks.problem_built();
+  }
+}
+
 // A link may already cross its freshly built region (an obstacle moved into it, or the
 // regions keep the skeleton inside, not always the whole shape). Those rows are relaxed to
 // (1 − recovery) of their present values: the link must win back that share of the lost
 // clearance this tick (recovery 0: it may only not cross any further), and standing still
 // is no worse than now.
-bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measured,
-                                                SpatialChainTask* task, ControlCommand* cmd,
-                                                double recovery) {
+void SpatialChainController::Impl::RelaxCrossedLinks(double recovery, ControlCommand* cmd) {
   const int n = robot.num_stages();
+  ProblemData& standing = *data;
+  zero.setZero(n);
+  Evaluate(chain->problem(), zero, &standing, false);
+  cmd->relaxed_links = 0;
+  for (std::size_t s = 0; s < seeds.size(); ++s) {
+    LinkConstraint& link = links[s];
+    const int knot = task.constraints[s].knot;
+    link.model->Calc(link.data.get(), standing.xs[knot], zero.head(link.model->nu()));
+    const Eigen::VectorXd& c = link.data->c;
+    if (c.maxCoeff() <= 0.0) continue;
+    link.relaxation = (1.0 - recovery) * c.cwiseMax(0.0);
+    link.model->SetRelaxation(link.relaxation);
+    link.relaxed = true;
+    ++cmd->relaxed_links;
+  }
+}
+
+// RowActive of every stacked row of the problem into active_rows.
+void SpatialChainController::Impl::ActiveRows() {
+  const StagewiseProblem& p = chain->problem();
+  active_rows.assign(p.nc_total(), 1);
+  const int n = p.num_stages();
+  int row = 0;
+  for (int k = 0; k <= n; ++k) {
+    for (const auto& c : k < n ? p.stage(k).constraints : p.terminal().constraints) {
+      for (const LinkConstraint& link : links) {
+        if (link.model.get() != c.get()) continue;
+        for (int i = 0; i < c->nc(); ++i) active_rows[row + i] = link.model->RowActive(i);
+      }
+      row += c->nc();
+    }
+  }
+}
+
+bool SpatialChainController::Impl::BuildProblem(ControlCommand* cmd, double recovery) {
   try {
-    SpatialChainTask strict = *task;
-    problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
-    data.emplace(CreateProblemData(*problem));
-    ProblemData& standing = *data;
-    Evaluate(*problem, Eigen::VectorXd::Zero(n), &standing, false);
-    cmd->relaxed_links = 0;
-    for (std::size_t s = 0; s < seeds.size(); ++s) {
-      SpatialChainTask::KnotConstraint& kc = strict.constraints[s];
-      std::unique_ptr<ConstraintData> cd = kc.constraint->CreateData();
-      const int nu_k = kc.constraint->nu();
-      kc.constraint->Calc(cd.get(), standing.xs[kc.knot], Eigen::VectorXd::Zero(nu_k));
-      if (cd->c.maxCoeff() <= 0.0) continue;
-      kc.constraint = MakeCollisionConstraint(alpha_models[seed_body[s]], link_regions[s], nu_k,
-                                              collision, (1.0 - recovery) * cd->c.cwiseMax(0.0));
-      ++cmd->relaxed_links;
+    for (LinkConstraint& link : links) {
+      if (!link.relaxed) continue;
+      link.relaxation.setZero();
+      link.model->SetRelaxation(link.relaxation);
+      link.relaxed = false;
     }
-    if (cmd->relaxed_links > 0) {
-      problem.emplace(BuildSpatialChainProblem(robot, measured, strict));
-      data.emplace(CreateProblemData(*problem));
-    }
-    CollisionRows(*problem, strict.constraints, &collision_rows);
+    BuildOrUpdateProblem();
+    RelaxCrossedLinks(recovery, cmd);
+    CollisionRows(chain->problem(), task.constraints, &collision_rows);
+    ActiveRows();
   } catch (const std::exception& e) {
-    problem.reset();
+    chain.reset();  // an update cut short leaves it unspecified
     data.reset();
+    has_problem = false;
     cmd->reason = std::string("problem rejected: ") + e.what();
     return false;
   }
+  has_problem = true;
   return true;
+}
+
+// The warm start's constraint multipliers (of the rows of an earlier problem, warm_rows) onto
+// this problem's rows. As when each tick built its problem afresh, the active rows' multipliers
+// are taken in stacked order when their counts agree, and left out (parked) otherwise.
+void SpatialChainController::Impl::MapWarmStart() {
+  Eigen::VectorXd& lambda = warm.constraint_multipliers;
+  if (lambda.size() != static_cast<Eigen::Index>(warm_rows.size())) return;
+  int count = 0;
+  for (std::size_t i = 0; i < warm_rows.size(); ++i) {
+    if (warm_rows[i]) lambda[count++] = lambda[static_cast<Eigen::Index>(i)];
+  }
+  const int now = static_cast<int>(std::count(active_rows.begin(), active_rows.end(), 1));
+  if (count != now) {
+    lambda.swap(parked);  // parked is empty: the backend sees no multipliers of this size
+    return;
+  }
+  if (lambda.size() != static_cast<Eigen::Index>(active_rows.size())) {
+    lambda.conservativeResize(static_cast<Eigen::Index>(active_rows.size()));  // a new build
+  }
+  for (Eigen::Index i = lambda.size() - 1, j = count - 1; i >= 0; --i) {
+    lambda[i] = active_rows[static_cast<std::size_t>(i)] ? lambda[j--] : 0.0;
+  }
+  warm_rows = active_rows;
 }
 
 // Safety: apply only a command whose knots satisfy the collision constraints (or do not make
@@ -737,11 +890,12 @@ bool SpatialChainController::Impl::BuildProblem(const ChainConfiguration& measur
 void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, ControlCommand* cmd) {
   const int n = robot.num_stages();
   ProblemData& data = *this->data;  // made with the problem (BuildProblem), as collision_rows
+  const StagewiseProblem& problem = chain->problem();
   zero.setZero(n);
-  Evaluate(*problem, zero, &data, false);
+  Evaluate(problem, zero, &data, false);
   const double tol = 10 * solver_options.constraint_tolerance;
   const double standing = CollisionViolation(collision_rows, data);
-  StackedBounds(*problem, &lo, &hi);
+  problem.StackedBounds(&lo, &hi);
   const bool usable_status = Usable(res.status);
   auto stop = [&](const std::string& reason) { MakeStop(cmd, reason); };
   if (!usable_status || res.us.size() != n || !res.us.allFinite()) {
@@ -751,7 +905,7 @@ void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, Cont
   }
   for (double scale : {1.0, 0.5, 0.25, 0.125}) {
     u = (scale * res.us).cwiseMax(lo.cwiseMin(zero)).cwiseMin(hi.cwiseMax(zero));
-    Evaluate(*problem, u, &data, false);
+    Evaluate(problem, u, &data, false);
     if (CollisionViolation(collision_rows, data) <= std::max(tol, standing)) {
       cmd->u = u;
       cmd->scale = scale;
@@ -762,12 +916,12 @@ void SpatialChainController::Impl::ApplySafeCommand(const SolveResult& res, Cont
   stop("solver answer violates the collision constraints");
 }
 
-// Takes the result's warm start (moved: the result is not used after).
+// Takes the result's warm start (swapped: the result keeps the buffers for the next solve).
 void SpatialChainController::Impl::KeepWarmStart(SolveResult* result) {
   SolveResult& res = *result;
   const int n = robot.num_stages();
   if (res.status == SolveStatus::kSolved) {
-    warm = std::move(res.warm_start);
+    std::swap(warm, res.warm_start);
     last_u = res.us;
   } else if (settings.cut_short_resume &&
              (res.status == SolveStatus::kIterationLimit ||
@@ -777,29 +931,38 @@ void SpatialChainController::Impl::KeepWarmStart(SolveResult* result) {
     // only by this tick's motion). Without it a robot held still by an unfinished solve
     // would meet the same unfinished solve at every tick.
     last_u = res.warm_start.us;
-    warm = std::move(res.warm_start);
+    std::swap(warm, res.warm_start);
   } else {
-    warm = WarmStart{};
-    last_u.resize(0);
+    has_warm = has_last_u = false;
+    return;
   }
+  has_warm = has_last_u = true;
+  warm_rows = active_rows;  // the rows of the new warm start's multipliers
 }
 
-SolveResult SpatialChainController::Solve(std::chrono::steady_clock::time_point start) {
+// Solves this tick's problem into m.result (its storage reused).
+void SpatialChainController::Solve(std::chrono::steady_clock::time_point start) {
   Impl& m = *impl_;
   const int n = robot().num_stages();
-  SolverOptions options = m.solver_options;
-  if (m.settings.enforce_period) {
-    const double left = m.settings.dt - m.settings.period_reserve - Us(start, Clock::now()) * 1e-6;
-    options.time_limit_s = std::max(left, 1e-3);
-  }
-  SolveResult res;
+  SolveResult& res = m.result;
   if (force_failure_) {
+    res = SolveResult{};
     res.status = SolveStatus::kNumericalFailure;
     res.message = "forced failure (test hook)";
     res.us = Eigen::VectorXd::Constant(n, 10.0);  // a wild command that must not be applied
-    return res;
+    return;
   }
-  return m.solver->Solve(*m.problem, m.guess, options, m.warm.empty() ? nullptr : &m.warm);
+  // Not a copy of the options: their map of backend options would allocate per tick.
+  const double time_limit = m.solver_options.time_limit_s;
+  if (m.settings.enforce_period) {
+    const double left = m.settings.dt - m.settings.period_reserve - Us(start, Clock::now()) * 1e-6;
+    m.solver_options.time_limit_s = std::max(left, 1e-3);
+  }
+  if (m.has_warm) m.MapWarmStart();
+  m.solver->Solve(m.chain->problem(), m.guess, m.solver_options, m.has_warm ? &m.warm : nullptr,
+                  &res);
+  m.solver_options.time_limit_s = time_limit;
+  if (m.parked.size() > 0) m.warm.constraint_multipliers.swap(m.parked);
 }
 
 ControlCommand SpatialChainController::DoStep(const Observation& obs) {
@@ -823,9 +986,7 @@ void SpatialChainController::DoStepInto(const Observation& obs, ControlCommand* 
     c.timing.total_us = Us(t0, Clock::now());
     EnterPhase(StepPhase::kDone);
   };
-  m.problem.reset();
-  m.data.reset();
-  m.guess.resize(0);
+  m.has_problem = false;
 
   // --- perception: this tick's cloud (with perception.memory, and what was seen before) into
   // the k-d tree.
@@ -848,28 +1009,30 @@ void SpatialChainController::DoStepInto(const Observation& obs, ControlCommand* 
 
   // --- the spatial-chain problem of this tick.
   EnterPhase(StepPhase::kGuide);
-  SpatialChainTask task = m.EffortTask(obs);
-  m.TrackCarrot(obs, this->task(), &task, &cmd);
+  m.EffortTask(obs);
+  m.TrackCarrot(obs, this->task(), &cmd);
   EnterPhase(StepPhase::kProblem);
-  if (!m.AddCollisionConstraints(&task, &cmd)) return stopped(cmd);
-  if (!m.BuildProblem(obs.measured, &task, &cmd, m.settings.recovery_fraction)) return stopped(cmd);
+  m.measured = obs.measured;
+  if (!m.AddCollisionConstraints(&cmd)) return stopped(cmd);
+  if (!m.BuildProblem(&cmd, m.settings.recovery_fraction)) return stopped(cmd);
   const auto t3 = Clock::now();
   cmd.timing.setup_us = Us(t2, t3);
 
   // --- solve, warm-started from the previous tick, within what is left of the period.
   EnterPhase(StepPhase::kSolve);
-  if (m.last_u.size() == n) {
+  if (m.has_last_u && m.last_u.size() == n) {
     m.guess = m.last_u;
   } else {
     m.guess.setZero(n);
   }
-  SolveResult res = Solve(t0);
+  Solve(t0);
+  SolveResult& res = m.result;
   if (!Usable(res.status) && cmd.relaxed_links > 0 && m.settings.recovery_fraction > 0.0 &&
       !force_failure_) {
     // Recovery asked for more than the robot can do this tick: hold instead (rows at their
     // present values), which standing still satisfies.
-    if (!m.BuildProblem(obs.measured, &task, &cmd, 0.0)) return stopped(cmd);
-    res = Solve(t0);
+    if (!m.BuildProblem(&cmd, 0.0)) return stopped(cmd);
+    Solve(t0);
   }
   const auto t4 = Clock::now();
   cmd.timing.solve_us = Us(t3, t4);

@@ -13,6 +13,8 @@ const char* ToString(StepPhase phase);
 struct SpatialChainTestHooks {
   // Called when each phase of a step starts, and with kDone when the step returns.
   void (*phase)(StepPhase phase) = nullptr;
+  // Called when a step builds its problem afresh instead of updating the last one in place.
+  void (*problem_built)() = nullptr;
 };
 
 extern SpatialChainTestHooks spatial_chain_test_hooks;

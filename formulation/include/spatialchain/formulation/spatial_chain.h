@@ -30,6 +30,8 @@ class JointPropagation final : public DynamicsModel {
   const Eigen::Vector3d& axis() const { return axis_; }
   bool prismatic() const { return prismatic_; }
   double dt() const { return dt_; }
+  // In place (SpatialChainProblem::Update); dt checked as in the constructor.
+  void Set(const Eigen::Isometry3d& fixed, double dt);
 
  private:
   Eigen::Isometry3d fixed_;
@@ -53,6 +55,8 @@ class PoseResidual final : public ResidualModel {
   void CalcDiff(ResidualData* data, const ConstVectorRef& x,
                 const ConstVectorRef& u) const override;
   PoseComponents components() const { return components_; }
+  // In place (SpatialChainProblem::Update); checked as in the constructor.
+  void set_target(const Eigen::Isometry3d& target);
 
  private:
   Eigen::Vector3d target_p_;
@@ -118,5 +122,34 @@ PoseVector ChainInitialKnot(const RobotModel& robot, const ChainConfiguration& m
 StagewiseProblem BuildSpatialChainProblem(const RobotModel& robot,
                                           const ChainConfiguration& measured,
                                           const SpatialChainTask& task);
+
+// The problem of BuildSpatialChainProblem kept across control ticks (issue #16). Update()
+// writes the next tick's measured state and task into the models of the first build, in place
+// and without allocating, when the task has the same structure (Fits): the same targets
+// present, with the same components, and the same constraint models at the same knots. The
+// sizes and models then stay, so a backend's workspace and a ProblemData made for problem()
+// stay valid. The constraint models are the caller's, which updates them in place itself.
+class SpatialChainProblem {
+ public:
+  // As BuildSpatialChainProblem (same throws); `robot` must outlive this object.
+  SpatialChainProblem(const RobotModel& robot, const ChainConfiguration& measured,
+                      const SpatialChainTask& task);
+  bool Fits(const SpatialChainTask& task) const;
+  // problem() becomes BuildSpatialChainProblem(robot, measured, task), value for value. Throws
+  // std::invalid_argument as that does, or when !Fits(task); the problem is then unspecified.
+  void Update(const ChainConfiguration& measured, const SpatialChainTask& task);
+  const StagewiseProblem& problem() const { return problem_; }
+
+  struct Models;  // the models Update() writes into (spatial_chain.cc)
+
+ private:
+  SpatialChainProblem(const RobotModel& robot, const ChainConfiguration& measured,
+                      const SpatialChainTask& task, std::shared_ptr<Models> models);
+
+  const RobotModel& robot_;
+  std::shared_ptr<Models> models_;
+  StagewiseProblem problem_;
+  Eigen::VectorXd lo_, hi_;  // Update's scratch
+};
 
 }  // namespace spatialchain

@@ -156,6 +156,8 @@ class ControlResidual final : public ResidualModel {
   void CalcDiff(ResidualData* data, const ConstVectorRef& x,
                 const ConstVectorRef& u) const override;
   const Eigen::VectorXd& reference() const { return u_ref_; }
+  // In place (the size stays nr()); throws std::invalid_argument otherwise.
+  void set_reference(const ConstVectorRef& u_ref);
 
  private:
   Eigen::VectorXd u_ref_;

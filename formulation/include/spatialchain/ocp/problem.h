@@ -72,6 +72,16 @@ class StagewiseProblem {
   // Stacked bounds over all controls.
   Eigen::VectorXd StackedLowerBounds() const;
   Eigen::VectorXd StackedUpperBounds() const;
+  // Both into *lo, *hi (their storage reused when the sizes fit).
+  void StackedBounds(Eigen::VectorXd* lo, Eigen::VectorXd* hi) const;
+
+  // In-place updates that keep the structure (every size and model), for a problem kept across
+  // control ticks (SpatialChainProblem): what a backend or a ProblemData made for it stays
+  // valid. Checked as in the constructor (std::invalid_argument); none allocates.
+  void set_x0(const ConstVectorRef& x0);
+  void SetControlBounds(int k, const ConstVectorRef& lower, const ConstVectorRef& upper);
+  // Weights of cost term `term` of stage k, or of the terminal for k == N.
+  void SetCostWeights(int k, int term, const ConstVectorRef& weights);
 
   // Names of every constraint row, for reports ("stage 4/alpha[link_2]" ...).
   std::vector<std::string> ConstraintRowNames() const;

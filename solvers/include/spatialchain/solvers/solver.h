@@ -109,10 +109,10 @@ struct SolveResult {
 
 class Solver {
  public:
-  Solver() = default;
+  Solver();
   Solver(const Solver&) = delete;
   Solver& operator=(const Solver&) = delete;
-  virtual ~Solver() = default;
+  virtual ~Solver();
 
   virtual std::string id() const = 0;
   virtual bool available() const { return true; }
@@ -123,8 +123,17 @@ class Solver {
 
   SolveResult Solve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
                     const SolverOptions& options, const WarmStart* warm_start = nullptr) const;
+  // The same into *result (not aliasing *warm_start), whose storage is reused when the backend
+  // rewrites every field it reports on every solve (RewritesResult); otherwise *result starts
+  // afresh. With alddp, solves of problems whose structure and models stay (a closed loop
+  // updating one problem in place) allocate nothing once warm (issue #16).
+  void Solve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
+             const SolverOptions& options, const WarmStart* warm_start, SolveResult* result) const;
 
  protected:
+  // True when DoSolve writes, on each of its returns, every field of the SolveResult that it
+  // writes on any (so that a reused result keeps nothing of an earlier solve).
+  virtual bool RewritesResult() const { return false; }
   // Fill status, message, us, iterations, stationarity, warm_start, details. `initial_us` is
   // already checked and clipped into the bounds; warm_start is null unless it fits.
   virtual void DoSolve(const StagewiseProblem& problem, const Eigen::VectorXd& initial_us,
@@ -133,6 +142,12 @@ class Solver {
 
  private:
   mutable std::mutex mutex_;  // one Solve at a time per object (backends keep set-up state)
+  // The evaluation buffers of the metrics (the returned controls rolled out through the
+  // problem), kept for the next problem with the same models (solver.cc).
+  struct Metrics;
+  void Measure(const StagewiseProblem& problem, const SolverOptions& options, Metrics& m,
+               SolveResult* result) const;
+  std::unique_ptr<Metrics> metrics_;
 };
 
 // Every backend id this build knows, in a stable order: alddp, ipopt, ipopt-ss, ceres, nlopt.

@@ -32,7 +32,14 @@ struct ConvexRegion {
 
 // True when {x : A x ≤ b} has no recession direction (A d ≤ 0 only for d = 0): rank A = 3 and
 // no edge direction ±(A_i × A_j) of the recession cone satisfies A d ≤ 0.
-bool IsBoundedPolyhedron(const Eigen::MatrixX3d& A, std::string* why = nullptr);
+// Does not allocate for up to 64 faces unless it fails (the reason is a string).
+bool IsBoundedPolyhedron(const Eigen::Ref<const Eigen::MatrixX3d>& A, std::string* why = nullptr);
+
+// ConvexRegion{A, b, center}.IsValid(why) without the copy (A, b may be blocks of larger
+// buffers); allocation-free as IsBoundedPolyhedron.
+bool IsValidRegion(const Eigen::Ref<const Eigen::MatrixX3d>& A,
+                   const Eigen::Ref<const Eigen::VectorXd>& b, const Eigen::Vector3d& center,
+                   std::string* why = nullptr);
 
 // Vertices, volume and centroid of the bounded polytope {x : A x ≤ b}, by brute-force vertex
 // enumeration over triples of planes (fine for the tens of faces of a free region) and a fan

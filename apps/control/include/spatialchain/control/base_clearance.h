@@ -22,9 +22,10 @@ struct BasePlane {
 // whose hull holds the link. The face among +x, −x, +y, −y, +z of the box (not −z: the floor)
 // that the balls are most outside of; the plane keeps them min(margin, separation) from it, so
 // the link's present pose always satisfies it (a link closer than the margin may not get any
-// closer, and one already touching may not go deeper).
+// closer, and one already touching may not go deeper). `scratch` (optional) is storage kept by
+// a caller per link, so that a control tick does not allocate here.
 BasePlane ClosestBasePlane(const Eigen::AlignedBox3d& base_box, const Eigen::Isometry3d& base_pose,
                            const Eigen::Matrix3Xd& points, const Eigen::VectorXd& radii,
-                           double margin);
+                           double margin, Eigen::Matrix3Xd* scratch = nullptr);
 
 }  // namespace spatialchain::internal

@@ -39,12 +39,12 @@ struct LocalGuideOptions {
 };
 
 struct LocalGuideResult {
-  bool ok = false;              // a plan was found (else carrot = the goal direction)
+  bool ok = false;  // a plan was found (else carrot = the goal direction)
   Eigen::Vector2d carrot = Eigen::Vector2d::Zero();  // `lookahead` along the plan
-  double cost_to_go = 0.0;      // of the plan from the base cell [m, weighted]
-  bool start_blocked = false;   // the base cell lies in the inflation
-  bool kept_previous = false;   // the previous plan was followed on (hysteresis)
-  bool switched = false;        // a previous plan existed and was dropped for the new one
+  double cost_to_go = 0.0;                           // of the plan from the base cell [m, weighted]
+  bool start_blocked = false;                        // the base cell lies in the inflation
+  bool kept_previous = false;  // the previous plan was followed on (hysteresis)
+  bool switched = false;       // a previous plan existed and was dropped for the new one
 };
 
 // Reused buffers (no allocation per tick once sized).
@@ -64,8 +64,9 @@ struct LocalGuideWorkspace {
 
 // Plans from `base` to `goal` (clipped into the grid) and returns the carrot `lookahead` metres
 // along the plan. Deterministic for a given input.
-LocalGuideResult PlanLocalGuide(const PointCloud& cloud, const Eigen::Vector2d& base,
-                                const Eigen::Vector2d& goal, double lookahead,
-                                const LocalGuideOptions& options, LocalGuideWorkspace* workspace);
+LocalGuideResult PlanLocalGuide(const Eigen::Ref<const PointCloud>& cloud,
+                                const Eigen::Vector2d& base, const Eigen::Vector2d& goal,
+                                double lookahead, const LocalGuideOptions& options,
+                                LocalGuideWorkspace* workspace);
 
 }  // namespace spatialchain

@@ -30,9 +30,13 @@ class SpatialChainController final : public Controller {
   void set_force_failure(bool on) { force_failure_ = on; }
 
   // The spatial-chain problem of the last tick and the initial guess its solve started from
-  // (null / empty when the tick stopped before building it), e.g. to snap problems from a
-  // closed-loop run for the backend comparison.
+  // (null / empty when the tick stopped before building it). The problem is the controller's
+  // live one, which the next tick updates in place (its collision rows padded to capacities);
+  // SnapshotProblem() is a self-contained copy of it as a fresh build (rows for the regions'
+  // faces only; null when the tick built none), e.g. to snap problems from a closed-loop run
+  // for the backend comparison.
   const StagewiseProblem* last_problem() const;
+  std::shared_ptr<const StagewiseProblem> SnapshotProblem() const;
   const Eigen::VectorXd& last_guess() const;
   // The free regions of the last tick and the robot body of each (for replays).
   const std::vector<Region>& last_regions() const;
@@ -42,7 +46,7 @@ class SpatialChainController final : public Controller {
   void DoReset(const Task& task, const ChainConfiguration& start) override;
   ControlCommand DoStep(const Observation& observation) override;
   void DoStepInto(const Observation& observation, ControlCommand* cmd) override;
-  SolveResult Solve(std::chrono::steady_clock::time_point tick_start);
+  void Solve(std::chrono::steady_clock::time_point tick_start);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;
