@@ -90,6 +90,7 @@ struct Counts {
   int warmup_builds = 0;
   long first_tick = 0;  // allocations of the first tick (the counter sees the step)
   std::string termination;
+  EpisodeResult episode;
   long Total(int tick) const {
     return std::accumulate(per_tick[tick].begin(), per_tick[tick].end(), 0L);
   }
@@ -120,6 +121,7 @@ Counts CountSteps(const std::string& scenario, int warmup, int ticks) {
   g_tick_builds = nullptr;
   Counts c;
   c.termination = r.termination;
+  c.episode = r;
   if (static_cast<int>(all.size()) > warmup) {
     c.per_tick.assign(all.begin() + warmup, all.end());
     c.builds.assign(builds.begin() + warmup, builds.end());
@@ -189,6 +191,31 @@ TEST(StepAllocations, MultifacetedStepAllocatesNothing) {
   const Counts c = CountSteps("multifaceted.yaml", 100, 60);
   ASSERT_EQ(c.per_tick.size(), 60u) << c.termination;
   ExpectStepAllocatesNothing(c, 100, 3, {12, 300, 4});
+}
+
+// A whole episode builds its problem once: the regions fit their constraints' face slots.
+// With no slack the capacity overflows on many ticks, each then building its problem afresh
+// (new constraints, a new structure for the backend); the episode is the same tick for tick.
+TEST(StepAllocations, CapacityOverflowBuildsAfreshWithTheSameEpisode) {
+  std::vector<EpisodeResult> runs;
+  std::vector<int> builds;
+  for (int slack : {-1, 0}) {
+    internal::spatial_chain_test_hooks.face_slack = slack;
+    Counts c = CountSteps("forest_d07.yaml", 0, 2000);
+    internal::spatial_chain_test_hooks.face_slack = -1;
+    builds.push_back(std::accumulate(c.builds.begin(), c.builds.end(), 0));
+    runs.push_back(std::move(c.episode));
+  }
+  EXPECT_EQ(builds[0], 1);
+  EXPECT_GT(builds[1], 10);
+  EXPECT_EQ(runs[0].termination, "goal reached");
+  EXPECT_EQ(runs[1].termination, runs[0].termination);
+  EXPECT_EQ(runs[1].steps, runs[0].steps);
+  EXPECT_EQ(runs[1].path_length, runs[0].path_length);
+  EXPECT_EQ(runs[1].min_clearance, runs[0].min_clearance);
+  EXPECT_EQ(runs[1].final_config.x, runs[0].final_config.x);
+  EXPECT_EQ(runs[1].final_config.y, runs[0].final_config.y);
+  EXPECT_EQ(runs[1].final_config.q, runs[0].final_config.q);
 }
 
 // The live problem, updated in place tick after tick, against its snapshot (a fresh build with

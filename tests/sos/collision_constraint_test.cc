@@ -242,11 +242,12 @@ TEST(CollisionConstraint, InPlaceUpdateMatchesAFreshBuild) {
       kept->SetRelaxation(relax);
       const auto fresh_relaxed = MakeCollisionConstraint(model, region, 1, o, relax);
       auto fd = fresh_relaxed->CreateData();
-      kept->CalcDiff(kept_data.get(), x, u);
       fresh_relaxed->Calc(fd.get(), x, u);
       fresh_relaxed->CalcDiff(fd.get(), x, u);
-      EXPECT_EQ(kept_data->c, fd->c) << CollisionFormName(form) << " tick " << t;
+      kept->CalcDiff(kept_data.get(), x, u);  // no Calc at x since the update
       EXPECT_EQ(kept_data->Cx, fd->Cx) << CollisionFormName(form) << " tick " << t;
+      kept->Calc(kept_data.get(), x, u);
+      EXPECT_EQ(kept_data->c, fd->c) << CollisionFormName(form) << " tick " << t;
       // Against the unpadded build: the active rows in order, the others neutral.
       const auto unpadded = kept->Unpadded();
       auto ud = unpadded->CreateData();

@@ -685,7 +685,10 @@ void ReservePlanes(int rows, Eigen::MatrixX3d* A, Eigen::VectorXd* b) {
 
 // Face slots of a link's new collision constraint: its region's faces with room to spare, so
 // that the next ticks' regions fit in place.
-int FaceCapacity(int rows) { return rows + std::max(8, rows / 2); }
+int FaceCapacity(int rows) {
+  const int slack = internal::spatial_chain_test_hooks.face_slack;
+  return rows + (slack >= 0 ? slack : std::max(8, rows / 2));
+}
 
 }  // namespace
 

@@ -15,6 +15,9 @@ struct SpatialChainTestHooks {
   void (*phase)(StepPhase phase) = nullptr;
   // Called when a step builds its problem afresh instead of updating the last one in place.
   void (*problem_built)() = nullptr;
+  // ≥ 0: a new collision constraint gets this many face slots beyond its region's faces
+  // (instead of the controller's own margin), e.g. 0 to make the capacity overflow.
+  int face_slack = -1;
 };
 
 extern SpatialChainTestHooks spatial_chain_test_hooks;
