@@ -53,41 +53,55 @@ double LinkSeed::Support(const Eigen::Vector3d& n, Eigen::Vector3d* argmax) cons
 namespace {
 
 // Closest point to q of conv(points) by Wolfe's minimum-norm-point algorithm (exact up to
-// round-off; at most 4 points in the corral in 3-D).
-Eigen::Vector3d ClosestInHull(const std::vector<Eigen::Vector3d>& pts, const Eigen::Vector3d& q) {
-  const int m = static_cast<int>(pts.size());
-  std::vector<Eigen::Vector3d> y(pts.size());
+// round-off; at most 4 points in the corral in 3-D). Max bounds the number of points: with a
+// fixed bound every buffer lives on the stack (the regions call this per cloud point and tick),
+// Eigen::Dynamic for more points.
+template <int Max>
+Eigen::Vector3d ClosestInHull(const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, Max>& pts,
+                              const Eigen::Vector3d& q) {
+  constexpr int kMaxK = Max == Eigen::Dynamic ? Eigen::Dynamic : Max + 1;
+  using Indices = Eigen::Matrix<int, Eigen::Dynamic, 1, 0, Max, 1>;
+  using Weights = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, Max, 1>;
+  using System = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxK, kMaxK>;
+  using Rhs = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxK, 1>;
+  const int m = static_cast<int>(pts.cols());
+  Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, Max> y(3, m);
   double scale = 0.0;
   int start = 0;
   for (int i = 0; i < m; ++i) {
-    y[i] = pts[i] - q;
-    scale = std::max(scale, y[i].squaredNorm());
-    if (y[i].squaredNorm() < y[start].squaredNorm()) start = i;
+    y.col(i) = pts.col(i) - q;
+    scale = std::max(scale, y.col(i).squaredNorm());
+    if (y.col(i).squaredNorm() < y.col(start).squaredNorm()) start = i;
   }
-  std::vector<int> corral{start};
-  std::vector<double> w{1.0};
-  Eigen::Vector3d x = y[start];
+  // The corral (its points, weights) in the first `size` entries; a subset of distinct points.
+  Indices corral(m), keep_c(m);
+  Weights w(m), keep_w(m);
+  int size = 1;
+  corral[0] = start;
+  w[0] = 1.0;
+  Eigen::Vector3d x = y.col(start);
   const double eps = 1e-12 * std::max(scale, 1e-30);
   for (int major = 0; major < 100; ++major) {
     int j = 0;
     for (int i = 1; i < m; ++i) {
-      if (x.dot(y[i]) < x.dot(y[j])) j = i;
+      if (x.dot(y.col(i)) < x.dot(y.col(j))) j = i;
     }
-    if (x.squaredNorm() - x.dot(y[j]) <= eps) break;  // optimal
-    if (std::find(corral.begin(), corral.end(), j) != corral.end()) break;  // round-off
-    corral.push_back(j);
-    w.push_back(0.0);
+    if (x.squaredNorm() - x.dot(y.col(j)) <= eps) break;  // optimal
+    if (std::find(corral.data(), corral.data() + size, j) != corral.data() + size)
+      break;  // round-off
+    corral[size] = j;
+    w[size++] = 0.0;
     for (int minor = 0; minor < 10; ++minor) {
       // Affine minimiser: [YᵀY 1; 1ᵀ 0] [a; μ] = [0; 1].
-      const int k = static_cast<int>(corral.size());
-      Eigen::MatrixXd K = Eigen::MatrixXd::Zero(k + 1, k + 1);
-      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(k + 1);
+      const int k = size;
+      System K = System::Zero(k + 1, k + 1);
+      Rhs rhs = Rhs::Zero(k + 1);
       for (int a = 0; a < k; ++a) {
-        for (int b = 0; b < k; ++b) K(a, b) = y[corral[a]].dot(y[corral[b]]);
+        for (int b = 0; b < k; ++b) K(a, b) = y.col(corral[a]).dot(y.col(corral[b]));
         K(a, k) = K(k, a) = 1.0;
       }
       rhs[k] = 1.0;
-      const Eigen::VectorXd sol = K.colPivHouseholderQr().solve(rhs);
+      const Rhs sol = K.colPivHouseholderQr().solve(rhs);
       bool interior = sol.allFinite();
       for (int a = 0; a < k && interior; ++a) interior = sol[a] > 1e-14;
       if (interior) {
@@ -102,28 +116,38 @@ Eigen::Vector3d ClosestInHull(const std::vector<Eigen::Vector3d>& pts, const Eig
         }
       }
       if (!sol.allFinite()) theta = 0.0;
-      std::vector<int> keep_c;
-      std::vector<double> keep_w;
+      int kept = 0;
       for (int a = 0; a < k; ++a) {
         const double wa = sol.allFinite() ? w[a] + theta * (sol[a] - w[a]) : w[a];
         if (wa > 1e-14) {
-          keep_c.push_back(corral[a]);
-          keep_w.push_back(wa);
+          keep_c[kept] = corral[a];
+          keep_w[kept++] = wa;
         }
       }
-      if (keep_c.empty()) {  // degenerate: restart from the newest point
-        keep_c = {j};
-        keep_w = {1.0};
+      if (kept == 0) {  // degenerate: restart from the newest point
+        keep_c[0] = j;
+        keep_w[0] = 1.0;
+        kept = 1;
       }
-      corral = keep_c;
-      w = keep_w;
+      corral.head(kept) = keep_c.head(kept);
+      w.head(kept) = keep_w.head(kept);
+      size = kept;
     }
     double sum = 0.0;
-    for (double v : w) sum += v;
+    for (int a = 0; a < size; ++a) sum += w[a];
     x.setZero();
-    for (std::size_t a = 0; a < corral.size(); ++a) x += (w[a] / sum) * y[corral[a]];
+    for (int a = 0; a < size; ++a) x += (w[a] / sum) * y.col(corral[a]);
   }
   return x + q;
+}
+
+// The segment ends and keep centres (the points Separation's hull is of) into *pts.
+template <class Points>
+void HullPoints(const LinkSeed& seed, Points* pts) {
+  pts->resize(3, 2 + seed.keep_points.cols());
+  pts->col(0) = seed.p1;
+  pts->col(1) = seed.p2;
+  pts->rightCols(seed.keep_points.cols()) = seed.keep_points;
 }
 
 }  // namespace
@@ -131,9 +155,18 @@ Eigen::Vector3d ClosestInHull(const std::vector<Eigen::Vector3d>& pts, const Eig
 double LinkSeed::Separation(const Eigen::Vector3d& q, Eigen::Vector3d* n) const {
   // hull(∪ balls ∪ segment) ⊆ conv(centres, ends) ⊕ ball(r_max): the direction from the
   // closest point of conv(centres, ends) separates by at least dist − r_max.
-  std::vector<Eigen::Vector3d> pts{p1, p2};
-  for (int i = 0; i < keep_points.cols(); ++i) pts.push_back(keep_points.col(i));
-  const Eigen::Vector3d to_q = q - ClosestInHull(pts, q);
+  constexpr int kInline = 64;  // points handled without the heap (a link's keep balls)
+  Eigen::Vector3d closest;
+  if (2 + keep_points.cols() <= kInline) {
+    Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 3, kInline> pts;
+    HullPoints(*this, &pts);
+    closest = ClosestInHull<kInline>(pts, q);
+  } else {
+    Eigen::Matrix3Xd pts;
+    HullPoints(*this, &pts);
+    closest = ClosestInHull<Eigen::Dynamic>(pts, q);
+  }
+  const Eigen::Vector3d to_q = q - closest;
   const double dist = to_q.norm();
   if (!(dist > 1e-12)) return -std::numeric_limits<double>::infinity();
   *n = to_q / dist;

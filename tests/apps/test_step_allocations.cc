@@ -151,8 +151,8 @@ Counts CountSteps(const std::string& scenario, int warmup, int ticks) {
 // for: correct, it only allocates); those ticks are few. Perception, regions and the guide
 // still allocate (what is left of issue #16): the k-d tree's index is rebuilt for a cloud of
 // another size each tick (nanoflann's node pool, the copy of the cloud), the region builder
-// works in vectors sized per region (Wolfe's closest points, the hull of the half-spaces, the
-// cropped points), and the guide's map of seen cells grows as the robot moves; they are held
+// works in vectors sized per region (the hull of the half-spaces, the cropped points, the
+// polytope's faces), and the guide's map of seen cells grows as the robot moves; they are held
 // to per-tick bounds.
 struct PhaseBounds {
   long perception, regions, guide;
@@ -183,14 +183,14 @@ TEST(StepAllocations, ForestStepAllocatesNothing) {
   for (const char* scenario : {"forest_d07.yaml", "forest_d04.yaml"}) {
     const Counts c = CountSteps(scenario, 100, 60);
     ASSERT_EQ(c.per_tick.size(), 60u) << c.termination;
-    ExpectStepAllocatesNothing(c, 100, 3, {12, 600, 6});
+    ExpectStepAllocatesNothing(c, 100, 3, {12, 150, 6});
   }
 }
 
 TEST(StepAllocations, MultifacetedStepAllocatesNothing) {
   const Counts c = CountSteps("multifaceted.yaml", 100, 60);
   ASSERT_EQ(c.per_tick.size(), 60u) << c.termination;
-  ExpectStepAllocatesNothing(c, 100, 3, {12, 300, 4});
+  ExpectStepAllocatesNothing(c, 100, 3, {12, 120, 4});
 }
 
 // A whole episode builds its problem once: the regions fit their constraints' face slots.
