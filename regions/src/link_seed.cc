@@ -79,7 +79,7 @@ Eigen::Vector3d ClosestInHull(const Eigen::Matrix<double, 3, Eigen::Dynamic, 0, 
   int size = 1;
   corral[0] = start;
   w[0] = 1.0;
-  Eigen::Vector3d x = y.col(start);
+  Eigen::Vector3d x = pts.col(start) - q;  // = y.col(start), read from pts (m >= 1)
   const double eps = 1e-12 * std::max(scale, 1e-30);
   for (int major = 0; major < 100; ++major) {
     int j = 0;
