@@ -164,14 +164,14 @@ bool StagewiseProblem::has_scalar_costs() const {
 }
 
 Eigen::VectorXd StagewiseProblem::StackedLowerBounds() const {
-  Eigen::VectorXd lo(nu_total());
-  for (int k = 0; k < num_stages(); ++k) lo.segment(u_offset_[k], nu(k)) = stages_[k].u_lower;
+  Eigen::VectorXd lo, hi;
+  StackedBounds(&lo, &hi);
   return lo;
 }
 
 Eigen::VectorXd StagewiseProblem::StackedUpperBounds() const {
-  Eigen::VectorXd hi(nu_total());
-  for (int k = 0; k < num_stages(); ++k) hi.segment(u_offset_[k], nu(k)) = stages_[k].u_upper;
+  Eigen::VectorXd lo, hi;
+  StackedBounds(&lo, &hi);
   return hi;
 }
 
