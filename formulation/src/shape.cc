@@ -45,6 +45,60 @@ void RequireCount(const std::vector<double>& v, std::size_t n, const std::string
 
 Monomial3 M(double c, int ex, int ey, int ez) { return Monomial3{c, ex, ey, ez}; }
 
+bool Contains(const std::vector<int>& list, int x) {
+  return std::find(list.begin(), list.end(), x) != list.end();
+}
+
+// Facets n·x ≤ d (unit n) of the hull of `v`, or none when the vertices are flat: a vertex triple
+// spans a facet when no vertex lies beyond its plane. Cubic in the vertex count; two shortcuts
+// keep it there on any input: a plane is dropped at the first vertices on both sides, and a triple
+// on a facet already found is skipped (a facet through k vertices would otherwise be re-tested
+// C(k, 3) times, each over every vertex).
+std::vector<Eigen::Vector4d> PolytopeFacets(const Eigen::Matrix3Xd& v, double size) {
+  const int n = static_cast<int>(v.cols());
+  const double scale = std::max(1e-9, size);
+  const double tol = 1e-9 * scale;
+  std::vector<Eigen::Vector4d> facets;
+  std::vector<std::vector<int>> facets_through(n);
+  const auto on_one_facet = [&](int i, int j, int k) {
+    for (int f : facets_through[i]) {
+      if (Contains(facets_through[j], f) && Contains(facets_through[k], f)) return true;
+    }
+    return false;
+  };
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j)
+      for (int k = j + 1; k < n; ++k) {
+        if (on_one_facet(i, j, k)) continue;
+        Eigen::Vector3d nrm = (v.col(j) - v.col(i)).cross(v.col(k) - v.col(i));
+        if (nrm.norm() < 1e-12 * scale * scale) continue;  // collinear
+        nrm.normalize();
+        double d = nrm.dot(v.col(i));
+        bool above = false, below = false;
+        for (int m = 0; m < n && !(above && below); ++m) {
+          const double dist = nrm.dot(v.col(m)) - d;
+          above = above || dist > tol;
+          below = below || dist < -tol;
+        }
+        if (above && below) continue;  // not a supporting plane
+        if (!above && !below) return {};  // every vertex on one plane: flat
+        if (above) {  // all on the positive side: flip so that the set is n·x ≤ d
+          nrm = -nrm;
+          d = -d;
+        }
+        const bool duplicate = std::any_of(facets.begin(), facets.end(), [&](const auto& f) {
+          return (f.template head<3>() - nrm).norm() < 1e-9 && std::abs(f[3] - d) < tol;
+        });
+        if (duplicate) continue;
+        const int index = static_cast<int>(facets.size());
+        facets.emplace_back(nrm.x(), nrm.y(), nrm.z(), d);
+        for (int m = 0; m < n; ++m) {
+          if (std::abs(nrm.dot(v.col(m)) - d) <= tol) facets_through[m].push_back(index);
+        }
+      }
+  return facets;
+}
+
 }  // namespace
 
 const char* ShapeKindName(ShapeKind kind) {
@@ -146,6 +200,11 @@ Shape Shape::Polytope(const Eigen::Matrix3Xd& v) {
     throw std::invalid_argument("polytope needs at least 4 vertices, got " +
                                 std::to_string(v.cols()));
   }
+  if (v.cols() > kMaxPolytopeVertices) {
+    throw std::invalid_argument("polytope has " + std::to_string(v.cols()) +
+                                " vertices, at most " + std::to_string(kMaxPolytopeVertices) +
+                                " are supported (give the hull's vertices only)");
+  }
   if (!v.allFinite()) throw std::invalid_argument("polytope vertices must be finite");
   Shape s;
   s.kind_ = ShapeKind::kPolytope;
@@ -216,39 +275,7 @@ void Shape::BuildPolynomials() {
       break;
     }
     case ShapeKind::kPolytope: {
-      // Facets by brute force over vertex triples (polytope link models are small).
-      const int n = static_cast<int>(vertices_.cols());
-      const double scale = std::max(1e-9, size_.maxCoeff());
-      std::vector<Eigen::Vector4d> facets;
-      for (int i = 0; i < n; ++i)
-        for (int j = i + 1; j < n; ++j)
-          for (int k = j + 1; k < n; ++k) {
-            Eigen::Vector3d nrm =
-                (vertices_.col(j) - vertices_.col(i)).cross(vertices_.col(k) - vertices_.col(i));
-            if (nrm.norm() < 1e-12 * scale * scale) continue;
-            nrm.normalize();
-            double d = nrm.dot(vertices_.col(i));
-            double mx = -std::numeric_limits<double>::infinity();
-            double mn = std::numeric_limits<double>::infinity();
-            for (int m = 0; m < n; ++m) {
-              const double v = nrm.dot(vertices_.col(m)) - d;
-              mx = std::max(mx, v);
-              mn = std::min(mn, v);
-            }
-            const double tol = 1e-9 * scale;
-            if (mx > tol && mn < -tol) continue;  // not a supporting plane
-            if (mx > tol) {  // all on the positive side: flip so the set is n·x ≤ d
-              nrm = -nrm;
-              d = -d;
-            }
-            if (mx <= tol && mn >= -tol) continue;  // all points on the plane: flat
-            bool duplicate = false;
-            for (const auto& f : facets) {
-              if ((f.head<3>() - nrm).norm() < 1e-9 && std::abs(f[3] - d) < tol) duplicate = true;
-            }
-            if (!duplicate) facets.emplace_back(nrm.x(), nrm.y(), nrm.z(), d);
-          }
-      for (const auto& f : facets) {
+      for (const Eigen::Vector4d& f : PolytopeFacets(vertices_, size_.maxCoeff())) {
         polys_.push_back(
             {M(f[3], 0, 0, 0), M(-f[0], 1, 0, 0), M(-f[1], 0, 1, 0), M(-f[2], 0, 0, 1)});
       }

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <random>
+#include <string>
 
 #include <gtest/gtest.h>
 
@@ -101,6 +102,39 @@ TEST(Shape, PolytopeFacetsDescribeTheHull) {
   EXPECT_EQ(cube.polynomial_inequalities().size(), 6u);
   EXPECT_TRUE(cube.Contains({0.9, -0.9, 0.5}));
   EXPECT_FALSE(cube.Contains({1.1, 0, 0}));
+}
+
+// A square pyramid whose base holds an 11 × 11 grid of vertices: five facets. The base's C(121, 3)
+// coplanar triples are what made the facet search quartic before (a fuzzer's 5-s timeout).
+std::string GridPyramidSpec(int side) {
+  std::string spec = "polytope:";
+  for (int i = 0; i < side; ++i)
+    for (int j = 0; j < side; ++j) {
+      spec += std::to_string(i) + "," + std::to_string(j) + ",0;";
+    }
+  const double mid = 0.5 * (side - 1);
+  return spec + std::to_string(mid) + "," + std::to_string(mid) + ",3";
+}
+
+TEST(Shape, PolytopeWithManyCoplanarVerticesHasItsFacets) {
+  const Shape pyramid = Shape::Parse(GridPyramidSpec(11));
+  EXPECT_EQ(pyramid.polynomial_inequalities().size(), 5u);
+  EXPECT_TRUE(pyramid.Contains({5.0, 5.0, 1.0}));
+  EXPECT_FALSE(pyramid.Contains({5.0, 5.0, -0.1}));
+  EXPECT_FALSE(pyramid.Contains({0.5, 0.5, 2.0}));
+}
+
+TEST(Shape, PolytopeVertexCountIsBounded) {
+  try {
+    Shape::Parse(GridPyramidSpec(12));  // 145 vertices
+    FAIL() << "expected a rejection";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("145 vertices, at most 128"), std::string::npos)
+        << e.what();
+  }
+  Eigen::Matrix3Xd flat = Eigen::Matrix3Xd::Zero(3, 120);
+  for (int i = 0; i < 120; ++i) flat.col(i) << i % 12, i / 12, 0.0;
+  EXPECT_THROW(Shape::Polytope(flat), std::invalid_argument);
 }
 
 }  // namespace

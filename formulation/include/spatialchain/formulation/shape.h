@@ -35,6 +35,10 @@ using Polynomial3Terms = std::vector<Monomial3>;
 inline constexpr int kMaxSuperellipsoidExponent = 64;
 // Largest exponent of one variable in a polynomial-set monomial (same reason).
 inline constexpr int kMaxMonomialExponent = 64;
+// Most vertices of a polytope link shape: the facet search runs over vertex triples (cubic), and
+// the support function and closest-point code iterate over every vertex. Convex-decomposition
+// tools give far fewer (V-HACD: 64 per hull by default).
+inline constexpr int kMaxPolytopeVertices = 128;
 
 class Shape {
  public:
