@@ -80,7 +80,7 @@ std::vector<Eigen::Vector4d> PolytopeFacets(const Eigen::Matrix3Xd& v, double si
           above = above || dist > tol;
           below = below || dist < -tol;
         }
-        if (above && below) continue;  // not a supporting plane
+        if (above && below) continue;     // not a supporting plane
         if (!above && !below) return {};  // every vertex on one plane: flat
         if (above) {  // all on the positive side: flip so that the set is n·x ≤ d
           nrm = -nrm;
@@ -201,8 +201,8 @@ Shape Shape::Polytope(const Eigen::Matrix3Xd& v) {
                                 std::to_string(v.cols()));
   }
   if (v.cols() > kMaxPolytopeVertices) {
-    throw std::invalid_argument("polytope has " + std::to_string(v.cols()) +
-                                " vertices, at most " + std::to_string(kMaxPolytopeVertices) +
+    throw std::invalid_argument("polytope has " + std::to_string(v.cols()) + " vertices, at most " +
+                                std::to_string(kMaxPolytopeVertices) +
                                 " are supported (give the hull's vertices only)");
   }
   if (!v.allFinite()) throw std::invalid_argument("polytope vertices must be finite");

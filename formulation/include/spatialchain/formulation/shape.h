@@ -100,7 +100,7 @@ class Shape {
 
 // A shape placed in a body frame.
 struct PlacedShape {
-  std::string link;  // URDF link it came from
+  std::string link;    // URDF link it came from
   std::string source;  // "urdf" or the sidecar file
   Shape shape;
   Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // body frame ← shape frame
