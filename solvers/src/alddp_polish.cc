@@ -24,12 +24,14 @@ PolishWorkspace::PolishWorkspace(const StagewiseProblem& p) : nt_(p.nu_total()),
   y_sharp_ = Eigen::VectorXd::Zero(nt_);
   g_ = Eigen::VectorXd::Zero(nt_);
   hff_ = Eigen::MatrixXd::Zero(nt_, nt_);
-  y_ = Eigen::MatrixXd::Zero(nt_, nc_);
-  s_ = Eigen::MatrixXd::Zero(nc_, nc_);
-  ls_ = Eigen::MatrixXd::Zero(nc_, nc_);
-  kept_ = Eigen::VectorXi::Zero(nc_);
+  // At most nt rows of a working set are independent: the kept rows' buffers are nt wide,
+  // whatever the number of rows (thousands in a closed loop's padded problem).
+  y_ = Eigen::MatrixXd::Zero(nt_, nt_);
+  s_ = Eigen::MatrixXd::Zero(nt_, nt_);
+  ls_ = Eigen::MatrixXd::Zero(nt_, nt_);
+  kept_ = Eigen::VectorXi::Zero(nt_);
   vf_ = Eigen::VectorXd::Zero(nt_);
-  vm_ = Eigen::VectorXd::Zero(nc_);
+  vm_ = Eigen::VectorXd::Zero(nt_);
   free_ = Eigen::VectorXi::Zero(nt_);
   rows_ = Eigen::VectorXi::Zero(nc_);
   fixed = Eigen::VectorXi::Zero(nt_);
@@ -149,27 +151,12 @@ bool PolishWorkspace::SolveStep(const Eigen::VectorXd& c, double shift) {
   // vf = H_ff⁻¹ g_f, Y = H_ff⁻¹ J_Afᵀ, S = J_Af Y.
   for (int a = 0; a < nf; ++a) vf_[a] = g_[free_[a]];
   CholeskySolveInPlace(hff_, nf, vf_);
-  for (int r = 0; r < m; ++r) {
-    auto y = y_.col(r);
-    for (int a = 0; a < nf; ++a) y[a] = J_(rows_[r], free_[a]);
-    CholeskySolveInPlace(hff_, nf, y);
-  }
-  for (int r1 = 0; r1 < m; ++r1) {
-    for (int r2 = 0; r2 <= r1; ++r2) {
-      double v = 0.0;
-      for (int a = 0; a < nf; ++a) v += J_(rows_[r1], free_[a]) * y_(a, r2);
-      s_(r1, r2) = v;
-    }
-    double jv = 0.0;
-    for (int a = 0; a < nf; ++a) jv += J_(rows_[r1], free_[a]) * vf_[a];
-    vm_[r1] = c[rows_[r1]] - jv;
-  }
-  // A degenerate working set (more rows than free controls, or dependent rows) has no step:
-  // solve again on an independent subset of it.
-  if (DropDependentRows(m)) return SolveStep(c, shift);
+  const int kept = KeepIndependentRows(c, nf, m);
+  if (kept < m) return SolveStep(c, shift);  // afresh on the independent rows
+  // Y = H_ff⁻¹ J_Afᵀ, S = J_Af Y (lower triangle in s_) and vm = c_A − J_Af vf are in place.
   if (!CholeskyInPlace(s_, m)) return false;
   CholeskySolveInPlace(s_, m, vm_);
-  for (int r = 0; r < m; ++r) row_multiplier[rows_[r]] = vm_[r];
+  for (int r = 0; r < m; ++r) row_multiplier[kept_[r]] = vm_[r];
   for (int a = 0; a < nf; ++a) {
     double v = vf_[a];
     for (int r = 0; r < m; ++r) v += y_(a, r) * vm_[r];
@@ -178,28 +165,43 @@ bool PolishWorkspace::SolveStep(const Eigen::VectorXd& c, double shift) {
   return true;
 }
 
-bool PolishWorkspace::DropDependentRows(int m) {
-  // Row-wise Cholesky of S = J_Af H_ff⁻¹ J_Afᵀ that skips a row whose pivot vanishes, i.e. a row
-  // that depends on the rows before it (e.g. more collision rows at a board than free controls).
-  bool dropped = false;
+int PolishWorkspace::KeepIndependentRows(const Eigen::VectorXd& c, int nf, int m) {
+  // Row by row (most violated first), a row-wise Cholesky of S = J_Af H_ff⁻¹ J_Afᵀ: a row whose
+  // pivot vanishes depends on the rows kept before it (e.g. more collision rows at a board than
+  // free controls) and leaves the working set. Kept row q has y_.col(q), s_.row(q), ls_.row(q).
   int kept = 0;
   for (int r = 0; r < m; ++r) {
+    const int row = rows_[r];
+    if (kept == nf) {  // nf rows span every direction already
+      active_row[row] = 0;
+      continue;
+    }
+    auto y = y_.col(kept);
+    for (int a = 0; a < nf; ++a) y[a] = J_(row, free_[a]);
+    CholeskySolveInPlace(hff_, nf, y);
+    for (int q = 0; q <= kept; ++q) {
+      double v = 0.0;
+      for (int a = 0; a < nf; ++a) v += J_(row, free_[a]) * y_(a, q);
+      s_(kept, q) = v;
+    }
     for (int q = 0; q < kept; ++q) {
-      double v = s_(r, kept_[q]);
+      double v = s_(kept, q);
       for (int t = 0; t < q; ++t) v -= ls_(kept, t) * ls_(q, t);
       ls_(kept, q) = v / ls_(q, q);
     }
-    double d = s_(r, r);
+    double d = s_(kept, kept);
     for (int t = 0; t < kept; ++t) d -= ls_(kept, t) * ls_(kept, t);
-    if (d > 1e-9 * s_(r, r) && std::isfinite(d)) {
-      ls_(kept, kept) = std::sqrt(d);
-      kept_[kept++] = r;
-    } else {
-      active_row[rows_[r]] = 0;
-      dropped = true;
+    if (!(d > 1e-9 * s_(kept, kept) && std::isfinite(d))) {
+      active_row[row] = 0;
+      continue;
     }
+    ls_(kept, kept) = std::sqrt(d);
+    double jv = 0.0;
+    for (int a = 0; a < nf; ++a) jv += J_(row, free_[a]) * vf_[a];
+    vm_[kept] = c[row] - jv;
+    kept_[kept++] = row;
   }
-  return dropped;
+  return kept;
 }
 
 void PolishWorkspace::RememberPoint(const Eigen::VectorXd& step) {

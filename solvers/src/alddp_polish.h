@@ -56,9 +56,9 @@ class PolishWorkspace {
   Eigen::VectorXd backup_us;            // per control (state kept by the caller)
 
  private:
-  // Takes the rows of rows_[0..m) that depend on earlier ones (S = J_Af H_ff⁻¹ J_Afᵀ in s_) out
-  // of the working set; true when it took any.
-  bool DropDependentRows(int m);
+  // Takes the rows of rows_[0..m) that depend on earlier ones out of the working set; fills Y,
+  // S and vm for the rows it keeps (kept_, at most nf of them) and returns their count.
+  int KeepIndependentRows(const Eigen::VectorXd& c, int nf, int m);
 
   int nt_, nc_;
   std::vector<Eigen::MatrixXd> sens_;  // dx_k/dU, ndx_k x nt
@@ -68,7 +68,8 @@ class PolishWorkspace {
   Eigen::VectorXd g_;
   Eigen::MatrixXd hff_, y_, s_, ls_;
   Eigen::VectorXd vf_, vm_;
-  Eigen::VectorXi free_, rows_, kept_;
+  Eigen::VectorXi free_, rows_;
+  Eigen::VectorXi kept_;  // the kept rows (constraint indices)
 };
 
 }  // namespace spatialchain::internal
