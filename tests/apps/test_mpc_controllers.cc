@@ -22,6 +22,8 @@ namespace {
 
 const std::string kRobot = std::string(SC_SOURCE_DIR) + "/data/robots/gen3_mobile.urdf";
 const std::string kScenarios = std::string(SC_SOURCE_DIR) + "/data/scenarios/";
+// A plan slack above this is a "slack contact" (sim/episode.h kSlackTickThreshold).
+constexpr double kSlackTick = 1e-3;
 
 Task BaseTask(const ChainConfiguration& start, const Eigen::Vector2d& goal) {
   Task task;
@@ -149,7 +151,7 @@ TEST(SlqMpc, SnapshotProblemKeepsItsTicksField) {
   const double live = Evaluate(*slq.last_problem(), guess, &live_data, false);
   EXPECT_EQ(Evaluate(*snapshot, guess, &snap_data, false), live);
   const StagewiseProblem shallow = *slq.last_problem();  // still reads the live field
-  RunFree(&slq, c, 2, PointCloud(3, 0), &stops);  // the wall is no longer seen: cleared
+  RunFree(&slq, c, 2, PointCloud(3, 0), &stops);         // the wall is no longer seen: cleared
   EXPECT_EQ(Evaluate(*snapshot, guess, &snap_data, false), live);
   EXPECT_NE(Evaluate(shallow, guess, &live_data, false), live);  // why the snapshot is needed
 }
@@ -179,6 +181,37 @@ void CoupledReachesBaseTarget(const std::string& backend) {
 }
 TEST(CoupledMpc, ReachesAStaticBaseTargetInFreeSpaceIpopt) { CoupledReachesBaseTarget("ipopt"); }
 TEST(CoupledMpc, ReachesAStaticBaseTargetInFreeSpaceAlddp) { CoupledReachesBaseTarget("alddp"); }
+
+// Between walls 0.6 m apart the chassis spheres (r 0.383 + m 0.02) cannot meet their planes:
+// the plan needs slack, and the command reports it (steps.csv `plan_slack`, the episode's
+// `slack_ticks`).
+TEST(CoupledMpc, CommandReportsThePlanSlack) {
+  const RobotModel robot = LoadRobotModel(kRobot);
+  ControllerSettings settings;
+  settings.dt = 0.2;
+  settings.backend = "alddp";
+  CoupledMpcOptions options;
+  options.solve.shift_s = 0.2;
+  CoupledMpcController mpc(robot, settings, PerceptionSettings{}, options);
+  const ChainConfiguration start = ChainConfiguration::Neutral(robot);
+  mpc.Reset(BaseTask(start, Eigen::Vector2d(1.0, 0.0)), start);
+  std::vector<Eigen::Vector3d> pts;
+  for (double x = -1.0; x <= 2.0; x += 0.05)
+    for (double z = 0.0; z <= 1.0; z += 0.05)
+      for (double y : {-0.3, 0.3}) pts.emplace_back(x, y, z);
+  Observation obs;
+  obs.cloud = PointCloud(3, static_cast<int>(pts.size()));
+  for (std::size_t i = 0; i < pts.size(); ++i) obs.cloud.col(static_cast<int>(i)) = pts[i];
+  obs.measured = start;
+  const ControlCommand walls = mpc.Step(obs);
+  EXPECT_GT(walls.plan_slack, kSlackTick) << walls.reason;
+  EXPECT_EQ(walls.plan_slack, mpc.last_max_slack());
+  obs.cloud = PointCloud(3, 0);
+  obs.time = settings.dt;
+  const ControlCommand free = mpc.Step(obs);
+  EXPECT_LT(free.plan_slack, kSlackTick);
+  EXPECT_EQ(free.plan_slack, mpc.last_max_slack());
+}
 
 TEST(MpcControllers, AreRegisteredAndRejectBadOptions) {
   const RobotModel robot = LoadRobotModel(kRobot);

@@ -239,6 +239,7 @@ ControlCommand CoupledMpcController::DoStep(const Observation& obs) {
 
   m.horizon.Solve(*m.problem, m.task.dts, robot().num_stages(), &cmd);
   m.max_slack = cmd.stopped ? 0.0 : m.MaxSlack(m.horizon.last_result());
+  cmd.plan_slack = m.max_slack;
   cmd.timing.total_us = Us(t0, Clock::now());
   return cmd;
 }

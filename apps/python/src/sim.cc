@@ -57,6 +57,8 @@ py::dict Summary(const EpisodeResult& r) {
   d["overruns"] = r.overruns;
   d["stuck_events"] = r.stuck_events;
   d["stuck_time_s"] = r.stuck_time;
+  d["slack_ticks"] = r.slack_ticks;
+  d["max_plan_slack_m"] = r.max_plan_slack;
   d["velocity_clips"] = r.velocity_clips;
   d["position_clips"] = r.position_clips;
   d["contact_kind"] = r.contact_kind;
@@ -112,6 +114,7 @@ py::dict Steps(const std::vector<StepRecord>& log) {
   d["clamped_planes"] = Column<int>(log, [](const S& s) { return s.clamped_planes; });
   d["region_clearance"] = Column<double>(log, [](const S& s) { return s.region_clearance; });
   d["detour_deg"] = Column<double>(log, [](const S& s) { return s.detour_deg; });
+  d["plan_slack"] = Column<double>(log, [](const S& s) { return s.plan_slack; });
   return d;
 }
 

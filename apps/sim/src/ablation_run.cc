@@ -97,7 +97,9 @@ json EpisodeLine(const AblationPlan& p, std::size_t cell, std::size_t e, const S
             {"stops", r.stops},
             {"stages_reached", r.stages_reached},
             {"stuck_events", r.stuck_events},
-            {"stuck_time_s", r.stuck_time}});
+            {"stuck_time_s", r.stuck_time},
+            {"slack_ticks", r.slack_ticks},
+            {"max_plan_slack_m", r.max_plan_slack}});
   if (p.timing) {
     j.update({{"step_p50_ms", r.step_p50_ms},
               {"step_p99_ms", r.step_p99_ms},

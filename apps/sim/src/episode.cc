@@ -1,9 +1,9 @@
 #include "spatialchain/sim/episode.h"
 
 #include <algorithm>
-#include <filesystem>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <memory>
@@ -14,11 +14,11 @@
 #include <nlohmann/json.hpp>
 
 #include "spatialchain/control/spatial_chain_controller.h"
+#include "spatialchain/formulation/kinematics.h"
+#include "spatialchain/formulation/robot_loader.h"
 #include "spatialchain/report/replay.h"
 #include "spatialchain/report/replay_robot.h"
 #include "spatialchain/report/report.h"
-#include "spatialchain/formulation/kinematics.h"
-#include "spatialchain/formulation/robot_loader.h"
 #include "spatialchain/sim/ground_truth.h"
 #include "spatialchain/sim/plant.h"
 #include "spatialchain/sim/sensor.h"
@@ -171,22 +171,22 @@ void EpisodeRun::StartReplay() {
     o.label = b.label;
     replay->obstacles.push_back(o);
   }
-  for (const Eigen::Vector3d& p : sc_.task.reference) replay->reference.push_back({p.x(), p.y(), p.z()});
+  for (const Eigen::Vector3d& p : sc_.task.reference)
+    replay->reference.push_back({p.x(), p.y(), p.z()});
   r_.replay = std::move(replay);
 }
 
 // One replay frame of the tick that just ran (before the plant moved the robot).
-void EpisodeRun::RecordReplay(const Observation& obs, const ControlCommand& cmd,
-                              double clearance) {
+void EpisodeRun::RecordReplay(const Observation& obs, const ControlCommand& cmd, double clearance) {
   report::ReplayFrame f;
   f.t = obs.time;
   f.link_poses = report::ReplayLinkPoses(robot_, obs.measured);
-  const Eigen::Vector3d carrot = sc_.task.base_task()
-                                     ? Eigen::Vector3d(cmd.carrot.x(), cmd.carrot.y(), 0.0)
-                                     : cmd.tool_carrot;
+  const Eigen::Vector3d carrot =
+      sc_.task.base_task() ? Eigen::Vector3d(cmd.carrot.x(), cmd.carrot.y(), 0.0) : cmd.tool_carrot;
   f.carrot = {carrot.x(), carrot.y(), carrot.z()};
   const Eigen::Index n = obs.cloud.cols();
-  const Eigen::Index stride = std::max<Eigen::Index>(1, n / std::max(1, options_.replay_cloud_points));
+  const Eigen::Index stride =
+      std::max<Eigen::Index>(1, n / std::max(1, options_.replay_cloud_points));
   for (Eigen::Index i = 0; i < n; i += stride) {
     f.cloud.push_back({obs.cloud(0, i), obs.cloud(1, i), obs.cloud(2, i)});
   }
@@ -212,7 +212,8 @@ void EpisodeRun::RecordReplay(const Observation& obs, const ControlCommand& cmd,
 bool EpisodeRun::TaskDone() {
   const Task& task = sc_.task;
   if (task.base_task()) {
-    if ((Eigen::Vector2d(config_.x, config_.y) - task.goal).norm() > task.goal_tolerance) return false;
+    if ((Eigen::Vector2d(config_.x, config_.y) - task.goal).norm() > task.goal_tolerance)
+      return false;
     r_.success = true;
     r_.termination = "goal reached";
     return true;
@@ -301,6 +302,7 @@ void EpisodeRun::Act(const ControlCommand& cmd) {
     rec.clamped_planes = cmd.clamped_planes;
     rec.region_clearance = cmd.region_clearance;
     rec.detour_deg = cmd.detour_deg;
+    rec.plan_slack = cmd.plan_slack;
     r_.log.push_back(std::move(rec));
   }
   const Eigen::Isometry3d next_tool = ToolPose(next);
@@ -347,6 +349,8 @@ EpisodeResult EpisodeRun::Run() {
       r_.stuck_time += sc_.controller.stuck_time;
     }
     if (cmd.recovering) r_.stuck_time += settings_.dt;
+    r_.slack_ticks += cmd.plan_slack > kSlackTickThreshold ? 1 : 0;
+    r_.max_plan_slack = std::max(r_.max_plan_slack, cmd.plan_slack);
     step_ms_.push_back(cmd.timing.total_us * 1e-3);
     solve_ms_.push_back(cmd.timing.solve_us * 1e-3);
     Act(cmd);
@@ -388,6 +392,8 @@ void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path) {
                       {"overruns", r.overruns},
                       {"stuck_events", r.stuck_events},
                       {"stuck_time_s", r.stuck_time},
+                      {"slack_ticks", r.slack_ticks},
+                      {"max_plan_slack_m", r.max_plan_slack},
                       {"velocity_clips", r.velocity_clips},
                       {"position_clips", r.position_clips},
                       {"checked_intervals", r.checked_intervals},
@@ -416,7 +422,7 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
   static const std::string kAfterStatus =
       "solver,iterations,step_us,solve_us,regions_us,perception_us,overrun,clipped,stuck,"
       "recovering,clearance,stage,relaxed_links,cloud_points,clamped_planes,region_clearance,"
-      "detour_deg";
+      "detour_deg,plan_slack";
   out << ",stopped,scale,status," << kAfterStatus << "\n";
   for (const auto& s : r.log) {
     out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", s.t, s.config.x, s.config.y, s.config.yaw);
@@ -425,11 +431,13 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
     std::string status = s.status;
     std::replace(status.begin(), status.end(), ',', ';');
     out << fmt::format(
-        ",{},{:.3f},\"{}\",{},{},{:.1f},{:.1f},{:.1f},{:.1f},{},{},{},{},{:.5f},{},{},{},{},{:.5f},{:.0f}\n",
+        ",{},{:.3f},\"{}\",{},{},{:.1f},{:.1f},{:.1f},{:.1f},{},{},{},{},{:.5f},{},{},{},{},{:.5f},"
+        "{:.0f},{:.5f}\n",
         s.stopped ? 1 : 0, s.scale, status, s.solver_id, s.iterations, s.timing.total_us,
         s.timing.solve_us, s.timing.regions_us, s.timing.perception_us, s.overrun ? 1 : 0,
-        s.clipped ? 1 : 0, s.stuck ? 1 : 0, s.recovering ? 1 : 0, s.clearance, s.stage, s.relaxed_links, s.cloud_points,
-        s.clamped_planes, s.region_clearance, s.detour_deg);
+        s.clipped ? 1 : 0, s.stuck ? 1 : 0, s.recovering ? 1 : 0, s.clearance, s.stage,
+        s.relaxed_links, s.cloud_points, s.clamped_planes, s.region_clearance, s.detour_deg,
+        s.plan_slack);
   }
   // The configuration the last period ended in (what `audit` needs to replay that period):
   // configuration columns only, status "end".
@@ -438,8 +446,8 @@ void WriteEpisodeStepsCsv(const EpisodeResult& r, const std::string& path) {
   out << fmt::format("{:.4f},{:.6f},{:.6f},{:.6f}", r.time, f.x, f.y, f.yaw);
   for (int i = 0; i < f.q.size(); ++i) out << fmt::format(",{:.6f}", f.q[i]);
   for (int i = 0; i < nu + 2; ++i) out << ",";
-  out << ",\"end\"" << std::string(std::count(kAfterStatus.begin(), kAfterStatus.end(), ',') + 1, ',')
-      << "\n";
+  out << ",\"end\""
+      << std::string(std::count(kAfterStatus.begin(), kAfterStatus.end(), ',') + 1, ',') << "\n";
 }
 
 std::string WriteEpisodeFolder(const EpisodeResult& r, const std::string& dir,
@@ -458,12 +466,15 @@ std::string WriteEpisodeFolder(const EpisodeResult& r, const std::string& dir,
 
 std::string FormatEpisodeSummary(const EpisodeResult& r) {
   return fmt::format(
-      "scenario {} with {} ({}): {}\n  success {}  contact {}  time {:.2f} s  path length {:.2f} m\n"
-      "  min clearance {:.3f} m  step p50 {:.2f} ms  p99 {:.2f} ms  (solve p50 {:.2f} ms)\n"
-      "  steps {}  solve failures {}  stops {}  stages reached {}  overruns {}  stuck events {}\n",
-      r.scenario, r.controller, r.backend, r.termination, r.success ? "yes" : "no", r.contact ? "YES" : "no",
-      r.time, r.path_length, r.min_clearance, r.step_p50_ms, r.step_p99_ms, r.solve_p50_ms, r.steps,
-      r.solve_failures, r.stops, r.stages_reached, r.overruns, r.stuck_events) +
+             "scenario {} with {} ({}): {}\n  success {}  contact {}  time {:.2f} s  path length "
+             "{:.2f} m\n"
+             "  min clearance {:.3f} m  step p50 {:.2f} ms  p99 {:.2f} ms  (solve p50 {:.2f} ms)\n"
+             "  steps {}  solve failures {}  stops {}  stages reached {}  overruns {}  stuck "
+             "events {}\n",
+             r.scenario, r.controller, r.backend, r.termination, r.success ? "yes" : "no",
+             r.contact ? "YES" : "no", r.time, r.path_length, r.min_clearance, r.step_p50_ms,
+             r.step_p99_ms, r.solve_p50_ms, r.steps, r.solve_failures, r.stops, r.stages_reached,
+             r.overruns, r.stuck_events) +
          (r.planning_ms > 0.0
               ? fmt::format("  planning {:.0f} ms (offline at Reset, not a control step)\n",
                             r.planning_ms)

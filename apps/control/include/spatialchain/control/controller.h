@@ -23,8 +23,8 @@ namespace spatialchain {
 // What the robot knows at the start of a control tick.
 struct Observation {
   double time = 0.0;
-  ChainConfiguration measured;          // joint encoders + base localisation
-  PointCloud cloud = PointCloud(3, 0);  // this tick's sensor output (world frame)
+  ChainConfiguration measured;                  // joint encoders + base localisation
+  PointCloud cloud = PointCloud(3, 0);          // this tick's sensor output (world frame)
   std::vector<Eigen::Vector3d> sensor_origins;  // where the cloud was seen from
   int stage = 0;  // index of the task target being pursued (tool tasks); the simulator's count
 };
@@ -39,17 +39,17 @@ struct StepTiming {
 };
 
 struct ControlCommand {
-  Eigen::VectorXd u;     // stacked controls (base body v_x, v_y, ω, then q̇) for one period
-  bool stopped = false;  // safe fallback taken (u = 0)
-  double scale = 1.0;    // fraction of the solver's command applied
-  std::string reason;    // why stopped / scaled
+  Eigen::VectorXd u;      // stacked controls (base body v_x, v_y, ω, then q̇) for one period
+  bool stopped = false;   // safe fallback taken (u = 0)
+  double scale = 1.0;     // fraction of the solver's command applied
+  std::string reason;     // why stopped / scaled
   std::string solver_id;  // the backend that answered ("" for a controller without one)
   SolveStatus status = SolveStatus::kNumericalFailure;
   int iterations = 0;
   double max_violation = 0.0;  // of the solved problem
   double cost = 0.0;
-  bool overrun = false;  // the step took longer than the control period
-  bool stuck = false;    // the controller finds itself stuck (no progress) at this tick
+  bool overrun = false;     // the step took longer than the control period
+  bool stuck = false;       // the controller finds itself stuck (no progress) at this tick
   bool recovering = false;  // it is carrying out a recovery manoeuvre
   StepTiming timing;
   int cloud_points = 0;
@@ -57,10 +57,13 @@ struct ControlCommand {
   int unusable_regions = 0;
   Eigen::Vector2d carrot = Eigen::Vector2d::Zero();  // base carrot used (after the local guide)
   Eigen::Vector3d tool_carrot = Eigen::Vector3d::Zero();  // tool carrot used (after the guide)
-  double detour_deg = 0.0;   // angle between the guided and the plain carrot
-  int relaxed_links = 0;     // links already crossing their new region (rows relaxed)
-  int clamped_planes = 0;    // region planes held back by a link (closer than the shift)
+  double detour_deg = 0.0;        // angle between the guided and the plain carrot
+  int relaxed_links = 0;          // links already crossing their new region (rows relaxed)
+  int clamped_planes = 0;         // region planes held back by a link (closer than the shift)
   double region_clearance = 0.0;  // min over links of the regions' guaranteed clearance [m]
+  // Soft-constraint controllers (Coupled-MPC's σ): the largest slack of the plan this tick, by
+  // how much it lets a sphere past its plane [m]; 0 for the others.
+  double plan_slack = 0.0;
 };
 
 // Offline planning done at Reset by a planning controller (RRT): its wall time and outcome.

@@ -42,7 +42,7 @@ struct StepRecord {
   std::string solver_id;  // the backend that answered this tick
   int iterations = 0;
   StepTiming timing;
-  bool overrun = false;    // the control step took longer than the period
+  bool overrun = false;  // the control step took longer than the period
   bool stuck = false, recovering = false;
   bool clipped = false;    // the plant clipped the applied command (velocity or position)
   double clearance = 0.0;  // ground-truth minimum over the period
@@ -52,7 +52,10 @@ struct StepRecord {
   int clamped_planes = 0;
   double region_clearance = 0.0;
   double detour_deg = 0.0;
+  double plan_slack = 0.0;  // ControlCommand::plan_slack [m]
 };
+
+inline constexpr double kSlackTickThreshold = 1e-3;  // [m]
 
 struct EpisodeResult {
   std::string scenario, controller, backend;
@@ -66,16 +69,21 @@ struct EpisodeResult {
   // Offline planning at Reset (planning controllers; wall time, not a control step).
   double planning_ms = 0.0;
   int steps = 0, solve_failures = 0, stops = 0, stages_reached = 0;
-  int overruns = 0;                           // control steps longer than the period
-  int stuck_events = 0;        // the controller found itself stuck (ControlCommand::stuck)
-  double stuck_time = 0.0;     // [s] in stuck windows and recovery manoeuvres
+  int overruns = 0;         // control steps longer than the period
+  int stuck_events = 0;     // the controller found itself stuck (ControlCommand::stuck)
+  double stuck_time = 0.0;  // [s] in stuck windows and recovery manoeuvres
+  // Soft-constraint controllers: ticks whose plan lets a sphere past its plane by more than
+  // kSlackTickThreshold (the paper's "slack contacts", in the plan, not the ground truth), and
+  // the largest such slack [m].
+  int slack_ticks = 0;
+  double max_plan_slack = 0.0;
   int velocity_clips = 0, position_clips = 0;  // plant clips of the applied command
   // The first contact (ground truth): kind "obstacle" | "floor" | "self", the body and URDF
   // link, and the obstacle's label, "floor" or the other link.
   std::string contact_body, contact_link, contact_obstacle, contact_kind;
   double contact_time = 0.0;
-  long checked_intervals = 0;      // ground-truth sub-intervals (conservative advancement)
-  double ground_truth_ms = 0.0;    // wall time spent in the ground truth
+  long checked_intervals = 0;       // ground-truth sub-intervals (conservative advancement)
+  double ground_truth_ms = 0.0;     // wall time spent in the ground truth
   ChainConfiguration final_config;  // the true configuration at `time` (last row of steps.csv)
   std::vector<StepRecord> log;
   std::shared_ptr<report::ReplayData> replay;  // with EpisodeOptions::record_replay
