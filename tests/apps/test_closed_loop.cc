@@ -4,13 +4,13 @@
 #include <gtest/gtest.h>
 
 #include "spatialchain/control/reference_tracker.h"
-#include "spatialchain/sim/episode.h"
-#include "spatialchain/sim/ground_truth.h"
-#include "spatialchain/sim/paths.h"
 #include "spatialchain/formulation/kinematics.h"
 #include "spatialchain/formulation/pose.h"
 #include "spatialchain/formulation/robot_loader.h"
 #include "spatialchain/formulation/spatial_chain.h"
+#include "spatialchain/sim/episode.h"
+#include "spatialchain/sim/ground_truth.h"
+#include "spatialchain/sim/paths.h"
 
 namespace spatialchain {
 namespace {
@@ -54,7 +54,8 @@ TEST(Simulator, IntegrationMatchesThePropagationIdentity) {
     std::vector<Eigen::Isometry3d> bodies;
     ForwardKinematics(robot, StepConfiguration(robot, c, us, task.dt), &bodies, nullptr);
     for (std::size_t b = 0; b < bodies.size(); ++b) {
-      EXPECT_LT((ToIsometry(d.xs[3 + b]).matrix() - bodies[b].matrix()).cwiseAbs().maxCoeff(), 1e-9);
+      EXPECT_LT((ToIsometry(d.xs[3 + b]).matrix() - bodies[b].matrix()).cwiseAbs().maxCoeff(),
+                1e-9);
     }
   }
 }
@@ -127,6 +128,8 @@ TEST(Episode, ForcedBackendFailureStopsTheRobotWithoutContact) {
     EXPECT_EQ(s.u.norm(), 0.0);
   }
   EXPECT_NEAR(r.path_length, 0.0, 1e-12);
+  // Held at the start: the whole way is left.
+  EXPECT_NEAR(r.goal_distance, (sc.task.goal - sc.task.start_base.head<2>()).norm(), 1e-12);
 }
 
 TEST(Episode, ReachesAnEasyGoalWithoutContact) {
@@ -137,6 +140,7 @@ TEST(Episode, ReachesAnEasyGoalWithoutContact) {
   EXPECT_TRUE(r.success) << r.termination;
   EXPECT_GT(r.min_clearance, 0.0);
   EXPECT_GT(r.path_length, 1.2);
+  EXPECT_LE(r.goal_distance, sc.task.goal_tolerance);
 }
 
 TEST(Carrot, FollowsThePolylineAndNeverMovesBack) {

@@ -57,6 +57,7 @@ py::dict Summary(const EpisodeResult& r) {
   d["overruns"] = r.overruns;
   d["stuck_events"] = r.stuck_events;
   d["stuck_time_s"] = r.stuck_time;
+  d["goal_distance_m"] = r.goal_distance;
   d["slack_ticks"] = r.slack_ticks;
   d["max_plan_slack_m"] = r.max_plan_slack;
   d["velocity_clips"] = r.velocity_clips;

@@ -91,6 +91,7 @@ json EpisodeLine(const AblationPlan& p, std::size_t cell, std::size_t e, const S
             {"termination", r.termination},
             {"time_s", r.time},
             {"path_length_m", r.path_length},
+            {"goal_distance_m", r.goal_distance},
             {"min_clearance_m", std::isfinite(r.min_clearance) ? json(r.min_clearance) : json()},
             {"steps", r.steps},
             {"solve_failures", r.solve_failures},

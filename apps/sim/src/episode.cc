@@ -319,6 +319,12 @@ void EpisodeRun::Finish() {
   if (r_.contact) r_.success = false;
   r_.time = t_;
   r_.final_config = config_;
+  const Task& task = sc_.task;
+  if (task.base_task()) {
+    r_.goal_distance = (Eigen::Vector2d(config_.x, config_.y) - task.goal).norm();
+  } else if (stage_ < static_cast<int>(task.targets.size())) {
+    r_.goal_distance = (tool_.translation() - task.targets[stage_].tool_pose.translation()).norm();
+  }
   r_.velocity_clips = plant_->velocity_clips();
   r_.position_clips = plant_->position_clips();
   // An episode without steps (a step limit of 0) reports zero times.
@@ -380,6 +386,7 @@ void WriteEpisodeSummaryJson(const EpisodeResult& r, const std::string& path) {
                       {"termination", r.termination},
                       {"time_s", r.time},
                       {"path_length_m", r.path_length},
+                      {"goal_distance_m", r.goal_distance},
                       {"min_clearance_m", r.min_clearance},
                       {"step_p50_ms", r.step_p50_ms},
                       {"step_p99_ms", r.step_p99_ms},

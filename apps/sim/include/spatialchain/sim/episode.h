@@ -65,6 +65,10 @@ struct EpisodeResult {
   double time = 0.0;         // simulated time at the end
   double path_length = 0.0;  // base path (base goal) or tool path (tool targets)
   double min_clearance = 0.0;
+  // At the end: base to goal (base tasks), or tool to the position of the first stage not
+  // reached (0 when all are) [m]: tells a slow run (near the goal at the time limit) from a
+  // stalled one.
+  double goal_distance = 0.0;
   double step_p50_ms = 0.0, step_p99_ms = 0.0, solve_p50_ms = 0.0;
   // Offline planning at Reset (planning controllers; wall time, not a control step).
   double planning_ms = 0.0;
