@@ -553,7 +553,31 @@ void CheckTree(urdf::ModelInterface& model, const std::string& source) {
   }
 }
 
+// TinyXML (under urdfdom) steps over a character by its UTF-8 lead byte's length and reads past
+// the end of the text when the last character is cut short (a fuzzer's heap over-read): refuse
+// text that is not UTF-8, or holds a NUL byte, before it gets there.
+void RequireUtf8Text(const std::string& text, const std::string& source) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::size_t len = c >= 0x01 && c < 0x80 ? 1
+                            : (c >> 5) == 0x6     ? 2
+                            : (c >> 4) == 0xE     ? 3
+                            : (c >> 3) == 0x1E    ? 4
+                                                  : 0;
+    bool ok = len > 0 && i + len <= text.size();
+    for (std::size_t k = 1; ok && k < len; ++k) {
+      ok = (static_cast<unsigned char>(text[i + k]) & 0xC0) == 0x80;
+    }
+    if (!ok) {
+      Fail(source, "malformed URDF: not UTF-8 text (byte " + std::to_string(i) +
+                       (c == 0 ? " is NUL)" : " starts no complete UTF-8 character)"));
+    }
+    i += len;
+  }
+}
+
 urdf::ModelInterfaceSharedPtr ParseUrdf(const std::string& urdf_xml, const std::string& source) {
+  RequireUtf8Text(urdf_xml, source);
   CapturingHandler handler;
   console_bridge::useOutputHandler(&handler);
   urdf::ModelInterfaceSharedPtr model;

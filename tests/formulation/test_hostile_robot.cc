@@ -46,6 +46,23 @@ TEST(HostileRobot, JointBackToAnUpperLinkIsAnError) {
   EXPECT_EQ(f.find("Segmentation"), std::string::npos);
 }
 
+// Text cut inside a UTF-8 character: TinyXML (under urdfdom) read past the end of the string
+// (fuzz_urdf, ASan heap-buffer-overflow in TiXmlBase::ReadName). Refused before parsing.
+TEST(HostileRobot, TextThatIsNotUtf8IsAnError) {
+  const std::string base = "<robot name=\"r\">" + Link("a") + "<link name=\"b ";
+  for (const std::string& tail : {std::string("\xc2"), std::string("\xe2\x82"),
+                                  std::string("\xff</robot>"), std::string(1, '\0')}) {
+    const std::string e = ErrorOf([&] { ParseRobotModel(base + tail, "cut.urdf"); });
+    EXPECT_NE(
+        e.find("cut.urdf: malformed URDF: not UTF-8 text (byte " + std::to_string(base.size())),
+        std::string::npos)
+        << e;
+  }
+  // Complete characters pass the check (here inside a comment).
+  EXPECT_NO_THROW(ParseRobotModel(
+      "<robot name=\"r\"><!-- \xc2\xb1 \xe2\x82\xac -->" + Link("a") + "</robot>", "utf8.urdf"));
+}
+
 TEST(HostileRobot, TooManyLinksIsAnError) {
   std::string urdf = "<robot name=\"r\">" + Link("l0");
   for (std::size_t i = 1; i <= kMaxRobotLinks; ++i) {
